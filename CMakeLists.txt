@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(lcform VERSION 0.1.0 DESCRIPTION "Formation control and obstacle avoidance of nonholonomic robots" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LCFORM_BUILD_TESTS "Build the test suite" ON)
+option(LCFORM_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
+
+# Every dependency comes from Debian 12's packages (see README.md, quick start).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings for lcform's own code only (not for third-party headers).
+add_library(lcform_warnings INTERFACE)
+target_compile_options(lcform_warnings INTERFACE -Wall -Wextra -Werror)
+
+include(cmake/BuildInfo.cmake)
+
+add_subdirectory(core)
+add_subdirectory(controllers)
+add_subdirectory(planners)
+add_subdirectory(experiments)
+
+if(LCFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LCFORM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,7 @@
+# lcform_controllers: the leader's tracking law (Kanayama) and the followers'
+# formation laws (l-psi, l-l), as pure templated functions and strategy shells.
+add_library(lcform_controllers
+  src/register.cpp
+)
+target_include_directories(lcform_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lcform_controllers PUBLIC lcform_core PRIVATE lcform_warnings)

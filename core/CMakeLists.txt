@@ -1,0 +1,10 @@
+# lcform_core: types, the unicycle and drive, the world, parameters and
+# registries, the simulator, recording and scenario loading. Knows no
+# strategy by name. (Collision geometry with FCL will be its own target here.)
+add_library(lcform_core
+  src/world.cpp
+  src/params.cpp
+  src/names.cpp
+)
+target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_warnings)

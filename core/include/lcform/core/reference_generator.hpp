@@ -1,0 +1,78 @@
+// Interface of a reference generator for the leader (a planner, in OMPL's
+// words): the limit-cycle field of the paper, analytic curves for tests, and
+// later the potential field and the tracker of an OMPL path.
+//
+// Life cycle (as OMPL's base::Planner): `setup` once before the run, which
+// may plan under a budget and can fail; then each step `reference(t, leader)`
+// gives the reference at time t (cheap: no allocation, no I/O, no
+// exceptions), and `advance(dt)` moves the generator's internal state to
+// t + dt after all robots have computed their commands; `clear` forgets
+// everything so that `setup` can be called again.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "lcform/core/types.hpp"
+#include "lcform/core/world.hpp"
+
+namespace lcform {
+
+/// What the reference is doing; written to leader.csv as text.
+enum class ReferenceMode : std::uint8_t {
+  to_target,    // heading straight for the target
+  limit_cycle,  // following the limit-cycle field of an active obstacle
+  arrived,      // reference at the target, holding still
+  trajectory,   // an analytic curve or a planned path
+  stuck,        // the generator knows it cannot make progress
+};
+
+std::string_view to_string(ReferenceMode mode);
+
+struct Reference {
+  Pose pose;            // reference pose [m, m, rad]
+  double v = 0.0;       // reference speed v_r [m/s]
+  double omega = 0.0;   // reference turn rate omega_r [rad/s]
+  ReferenceMode mode = ReferenceMode::trajectory;
+  int obstacle = -1;    // index of the active obstacle in World::obstacles, -1 if none
+};
+
+/// What a generator needs to know before the run.
+struct PlanningProblem {
+  const World* world = nullptr;
+  Pose leader_start;
+  /// Radius of a disc about the leader's centre that covers every robot's
+  /// footprint at the start [m] (the r_r of seed eq. 15 for the formation).
+  double formation_radius = 0.0;
+  double dt = 0.01;          // control period [s]
+  std::uint64_t seed = 0;    // for generators that sample
+};
+
+/// Capabilities, declared as OMPL's PlannerSpecs.
+struct GeneratorSpecs {
+  bool reactive = false;     // decides each step from the current state
+  bool plans_ahead = false;  // computes a path in setup
+  bool can_fail = false;     // setup may report no_path
+  bool needs_target = false; // the scenario must give world.target
+};
+
+struct SetupResult {
+  bool ok = true;
+  std::string message;        // why not, when !ok
+  double planning_time = 0.0; // [s]
+};
+
+class ReferenceGenerator {
+ public:
+  virtual ~ReferenceGenerator() = default;
+  virtual GeneratorSpecs specs() const = 0;
+  virtual SetupResult setup(const PlanningProblem& problem) = 0;
+  /// Reference at time t [s]; `leader` is the leader's pose at t.
+  virtual Reference reference(double t, const Pose& leader) = 0;
+  /// Moves internal state from t to t + dt, after every robot's command of the step.
+  virtual void advance(double t, double dt) = 0;
+  virtual void clear() = 0;
+};
+
+}  // namespace lcform

@@ -1,0 +1,43 @@
+// The world a formation moves in: obstacles, a target and an arrival radius.
+// Obstacles hold a shape variant so that boxes and convex polygons can be
+// added next to circles without changing the code that stores or loops over
+// them; every shape answers `surface_distance` and `bounding_circle`.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "lcform/core/types.hpp"
+
+namespace lcform {
+
+/// A disc obstacle: centre [m], radius [m].
+struct Circle {
+  Vec2 center;
+  double radius = 0.0;
+};
+
+using Shape = std::variant<Circle>;
+
+struct Obstacle {
+  std::string name;
+  Shape shape;
+};
+
+/// Signed distance from a point to the obstacle's surface [m] (negative inside).
+double surface_distance(const Obstacle& obstacle, Vec2 point);
+
+/// The smallest circle known to cover the obstacle (the obstacle itself for a disc).
+Circle bounding_circle(const Obstacle& obstacle);
+
+struct World {
+  std::vector<Obstacle> obstacles;
+  /// Where the leader is sent; absent for runs that only track an analytic
+  /// reference (they end after their duration with status `completed`).
+  std::optional<Vec2> target;
+  double arrival_radius = 0.05;  // [m] leader centre within this of the target: reached
+};
+
+}  // namespace lcform

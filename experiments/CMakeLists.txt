@@ -1,0 +1,1 @@
+add_library(lcform_experiments INTERFACE)
