@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "lcform/core/types.hpp"
 #include "lcform/core/world.hpp"
@@ -61,6 +62,10 @@ struct SetupResult {
   bool ok = true;
   std::string message;        // why not, when !ok
   double planning_time = 0.0; // [s]
+  /// Per obstacle of World::obstacles, the radius of the circle the generator
+  /// keeps the reference outside of (the limit cycle's r_v) [m]; empty if the
+  /// generator has no such notion. Used for figures and reports.
+  std::vector<double> avoidance_radius;
 };
 
 class ReferenceGenerator {
