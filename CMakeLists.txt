@@ -21,6 +21,11 @@ find_package(nlohmann_json 3 REQUIRED)
 # Warnings for lcform's own code only (not for third-party headers).
 add_library(lcform_warnings INTERFACE)
 target_compile_options(lcform_warnings INTERFACE -Wall -Wextra -Werror)
+# g++ 12 at -O3 reports false -Wrestrict errors inside std::string's operator+
+# (GCC bug 105329, fixed in 13); the warning stays on for every other compiler.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(lcform_warnings INTERFACE -Wno-restrict)
+endif()
 
 include(cmake/BuildInfo.cmake)
 

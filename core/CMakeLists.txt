@@ -5,6 +5,14 @@ add_library(lcform_core
   src/world.cpp
   src/params.cpp
   src/names.cpp
+  src/scenario_error.cpp
+  src/yaml_reader.cpp
+  src/overrides.cpp
+  src/scenario_loader.cpp
+  src/scenario_writer.cpp
+  src/simulator.cpp
+  src/recorder.cpp
+  src/run_summary.cpp
 )
 target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_warnings)

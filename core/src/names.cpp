@@ -20,3 +20,35 @@ std::string_view to_string(ConstraintKind kind) {
 }
 
 }  // namespace lcform
+
+#include "lcform/core/status.hpp"
+
+namespace lcform {
+
+namespace {
+constexpr RunStatus kAllStatuses[] = {RunStatus::running,   RunStatus::reached, RunStatus::completed,
+                                      RunStatus::timeout,   RunStatus::collision, RunStatus::stuck,
+                                      RunStatus::no_path,   RunStatus::invalid};
+}
+
+std::string_view to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::running: return "running";
+    case RunStatus::reached: return "reached";
+    case RunStatus::completed: return "completed";
+    case RunStatus::timeout: return "timeout";
+    case RunStatus::collision: return "collision";
+    case RunStatus::stuck: return "stuck";
+    case RunStatus::no_path: return "no_path";
+    case RunStatus::invalid: return "invalid";
+  }
+  return "unknown";
+}
+
+std::optional<RunStatus> run_status_from_string(std::string_view text) {
+  for (RunStatus s : kAllStatuses)
+    if (to_string(s) == text) return s;
+  return std::nullopt;
+}
+
+}  // namespace lcform

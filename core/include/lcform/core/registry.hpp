@@ -15,6 +15,7 @@
 #include "lcform/core/formation_controller.hpp"
 #include "lcform/core/params.hpp"
 #include "lcform/core/reference_generator.hpp"
+#include "lcform/core/scenario.hpp"
 #include "lcform/core/tracking_controller.hpp"
 
 namespace lcform {
@@ -65,11 +66,30 @@ class Registry {
   std::map<std::string, Entry> entries_;
 };
 
+/// A named formation topology (the seed's Fig. 3) that expands into followers.
+struct FormationPreset {
+  std::string name;
+  std::string description;
+  int num_robots = 3;
+  std::vector<ParamInfo> params;  // set-points and gains the preset takes
+  /// Followers for the given (validated, defaults filled) preset values; the
+  /// laws' remaining options come from `laws`' declared defaults.
+  std::function<std::vector<FollowerConfig>(const ParamValues&, const Registry<FormationController>& laws)> expand;
+};
+
 /// Every kind of strategy a scenario can name.
 struct StrategyRegistry {
   Registry<ReferenceGenerator> references;
   Registry<TrackingController> trackers;
   Registry<FormationController> formations;
+  std::map<std::string, FormationPreset> formation_presets;
 };
+
+/// The declared defaults of a registry entry as complete parameter values.
+inline ParamValues default_values(const std::vector<ParamInfo>& params) {
+  ParamValues values;
+  for (const ParamInfo& p : params) values[p.name] = p.default_value;
+  return values;
+}
 
 }  // namespace lcform

@@ -1,0 +1,52 @@
+// A scenario: everything one run needs, fully resolved (every default filled
+// in). Loaded from YAML by scenario_loader.hpp, written back by
+// scenario_writer.hpp as scenario.resolved.yaml, which loads to the same value.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lcform/core/params.hpp"
+#include "lcform/core/robot.hpp"
+#include "lcform/core/unicycle.hpp"
+#include "lcform/core/world.hpp"
+
+namespace lcform {
+
+/// A strategy chosen by its registered `type:` name, with its parameter values.
+struct StrategyConfig {
+  std::string type;
+  ParamValues params;  // complete: every declared parameter, defaults filled in
+};
+
+/// One follower of the formation graph: robot index, its leaders (indices of
+/// robots that come before it) and the law that keeps its constraints.
+struct FollowerConfig {
+  int robot = -1;
+  std::vector<int> leaders;
+  StrategyConfig law;
+};
+
+struct SimulationConfig {
+  double dt = 0.01;              // control period and integration step [s]
+  double duration = 120.0;       // longest run [s]; reaching the target ends it earlier
+  Integrator integrator = Integrator::rk4;
+  int record_every = 1;          // record every n-th step
+  double settling_time = 2.0;    // [s] formation and tracking metrics are taken after this
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;         // every random choice of a run flows from it
+  SimulationConfig simulation;
+  World world;
+  std::vector<RobotSpec> robots;  // robots[0] is the leader
+  StrategyConfig reference;       // the leader's reference generator
+  StrategyConfig tracking;        // the leader's tracking controller
+  std::vector<FollowerConfig> followers;  // in robot order: robots[1..]
+  std::string source;             // where it was loaded from (for messages)
+};
+
+}  // namespace lcform

@@ -1,0 +1,57 @@
+// Loading scenarios from YAML, with `--set` overrides, and writing them back
+// fully resolved. The format is documented in README.md ("Scenario format").
+//
+// `--set` path syntax, shared by every command that takes it: keys joined by
+// dots, list elements by [index], the value read as YAML:
+//   simulation.dt=0.005   robots[2].pose=[0,0,1.57]   leader.tracking.k1=3
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lcform/core/registry.hpp"
+#include "lcform/core/scenario.hpp"
+#include "lcform/core/scenario_error.hpp"
+
+namespace YAML {
+class Node;
+}
+
+namespace lcform {
+
+/// One `--set key.path=value` override.
+struct Override {
+  std::string path;   // e.g. robots[2].pose
+  std::string value;  // YAML text, e.g. [0,0,1.57]
+};
+
+/// Parses "key.path=value"; throws ScenarioError (file "--set") when malformed.
+Override parse_override(const std::string& text);
+
+/// Applies overrides to a parsed YAML tree. Missing map keys are created (the
+/// loader then rejects the ones the format does not know); a list index past
+/// the end is an error. Throws ScenarioError naming `file`.
+void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, const std::string& file);
+
+struct LoadOptions {
+  std::vector<Override> overrides;
+  std::optional<std::uint64_t> seed;  // --seed: wins over the file's seed
+};
+
+/// Reads, overrides, validates and resolves a scenario. Throws ScenarioError
+/// listing every problem found (file, key, kind, reason).
+Scenario load_scenario_file(const std::string& path, const StrategyRegistry& registry,
+                            const LoadOptions& options = {});
+Scenario load_scenario_text(const std::string& text, const std::string& file_name,
+                            const StrategyRegistry& registry, const LoadOptions& options = {});
+
+/// The resolved scenario as YAML (every default filled in, angles in radians,
+/// 17 significant digits): loading it gives the same Scenario.
+std::string write_scenario_yaml(const Scenario& scenario);
+
+/// 64-bit FNV-1a hash of a text, printed as 16 hex digits (provenance).
+std::string fnv1a_hex(const std::string& text);
+
+}  // namespace lcform

@@ -1,0 +1,141 @@
+#include "lcform/core/run_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace lcform {
+
+MetricsObserver::MetricsObserver(const Simulator& simulator)
+    : settling_time_(simulator.scenario().simulation.settling_time),
+      robots_(simulator.scenario().robots.size()),
+      last_pose_(simulator.scenario().robots.size()),
+      constraint_acc_(simulator.constraint_labels().size()),
+      final_error_(simulator.constraint_labels().size(), 0.0),
+      setpoint_(simulator.constraint_labels().size(), 0.0) {}
+
+void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame) {
+  const Scenario& sc = simulator.scenario();
+  const std::size_t n = frame.robots.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotFrame& rf = frame.robots[i];
+    RobotMetrics& m = robots_[i];
+    if (!first_) m.path_length += std::hypot(rf.pose.x - last_pose_[i].x, rf.pose.y - last_pose_[i].y);
+    last_pose_[i] = rf.pose;
+    if (rf.limit_flags != kLimitNone) ++m.limited_steps;
+    if (rf.singular) ++m.singular_steps;
+    const Vec2 p{rf.pose.x, rf.pose.y};
+    const double radius = sc.robots[i].radius;
+    for (std::size_t o = 0; o < sc.world.obstacles.size(); ++o) {
+      const double c = surface_distance(sc.world.obstacles[o], p) - radius;
+      if (c < m.min_obstacle_clearance) {
+        m.min_obstacle_clearance = c;
+        m.min_obstacle = static_cast<int>(o);
+        m.min_obstacle_time = frame.t;
+      }
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const Pose& q = frame.robots[j].pose;
+      const double c = std::hypot(p.x - q.x, p.y - q.y) - radius - sc.robots[j].radius;
+      if (c < m.min_robot_clearance) {
+        m.min_robot_clearance = c;
+        m.min_robot = static_cast<int>(j);
+        m.min_robot_time = frame.t;
+      }
+    }
+  }
+  first_ = false;
+  const TrackingError& e = frame.leader.error;
+  final_tracking_ = e;
+  const bool settled = frame.t >= settling_time_;
+  if (settled) {
+    position_.add(std::hypot(e.e1, e.e2));
+    heading_.add(e.e3);
+  }
+  const auto& labels = simulator.constraint_labels();
+  for (std::size_t c = 0; c < labels.size(); ++c) {
+    const ConstraintSample& s = frame.constraints[c];
+    const double err = labels[c].kind == ConstraintKind::bearing ? wrap_angle(s.value - s.setpoint) : s.value - s.setpoint;
+    final_error_[c] = err;
+    setpoint_[c] = s.setpoint;
+    if (settled) constraint_acc_[c].add(err);
+  }
+}
+
+RunSummary MetricsObserver::summary(const Simulator& simulator) const {
+  RunSummary s;
+  s.status = simulator.status();
+  s.end_time = simulator.time();
+  s.steps = simulator.step_index();
+  s.settling_time = settling_time_;
+  if (s.status == RunStatus::reached) s.time_to_target = simulator.time();
+  s.planning_time = simulator.setup_result().planning_time;
+  if (!simulator.setup_result().ok) s.reason = simulator.setup_result().message;
+  s.tracking.rms_position_error = position_.rms();
+  s.tracking.max_position_error = position_.max_abs;
+  s.tracking.rms_heading_error = heading_.rms();
+  s.tracking.final_error = final_tracking_;
+  s.robots = robots_;
+  for (const RobotMetrics& r : robots_) {
+    s.singular_steps += r.singular_steps;
+    s.limited_steps += r.limited_steps;
+  }
+  const auto& labels = simulator.constraint_labels();
+  for (std::size_t c = 0; c < labels.size(); ++c) {
+    ConstraintMetrics m;
+    m.label = labels[c];
+    m.setpoint = setpoint_[c];
+    m.rms_error = constraint_acc_[c].rms();
+    m.max_error = constraint_acc_[c].max_abs;
+    m.final_error = final_error_[c];
+    s.constraints.push_back(m);
+  }
+  return s;
+}
+
+std::string RunSummary::brief_report(const Scenario& scenario) const {
+  std::ostringstream o;
+  char line[256];
+  o << "scenario " << scenario.name << ": " << to_string(status);
+  if (time_to_target) {
+    std::snprintf(line, sizeof line, " in %.2f s", *time_to_target);
+    o << line;
+  }
+  if (!reason.empty()) o << " (" << reason << ")";
+  o << "\n";
+  if (!robots.empty()) {
+    std::snprintf(line, sizeof line, "  leader path %.3f m; tracking error after %.1f s: RMS %.3g m, max %.3g m\n",
+                  robots[0].path_length, settling_time, tracking.rms_position_error, tracking.max_position_error);
+    o << line;
+  }
+  for (const ConstraintMetrics& c : constraints) {
+    const std::string& f = scenario.robots[static_cast<std::size_t>(c.label.follower)].name;
+    const std::string& l = scenario.robots[static_cast<std::size_t>(c.label.leader)].name;
+    if (c.label.kind == ConstraintKind::distance) {
+      std::snprintf(line, sizeof line, "  l(%s,%s)   set-point %.4f m: RMS error %.3g mm, max %.3g mm\n", l.c_str(),
+                    f.c_str(), c.setpoint, 1e3 * c.rms_error, 1e3 * c.max_error);
+    } else {
+      std::snprintf(line, sizeof line, "  psi(%s,%s) set-point %.2f deg: RMS error %.3g deg, max %.3g deg\n",
+                    l.c_str(), f.c_str(), rad_to_deg(c.setpoint), rad_to_deg(c.rms_error), rad_to_deg(c.max_error));
+    }
+    o << line;
+  }
+  double min_obstacle = std::numeric_limits<double>::infinity();
+  double min_robot = std::numeric_limits<double>::infinity();
+  for (const RobotMetrics& r : robots) {
+    min_obstacle = std::min(min_obstacle, r.min_obstacle_clearance);
+    min_robot = std::min(min_robot, r.min_robot_clearance);
+  }
+  if (std::isfinite(min_obstacle) || std::isfinite(min_robot)) {
+    std::snprintf(line, sizeof line, "  min clearance: robot-obstacle %.3f m, robot-robot %.3f m\n", min_obstacle, min_robot);
+    o << line;
+  }
+  std::snprintf(line, sizeof line, "  singular steps %lld, limited steps %lld; %lld steps in %.3f s wall (%.2f us/step)\n",
+                static_cast<long long>(singular_steps), static_cast<long long>(limited_steps),
+                static_cast<long long>(steps), wall_time, 1e6 * mean_step_time);
+  o << line;
+  return o.str();
+}
+
+}  // namespace lcform

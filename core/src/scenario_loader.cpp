@@ -1,0 +1,520 @@
+// Reads a scenario file: the format (README.md, "Scenario format"), its
+// defaults and its validation. Strategies are read generically from their
+// declared parameters, so a new strategy plugs in without touching this file.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "lcform/core/scenario_io.hpp"
+#include "yaml_reader.hpp"
+
+namespace lcform {
+
+namespace {
+
+using detail::child_key;
+using detail::index_key;
+using detail::YamlReader;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
+                                           "robots", "robot_defaults", "leader", "formation"};
+const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel_separation", "limits"};
+const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
+                                             "wheel_speed_max"};
+
+template <class Interface>
+std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& node, const std::string& key,
+                                            const Registry<Interface>& registry, const char* what) {
+  if (!node) {
+    r.error(key, ErrorKind::missing_key, std::string("required: a map with the ") + what + "'s `type:`");
+    return std::nullopt;
+  }
+  if (!node.IsMap()) {
+    r.error(key, ErrorKind::wrong_type, "expected a map with `type:` and the strategy's options", &node);
+    return std::nullopt;
+  }
+  const YAML::Node type_node = node["type"];
+  if (!type_node) {
+    r.error(child_key(key, "type"), ErrorKind::missing_key, std::string("required: the ") + what + "'s name", &node);
+    return std::nullopt;
+  }
+  const auto type = r.text(type_node, child_key(key, "type"));
+  if (!type) return std::nullopt;
+  const auto* entry = registry.find(*type);
+  const std::vector<std::string> names = registry.names();
+  if (entry == nullptr) {
+    std::string known;
+    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+    std::string reason = "no " + std::string(what) + " named '" + *type + "'";
+    if (const auto guess = detail::closest_match(*type, names)) reason += " (did you mean '" + *guess + "'?)";
+    r.error(child_key(key, "type"), ErrorKind::unknown_strategy, reason + "; known: " + known, &type_node);
+    return std::nullopt;
+  }
+  std::vector<std::string> allowed = {"type"};
+  for (const ParamInfo& p : entry->params) allowed.push_back(p.name);
+  r.check_map(node, key, allowed);
+  StrategyConfig cfg;
+  cfg.type = *type;
+  for (const ParamInfo& p : entry->params) {
+    const YAML::Node value = node[p.name];
+    if (!value) {
+      cfg.params[p.name] = p.default_value;
+    } else if (const auto v = r.param(value, child_key(key, p.name), p)) {
+      cfg.params[p.name] = *v;
+    }
+  }
+  return cfg;
+}
+
+/// A robot as read, before followers placed on set-points get their pose.
+struct RobotDraft {
+  RobotSpec spec;
+  bool on_setpoints = false;
+  bool mirror = false;
+  bool has_pose = false;
+  YAML::Node node;
+};
+
+class Loader {
+ public:
+  Loader(YamlReader& reader, const StrategyRegistry& registry) : r_(reader), registry_(registry) {}
+
+  Scenario load(const YAML::Node& root, const LoadOptions& options);
+
+ private:
+  void read_simulation(const YAML::Node& node);
+  void read_world(const YAML::Node& node);
+  void read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec);
+  void read_robots(const YAML::Node& node, const YAML::Node& defaults);
+  void read_formation(const YAML::Node& node);
+  void read_followers(const YAML::Node& node, const std::string& key);
+  void read_preset(const YAML::Node& node, const std::string& key);
+  std::optional<int> robot_index(const YAML::Node& node, const std::string& key);
+  void place_and_check();
+
+  YamlReader& r_;
+  const StrategyRegistry& registry_;
+  Scenario sc_;
+  std::vector<RobotDraft> drafts_;
+  YAML::Node formation_node_;
+};
+
+void Loader::read_simulation(const YAML::Node& node) {
+  SimulationConfig& sim = sc_.simulation;
+  if (!node) return;
+  if (!r_.check_map(node, "simulation", {"dt", "duration", "integrator", "record_every", "settling_time"})) return;
+  r_.optional_number(node, "simulation", "dt", Range::positive(), &sim.dt);
+  r_.optional_number(node, "simulation", "duration", Range::positive(), &sim.duration);
+  r_.optional_number(node, "simulation", "settling_time", Range::non_negative(), &sim.settling_time);
+  if (const YAML::Node n = node["record_every"]) {
+    if (const auto v = r_.number(n, "simulation.record_every", Range::closed(1, 1e9))) {
+      if (std::floor(*v) != *v)
+        r_.error("simulation.record_every", ErrorKind::wrong_type, "expected a whole number", &n);
+      sim.record_every = static_cast<int>(*v);
+    }
+  }
+  if (const YAML::Node n = node["integrator"]) {
+    if (const auto v = r_.text(n, "simulation.integrator")) {
+      if (*v == "rk4") sim.integrator = Integrator::rk4;
+      else if (*v == "exact") sim.integrator = Integrator::exact;
+      else r_.error("simulation.integrator", ErrorKind::out_of_range, "must be rk4 or exact, got '" + *v + "'", &n);
+    }
+  }
+  if (sim.dt > sim.duration)
+    r_.error("simulation.dt", ErrorKind::out_of_range, "the time step exceeds the duration", &node);
+  if (sim.duration / sim.dt > 5e7)
+    r_.error("simulation.duration", ErrorKind::out_of_range, "more than 5e7 steps: raise dt or shorten the run", &node);
+}
+
+void Loader::read_world(const YAML::Node& node) {
+  if (!node) {
+    r_.error("world", ErrorKind::missing_key, "required: the world's target and obstacles");
+    return;
+  }
+  if (!r_.check_map(node, "world", {"target", "arrival_radius", "obstacles"})) return;
+  World& w = sc_.world;
+  if (const YAML::Node t = node["target"]) {
+    if (!t.IsNull()) w.target = r_.point(t, "world.target");
+  }
+  r_.optional_number(node, "world", "arrival_radius", Range::positive(), &w.arrival_radius);
+  const YAML::Node obstacles = node["obstacles"];
+  if (!obstacles || obstacles.IsNull()) return;
+  if (!r_.check_sequence(obstacles, "world.obstacles")) return;
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const YAML::Node o = obstacles[i];
+    const std::string key = index_key("world.obstacles", i);
+    if (!r_.check_map(o, key, {"name", "type", "center", "radius"})) continue;
+    Obstacle obstacle;
+    obstacle.name = "o" + std::to_string(i + 1);
+    if (const YAML::Node n = o["name"]) {
+      if (const auto v = r_.text(n, child_key(key, "name"))) obstacle.name = *v;
+    }
+    std::string type = "circle";
+    if (const YAML::Node n = o["type"]) {
+      if (const auto v = r_.text(n, child_key(key, "type"))) type = *v;
+    }
+    if (type != "circle") {
+      r_.error(child_key(key, "type"), ErrorKind::out_of_range,
+               "obstacle type must be circle (boxes and polygons come with the FCL world), got '" + type + "'", &o);
+      continue;
+    }
+    Circle c;
+    if (const YAML::Node n = o["center"]) {
+      if (const auto p = r_.point(n, child_key(key, "center"))) c.center = *p;
+    } else {
+      r_.error(child_key(key, "center"), ErrorKind::missing_key, "required: [x, y] in metres", &o);
+    }
+    if (const auto rad = r_.required_number(o, key, "radius", Range::positive())) c.radius = *rad;
+    obstacle.shape = c;
+    w.obstacles.push_back(obstacle);
+  }
+}
+
+void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec) {
+  r_.optional_number(node, key, "radius", Range::positive(), &spec->radius);
+  r_.optional_number(node, key, "head_offset", Range::positive(), &spec->head_offset);
+  r_.optional_number(node, key, "wheel_separation", Range::positive(), &spec->wheel_separation);
+  if (const YAML::Node lim = node["limits"]) {
+    const std::string lkey = child_key(key, "limits");
+    if (r_.check_map(lim, lkey, kLimitKeys)) {
+      DriveLimits& l = spec->limits;
+      r_.optional_number(lim, lkey, "v_max", Range::positive(), &l.v_max);
+      r_.optional_number(lim, lkey, "omega_max", Range::positive(), &l.omega_max);
+      r_.optional_number(lim, lkey, "accel_max", Range::positive(), &l.accel_max);
+      r_.optional_number(lim, lkey, "angular_accel_max", Range::positive(), &l.angular_accel_max);
+      r_.optional_number(lim, lkey, "wheel_speed_max", Range::positive(), &l.wheel_speed_max);
+    }
+  }
+}
+
+void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
+  RobotSpec base;
+  if (defaults && r_.check_map(defaults, "robot_defaults", kRobotBodyKeys)) read_body(defaults, "robot_defaults", &base);
+  if (!node) {
+    r_.error("robots", ErrorKind::missing_key, "required: a list of robots, the leader first");
+    return;
+  }
+  if (!r_.check_sequence(node, "robots")) return;
+  if (node.size() == 0) {
+    r_.error("robots", ErrorKind::out_of_range, "at least one robot (the leader) is needed", &node);
+    return;
+  }
+  std::vector<std::string> allowed = {"name", "pose", "pose_deg", "mirror"};
+  allowed.insert(allowed.end(), kRobotBodyKeys.begin(), kRobotBodyKeys.end());
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node n = node[i];
+    const std::string key = index_key("robots", i);
+    RobotDraft d;
+    d.spec = base;
+    d.spec.name = "r" + std::to_string(i + 1);
+    d.node = n;
+    if (!r_.check_map(n, key, allowed)) {
+      drafts_.push_back(d);
+      continue;
+    }
+    if (const YAML::Node v = n["name"]) {
+      if (const auto name = r_.text(v, child_key(key, "name"))) d.spec.name = *name;
+    }
+    for (std::size_t j = 0; j < drafts_.size(); ++j) {
+      if (drafts_[j].spec.name == d.spec.name)
+        r_.error(child_key(key, "name"), ErrorKind::infeasible,
+                 "robot name '" + d.spec.name + "' is already used by robots[" + std::to_string(j) + "]", &n);
+    }
+    read_body(n, key, &d.spec);
+    const YAML::Node pose = n["pose"];
+    const YAML::Node pose_deg = n["pose_deg"];
+    if (pose && pose_deg) {
+      r_.error(child_key(key, "pose_deg"), ErrorKind::infeasible, "give either pose (radians) or pose_deg, not both", &n);
+    } else if (pose && pose.IsScalar() && pose.Scalar() == "setpoints") {
+      d.on_setpoints = true;
+      d.has_pose = true;
+      if (i == 0)
+        r_.error(child_key(key, "pose"), ErrorKind::infeasible, "the leader has no set-points: give [x, y, theta]", &pose);
+    } else if (pose || pose_deg) {
+      const bool degrees = static_cast<bool>(pose_deg);
+      const std::string pkey = child_key(key, degrees ? "pose_deg" : "pose");
+      if (const auto v = r_.numbers(degrees ? pose_deg : pose, pkey, 3)) {
+        // An angle already in (-pi, pi] is kept bit for bit, so a resolved file reloads exactly.
+        const double theta = degrees ? deg_to_rad((*v)[2]) : (*v)[2];
+        d.spec.initial_pose = {(*v)[0], (*v)[1], (theta > -kPi && theta <= kPi) ? theta : wrap_angle(theta)};
+        d.has_pose = true;
+      }
+    } else {
+      r_.error(child_key(key, "pose"), ErrorKind::missing_key,
+               "required: [x, y, theta] (radians), pose_deg: [x, y, theta_deg], or pose: setpoints for a follower", &n);
+    }
+    if (const YAML::Node m = n["mirror"]) {
+      if (const auto v = r_.boolean(m, child_key(key, "mirror"))) d.mirror = *v;
+      if (!d.on_setpoints)
+        r_.error(child_key(key, "mirror"), ErrorKind::infeasible, "mirror only applies with pose: setpoints", &m);
+    }
+    drafts_.push_back(d);
+  }
+}
+
+std::optional<int> Loader::robot_index(const YAML::Node& node, const std::string& key) {
+  const auto name = r_.text(node, key);
+  if (!name) return std::nullopt;
+  for (std::size_t i = 0; i < drafts_.size(); ++i)
+    if (drafts_[i].spec.name == *name) return static_cast<int>(i);
+  std::vector<std::string> names;
+  for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+  std::string reason = "no robot named '" + *name + "'";
+  if (const auto guess = detail::closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
+  r_.error(key, ErrorKind::infeasible, reason, &node);
+  return std::nullopt;
+}
+
+void Loader::read_followers(const YAML::Node& node, const std::string& key) {
+  if (!r_.check_sequence(node, key)) return;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node f = node[i];
+    const std::string fkey = index_key(key, i);
+    if (!r_.check_map(f, fkey, {"robot", "leaders", "law"})) continue;
+    FollowerConfig cfg;
+    if (const YAML::Node n = f["robot"]) {
+      if (const auto idx = robot_index(n, child_key(fkey, "robot"))) cfg.robot = *idx;
+    } else {
+      r_.error(child_key(fkey, "robot"), ErrorKind::missing_key, "required: the follower's robot name", &f);
+    }
+    const YAML::Node leaders = f["leaders"];
+    if (!leaders) {
+      r_.error(child_key(fkey, "leaders"), ErrorKind::missing_key, "required: the names of the robots it follows", &f);
+    } else if (r_.check_sequence(leaders, child_key(fkey, "leaders"))) {
+      for (std::size_t j = 0; j < leaders.size(); ++j)
+        if (const auto idx = robot_index(leaders[j], index_key(child_key(fkey, "leaders"), j)))
+          cfg.leaders.push_back(*idx);
+    }
+    if (const auto law = read_strategy(r_, f["law"], child_key(fkey, "law"), registry_.formations, "formation law")) {
+      cfg.law = *law;
+      const int arity = registry_.formations.find(law->type)->create(law->params)->num_leaders();
+      if (leaders && leaders.IsSequence() && static_cast<int>(leaders.size()) != arity)
+        r_.error(child_key(fkey, "leaders"), ErrorKind::infeasible,
+                 "law '" + law->type + "' needs " + std::to_string(arity) + " leader(s), got " +
+                     std::to_string(leaders.size()),
+                 &leaders);
+    }
+    sc_.followers.push_back(cfg);
+  }
+}
+
+void Loader::read_preset(const YAML::Node& node, const std::string& key) {
+  const YAML::Node preset_node = node["preset"];
+  const auto name = r_.text(preset_node, child_key(key, "preset"));
+  if (!name) return;
+  const auto it = registry_.formation_presets.find(*name);
+  if (it == registry_.formation_presets.end()) {
+    std::vector<std::string> names;
+    std::string known;
+    for (const auto& [n, p] : registry_.formation_presets) {
+      names.push_back(n);
+      known += (known.empty() ? "" : ", ") + n;
+    }
+    std::string reason = "no formation preset named '" + *name + "'";
+    if (const auto guess = detail::closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
+    r_.error(child_key(key, "preset"), ErrorKind::unknown_strategy, reason + "; known: " + known, &preset_node);
+    return;
+  }
+  const FormationPreset& preset = it->second;
+  std::vector<std::string> allowed = {"preset"};
+  for (const ParamInfo& p : preset.params) allowed.push_back(p.name);
+  r_.check_map(node, key, allowed);
+  ParamValues values;
+  for (const ParamInfo& p : preset.params) {
+    const YAML::Node v = node[p.name];
+    if (!v) {
+      values[p.name] = p.default_value;
+    } else if (const auto pv = r_.param(v, child_key(key, p.name), p)) {
+      values[p.name] = *pv;
+    }
+  }
+  if (static_cast<int>(drafts_.size()) != preset.num_robots) {
+    r_.error(child_key(key, "preset"), ErrorKind::infeasible,
+             "preset '" + *name + "' is for " + std::to_string(preset.num_robots) + " robots, the scenario has " +
+                 std::to_string(drafts_.size()),
+             &node);
+    return;
+  }
+  if (r_.ok()) sc_.followers = preset.expand(values, registry_.formations);
+}
+
+void Loader::read_formation(const YAML::Node& node) {
+  formation_node_ = node;
+  if (!node || node.IsNull()) {
+    if (drafts_.size() > 1)
+      r_.error("formation", ErrorKind::missing_key, "required when there is more than one robot: a preset or followers");
+    return;
+  }
+  if (!node.IsMap()) {
+    r_.error("formation", ErrorKind::wrong_type, "expected a map with `preset:` or `followers:`", &node);
+    return;
+  }
+  if (node["preset"] && node["followers"]) {
+    r_.error("formation.followers", ErrorKind::infeasible, "give either a preset or followers, not both", &node);
+  } else if (node["preset"]) {
+    read_preset(node, "formation");
+  } else {
+    r_.check_map(node, "formation", {"preset", "followers"});
+    if (const YAML::Node f = node["followers"]) read_followers(f, "formation.followers");
+  }
+}
+
+void Loader::place_and_check() {
+  const int n = static_cast<int>(drafts_.size());
+  // The graph: exactly one entry per follower robot, leaders before it.
+  std::vector<int> entry_of(static_cast<std::size_t>(n), -1);
+  const std::string fkey = formation_node_ && formation_node_["preset"] ? "formation.preset" : "formation.followers";
+  for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
+    const FollowerConfig& f = sc_.followers[i];
+    const std::string key = index_key(fkey, i);
+    if (f.robot < 0) continue;
+    if (f.robot == 0) {
+      r_.error(key + ".robot", ErrorKind::infeasible, "robots[0] is the leader and follows no one");
+      continue;
+    }
+    if (entry_of[static_cast<std::size_t>(f.robot)] >= 0) {
+      r_.error(key + ".robot", ErrorKind::infeasible, "robot '" + drafts_[static_cast<std::size_t>(f.robot)].spec.name + "' has two entries");
+      continue;
+    }
+    entry_of[static_cast<std::size_t>(f.robot)] = static_cast<int>(i);
+    for (int leader : f.leaders) {
+      if (leader >= f.robot)
+        r_.error(key + ".leaders", ErrorKind::infeasible,
+                 "leader '" + drafts_[static_cast<std::size_t>(leader)].spec.name +
+                     "' does not come before its follower in `robots` (the graph must be ordered, without cycles)");
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    if (entry_of[static_cast<std::size_t>(i)] < 0)
+      r_.error(fkey, ErrorKind::missing_key, "robot '" + drafts_[static_cast<std::size_t>(i)].spec.name + "' has no formation law");
+  }
+  if (!r_.ok()) return;
+
+  // Order followers by robot, and place those that start on their set-points.
+  std::vector<FollowerConfig> ordered;
+  for (int i = 1; i < n; ++i) ordered.push_back(sc_.followers[static_cast<std::size_t>(entry_of[static_cast<std::size_t>(i)])]);
+  sc_.followers = ordered;
+  for (const FollowerConfig& f : sc_.followers) {
+    RobotDraft& d = drafts_[static_cast<std::size_t>(f.robot)];
+    if (!d.on_setpoints) continue;
+    auto law = registry_.formations.find(f.law.type)->create(f.law.params);
+    law->setup(FollowerGeometry{d.spec.head_offset});
+    std::vector<Pose> leader_poses;
+    for (int leader : f.leaders) leader_poses.push_back(drafts_[static_cast<std::size_t>(leader)].spec.initial_pose);
+    const auto placed = law->place_on_setpoints(leader_poses, leader_poses.front().theta, d.mirror);
+    if (!placed) {
+      r_.error(index_key("robots", static_cast<std::size_t>(f.robot)) + ".pose", ErrorKind::infeasible,
+               "no pose of '" + d.spec.name + "' meets its set-points (mind that l runs from a leader's centre to the follower's head, d = " +
+                   std::to_string(d.spec.head_offset) + " m)",
+               &d.node);
+    } else {
+      d.spec.initial_pose = *placed;
+    }
+  }
+  for (const RobotDraft& d : drafts_) sc_.robots.push_back(d.spec);
+  if (!r_.ok()) return;
+
+  // Physical feasibility of the start.
+  for (int i = 0; i < n; ++i) {
+    const RobotSpec& a = sc_.robots[static_cast<std::size_t>(i)];
+    const Vec2 pa{a.initial_pose.x, a.initial_pose.y};
+    const std::string key = index_key("robots", static_cast<std::size_t>(i)) + ".pose";
+    for (const Obstacle& o : sc_.world.obstacles) {
+      if (surface_distance(o, pa) <= a.radius)
+        r_.error(key, ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'");
+    }
+    for (int j = 0; j < i; ++j) {
+      const RobotSpec& b = sc_.robots[static_cast<std::size_t>(j)];
+      if (norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y}) <= a.radius + b.radius)
+        r_.error(key, ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
+    }
+  }
+  if (sc_.world.target) {
+    for (const Obstacle& o : sc_.world.obstacles) {
+      if (surface_distance(o, *sc_.world.target) <= 0.0)
+        r_.error("world.target", ErrorKind::infeasible, "the target lies inside obstacle '" + o.name + "'");
+    }
+  }
+}
+
+Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
+  if (!root.IsMap()) {
+    r_.error("", ErrorKind::wrong_type, "a scenario file is a YAML map (name, simulation, world, robots, leader, formation)", &root);
+    return sc_;
+  }
+  r_.check_map(root, "", kTopKeys);
+  sc_.name = "scenario";
+  if (const YAML::Node n = root["name"]) {
+    if (const auto v = r_.text(n, "name")) sc_.name = *v;
+  }
+  if (const YAML::Node n = root["description"]) {
+    if (const auto v = r_.text(n, "description")) sc_.description = *v;
+  }
+  if (const YAML::Node n = root["seed"]) {
+    std::uint64_t seed = 0;
+    if (!n.IsScalar() || !YAML::convert<std::uint64_t>::decode(n, seed) || n.Scalar().find_first_of("-.eE") != std::string::npos)
+      r_.error("seed", ErrorKind::wrong_type, "expected a whole number >= 0", &n);
+    else
+      sc_.seed = seed;
+  }
+  if (options.seed) sc_.seed = *options.seed;
+  read_simulation(root["simulation"]);
+  read_world(root["world"]);
+  read_robots(root["robots"], root["robot_defaults"]);
+  const YAML::Node leader = root["leader"];
+  if (!leader) {
+    r_.error("leader", ErrorKind::missing_key, "required: the leader's reference and tracking strategies");
+  } else if (r_.check_map(leader, "leader", {"reference", "tracking"})) {
+    if (auto s = read_strategy(r_, leader["reference"], "leader.reference", registry_.references, "reference generator"))
+      sc_.reference = *s;
+    if (auto s = read_strategy(r_, leader["tracking"], "leader.tracking", registry_.trackers, "tracking controller"))
+      sc_.tracking = *s;
+  }
+  read_formation(root["formation"]);
+  if (!r_.ok()) return sc_;
+  place_and_check();
+  if (!sc_.reference.type.empty() && r_.ok()) {
+    const auto generator = registry_.references.find(sc_.reference.type)->create(sc_.reference.params);
+    if (generator->specs().needs_target && !sc_.world.target)
+      r_.error("world.target", ErrorKind::missing_key, "reference '" + sc_.reference.type + "' needs a target");
+  }
+  return sc_;
+}
+
+}  // namespace
+
+Scenario load_scenario_text(const std::string& text, const std::string& file_name, const StrategyRegistry& registry,
+                            const LoadOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    ScenarioIssue issue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1};
+    throw ScenarioError({issue});
+  }
+  std::set<std::string> overridden;
+  for (const Override& o : options.overrides) overridden.insert(o.path);
+  apply_overrides(root, options.overrides, file_name);
+  YamlReader reader(file_name, overridden);
+  Loader loader(reader, registry);
+  Scenario scenario = loader.load(root, options);
+  if (!reader.ok()) throw ScenarioError(reader.issues());
+  scenario.source = file_name;
+  return scenario;
+}
+
+Scenario load_scenario_file(const std::string& path, const StrategyRegistry& registry, const LoadOptions& options) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot open the file", -1, -1}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_scenario_text(text.str(), path, registry, options);
+}
+
+}  // namespace lcform

@@ -1,0 +1,124 @@
+// Writes a resolved scenario back as YAML: every default filled in, poses in
+// radians, numbers with 17 significant digits so the file loads to the same
+// doubles and a rerun gives the same results bit for bit.
+#include <yaml-cpp/yaml.h>
+
+#include <limits>
+
+#include "lcform/core/scenario_io.hpp"
+
+namespace lcform {
+
+namespace {
+
+void emit_value(YAML::Emitter& out, const ParamValue& value) {
+  struct Visitor {
+    YAML::Emitter& out;
+    void operator()(double v) const { out << v; }
+    void operator()(bool b) const { out << b; }
+    void operator()(const Vec2& p) const { out << YAML::Flow << YAML::BeginSeq << p.x << p.y << YAML::EndSeq; }
+    void operator()(const std::vector<Vec2>& ps) const {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const Vec2& p : ps) out << YAML::Flow << YAML::BeginSeq << p.x << p.y << YAML::EndSeq;
+      out << YAML::EndSeq;
+    }
+  };
+  std::visit(Visitor{out}, value);
+}
+
+void emit_strategy(YAML::Emitter& out, const StrategyConfig& s) {
+  out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << s.type;
+  for (const auto& [name, value] : s.params) {
+    out << YAML::Key << name << YAML::Value;
+    emit_value(out, value);
+  }
+  out << YAML::EndMap;
+}
+
+void emit_limit(YAML::Emitter& out, const char* name, double value) {
+  // Infinite limits are simply absent (absent means unlimited).
+  if (value < std::numeric_limits<double>::infinity()) out << YAML::Key << name << YAML::Value << value;
+}
+
+}  // namespace
+
+std::string write_scenario_yaml(const Scenario& sc) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << sc.name;
+  if (!sc.description.empty()) out << YAML::Key << "description" << YAML::Value << sc.description;
+  out << YAML::Key << "seed" << YAML::Value << sc.seed;
+
+  out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "dt" << YAML::Value << sc.simulation.dt;
+  out << YAML::Key << "duration" << YAML::Value << sc.simulation.duration;
+  out << YAML::Key << "integrator" << YAML::Value << std::string(to_string(sc.simulation.integrator));
+  out << YAML::Key << "record_every" << YAML::Value << sc.simulation.record_every;
+  out << YAML::Key << "settling_time" << YAML::Value << sc.simulation.settling_time;
+  out << YAML::EndMap;
+
+  out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "target" << YAML::Value;
+  if (sc.world.target) {
+    out << YAML::Flow << YAML::BeginSeq << sc.world.target->x << sc.world.target->y << YAML::EndSeq;
+  } else {
+    out << YAML::Null;
+  }
+  out << YAML::Key << "arrival_radius" << YAML::Value << sc.world.arrival_radius;
+  out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+  for (const Obstacle& o : sc.world.obstacles) {
+    const Circle c = std::get<Circle>(o.shape);
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << o.name << YAML::Key << "type"
+        << YAML::Value << "circle" << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << c.center.x << c.center.y << YAML::EndSeq << YAML::Key << "radius" << YAML::Value << c.radius
+        << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+
+  out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
+  for (const RobotSpec& r : sc.robots) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << r.name;
+    out << YAML::Key << "pose" << YAML::Value << YAML::Flow << YAML::BeginSeq << r.initial_pose.x << r.initial_pose.y
+        << r.initial_pose.theta << YAML::EndSeq;
+    out << YAML::Key << "radius" << YAML::Value << r.radius;
+    out << YAML::Key << "head_offset" << YAML::Value << r.head_offset;
+    out << YAML::Key << "wheel_separation" << YAML::Value << r.wheel_separation;
+    out << YAML::Key << "limits" << YAML::Value << YAML::BeginMap;
+    emit_limit(out, "v_max", r.limits.v_max);
+    emit_limit(out, "omega_max", r.limits.omega_max);
+    emit_limit(out, "accel_max", r.limits.accel_max);
+    emit_limit(out, "angular_accel_max", r.limits.angular_accel_max);
+    emit_limit(out, "wheel_speed_max", r.limits.wheel_speed_max);
+    out << YAML::EndMap << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+
+  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "reference" << YAML::Value;
+  emit_strategy(out, sc.reference);
+  out << YAML::Key << "tracking" << YAML::Value;
+  emit_strategy(out, sc.tracking);
+  out << YAML::EndMap;
+
+  if (!sc.followers.empty()) {
+    out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap << YAML::Key << "followers" << YAML::Value
+        << YAML::BeginSeq;
+    for (const FollowerConfig& f : sc.followers) {
+      out << YAML::BeginMap;
+      out << YAML::Key << "robot" << YAML::Value << sc.robots[static_cast<std::size_t>(f.robot)].name;
+      out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (int l : f.leaders) out << sc.robots[static_cast<std::size_t>(l)].name;
+      out << YAML::EndSeq;
+      out << YAML::Key << "law" << YAML::Value;
+      emit_strategy(out, f.law);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace lcform

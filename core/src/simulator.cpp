@@ -1,0 +1,137 @@
+#include "lcform/core/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lcform {
+
+Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
+    : scenario_(scenario), dt_(scenario.simulation.dt) {
+  max_steps_ = static_cast<std::int64_t>(std::llround(scenario_.simulation.duration / dt_));
+  const std::size_t n = scenario_.robots.size();
+  poses_.resize(n);
+  previous_applied_.assign(n, Twist{});
+  frame_.robots.resize(n);
+  for (std::size_t i = 0; i < n; ++i) poses_[i] = scenario_.robots[i].initial_pose;
+
+  reference_ = registry.references.find(scenario_.reference.type)->create(scenario_.reference.params);
+  tracking_ = registry.trackers.find(scenario_.tracking.type)->create(scenario_.tracking.params);
+  std::size_t max_leaders = 0;
+  for (const FollowerConfig& f : scenario_.followers) {
+    auto law = registry.formations.find(f.law.type)->create(f.law.params);
+    law->setup(FollowerGeometry{scenario_.robots[static_cast<std::size_t>(f.robot)].head_offset});
+    constraint_offset_.push_back(static_cast<int>(labels_.size()));
+    for (int c = 0; c < law->num_constraints(); ++c) {
+      const ConstraintInfo info = law->constraint(c);
+      labels_.push_back({f.robot, f.leaders[static_cast<std::size_t>(info.leader_slot)], info.kind});
+    }
+    max_leaders = std::max(max_leaders, f.leaders.size());
+    laws_.push_back(std::move(law));
+  }
+  leader_buffer_.resize(max_leaders);
+  frame_.constraints.resize(labels_.size());
+
+  // r_r of seed eq. 15 for the whole formation: a disc about the leader's
+  // centre covering every robot's footprint at the start.
+  const Pose& p0 = poses_[0];
+  double formation_radius = scenario_.robots[0].radius;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double reach = std::hypot(poses_[i].x - p0.x, poses_[i].y - p0.y) + scenario_.robots[i].radius;
+    formation_radius = std::max(formation_radius, reach);
+  }
+  PlanningProblem problem;
+  problem.world = &scenario_.world;
+  problem.leader_start = p0;
+  problem.formation_radius = formation_radius;
+  problem.dt = dt_;
+  problem.seed = scenario_.seed;
+  setup_ = reference_->setup(problem);
+  if (!setup_.ok) status_ = reference_->specs().can_fail ? RunStatus::no_path : RunStatus::invalid;
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::compute_commands() {
+  const double t = time();
+  frame_.step = step_;
+  frame_.t = t;
+
+  // Leader: reference, tracking law, limits.
+  const RobotSpec& leader_spec = scenario_.robots[0];
+  const Reference ref = reference_->reference(t, poses_[0]);
+  const TrackingOutput tracked = tracking_->command(poses_[0], ref);
+  {
+    RobotFrame& rf = frame_.robots[0];
+    const LimitedTwist_<double> limited =
+        apply_limits(tracked.command, previous_applied_[0], dt_, leader_spec.limits, leader_spec.half_wheel_separation());
+    rf.pose = poses_[0];
+    rf.command = tracked.command;
+    rf.applied = limited.applied;
+    rf.limit_flags = limited.flags;
+    rf.singular = false;
+    rf.wheels = to_wheels(limited.applied, leader_spec.half_wheel_separation());
+  }
+  frame_.leader.reference = ref;
+  frame_.leader.error = tracked.error;
+
+  // Followers in graph order, each with its leaders' applied commands of this step.
+  for (std::size_t k = 0; k < laws_.size(); ++k) {
+    const FollowerConfig& f = scenario_.followers[k];
+    const std::size_t j = static_cast<std::size_t>(f.robot);
+    for (std::size_t s = 0; s < f.leaders.size(); ++s) {
+      const std::size_t i = static_cast<std::size_t>(f.leaders[s]);
+      leader_buffer_[s] = LeaderState{poses_[i], frame_.robots[i].applied};
+    }
+    const std::span<const LeaderState> leaders(leader_buffer_.data(), f.leaders.size());
+    const std::span<ConstraintSample> samples(frame_.constraints.data() + constraint_offset_[k],
+                                              static_cast<std::size_t>(laws_[k]->num_constraints()));
+    const FormationOutput out = laws_[k]->command(poses_[j], leaders, samples);
+    const RobotSpec& spec = scenario_.robots[j];
+    const LimitedTwist_<double> limited =
+        apply_limits(out.command, previous_applied_[j], dt_, spec.limits, spec.half_wheel_separation());
+    RobotFrame& rf = frame_.robots[j];
+    rf.pose = poses_[j];
+    rf.command = out.command;
+    rf.applied = limited.applied;
+    rf.limit_flags = limited.flags;
+    rf.singular = out.singular;
+    rf.wheels = to_wheels(limited.applied, spec.half_wheel_separation());
+  }
+
+  // Does the run end at this time?
+  if (status_ != RunStatus::running) return;
+  if (scenario_.world.target) {
+    const Vec2 target = *scenario_.world.target;
+    if (std::hypot(poses_[0].x - target.x, poses_[0].y - target.y) <= scenario_.world.arrival_radius) {
+      status_ = RunStatus::reached;
+      return;
+    }
+  }
+  if (ref.mode == ReferenceMode::stuck) {
+    status_ = RunStatus::stuck;
+  } else if (step_ >= max_steps_) {
+    status_ = scenario_.world.target ? RunStatus::timeout : RunStatus::completed;
+  }
+}
+
+void Simulator::integrate() {
+  const Integrator method = scenario_.simulation.integrator;
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    poses_[i] = lcform::integrate(method, poses_[i], frame_.robots[i].applied, dt_);
+    previous_applied_[i] = frame_.robots[i].applied;
+  }
+  reference_->advance(time(), dt_);
+  ++step_;
+}
+
+RunStatus Simulator::run(std::span<StepObserver* const> observers) {
+  while (status_ == RunStatus::running) {
+    compute_commands();
+    for (StepObserver* o : observers) o->on_step(*this, frame_);
+    if (status_ != RunStatus::running) break;
+    integrate();
+  }
+  return status_;
+}
+
+}  // namespace lcform

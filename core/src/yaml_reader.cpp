@@ -1,0 +1,226 @@
+#include "yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace lcform::detail {
+
+std::string child_key(const std::string& parent, std::string_view name) {
+  return parent.empty() ? std::string(name) : parent + "." + std::string(name);
+}
+
+std::string index_key(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+namespace {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string type_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    default: return "undefined";
+  }
+}
+}  // namespace
+
+std::optional<std::string> closest_match(std::string_view word, const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::string YamlReader::file_for(const std::string& key) const {
+  // A key set on the command line (or under one that was) is reported as such.
+  for (const std::string& o : overridden_) {
+    if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0)
+      return file_ + " (--set " + o + ")";
+  }
+  return file_;
+}
+
+void YamlReader::error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at) {
+  ScenarioIssue issue;
+  issue.file = file_for(key);
+  issue.key = key;
+  issue.kind = kind;
+  issue.reason = reason;
+  if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
+    issue.line = at->Mark().line + 1;
+    issue.column = at->Mark().column + 1;
+  }
+  issues_.push_back(std::move(issue));
+}
+
+bool YamlReader::check_map(const YAML::Node& node, const std::string& key, const std::vector<std::string>& allowed) {
+  if (!node.IsMap()) {
+    error(key, ErrorKind::wrong_type, "expected a map, got " + type_name(node), &node);
+    return false;
+  }
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string reason = "'" + name + "' is not a key here";
+      if (const auto guess = closest_match(name, allowed)) reason += " (did you mean '" + *guess + "'?)";
+      std::string known;
+      for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      reason += "; known keys: " + known;
+      error(child_key(key, name), ErrorKind::unknown_key, reason, &item.first);
+    }
+  }
+  return true;
+}
+
+bool YamlReader::check_sequence(const YAML::Node& node, const std::string& key) {
+  if (!node.IsSequence()) {
+    error(key, ErrorKind::wrong_type, "expected a list, got " + type_name(node), &node);
+    return false;
+  }
+  return true;
+}
+
+std::optional<double> YamlReader::number(const YAML::Node& node, const std::string& key, Range range) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
+    error(key, ErrorKind::wrong_type, "expected a number, got " + type_name(node), &node);
+    return std::nullopt;
+  }
+  if (!std::isfinite(value)) {
+    error(key, ErrorKind::out_of_range, "must be a finite number, got " + node.Scalar(), &node);
+    return std::nullopt;
+  }
+  if (!range.contains(value)) {
+    error(key, ErrorKind::out_of_range, "must be " + range.describe() + ", got " + node.Scalar(), &node);
+    return std::nullopt;
+  }
+  return value;
+}
+
+std::optional<std::string> YamlReader::text(const YAML::Node& node, const std::string& key) {
+  if (!node.IsScalar()) {
+    error(key, ErrorKind::wrong_type, "expected a name, got " + type_name(node), &node);
+    return std::nullopt;
+  }
+  return node.Scalar();
+}
+
+std::optional<bool> YamlReader::boolean(const YAML::Node& node, const std::string& key) {
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+    error(key, ErrorKind::wrong_type, "expected true or false, got " + type_name(node), &node);
+    return std::nullopt;
+  }
+  return value;
+}
+
+std::optional<std::vector<double>> YamlReader::numbers(const YAML::Node& node, const std::string& key, std::size_t n) {
+  if (!node.IsSequence() || node.size() != n) {
+    error(key, ErrorKind::wrong_type,
+          "expected a list of " + std::to_string(n) + " numbers, got " + type_name(node) +
+              (node.IsSequence() ? " of " + std::to_string(node.size()) : std::string()),
+          &node);
+    return std::nullopt;
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto v = number(node[i], index_key(key, i), Range::any());
+    if (!v) return std::nullopt;
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::optional<Vec2> YamlReader::point(const YAML::Node& node, const std::string& key) {
+  const auto v = numbers(node, key, 2);
+  if (!v) return std::nullopt;
+  return Vec2{(*v)[0], (*v)[1]};
+}
+
+std::optional<std::vector<Vec2>> YamlReader::points(const YAML::Node& node, const std::string& key) {
+  if (!check_sequence(node, key)) return std::nullopt;
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const auto p = point(node[i], index_key(key, i));
+    if (!p) return std::nullopt;
+    out.push_back(*p);
+  }
+  return out;
+}
+
+void YamlReader::optional_number(const YAML::Node& map, const std::string& map_key, const char* name, Range range,
+                                 double* out) {
+  const YAML::Node n = map[name];
+  if (!n) return;
+  if (const auto v = number(n, child_key(map_key, name), range)) *out = *v;
+}
+
+std::optional<double> YamlReader::required_number(const YAML::Node& map, const std::string& map_key,
+                                                  const char* name, Range range) {
+  const YAML::Node n = map[name];
+  if (!n) {
+    error(child_key(map_key, name), ErrorKind::missing_key, "required, must be " + range.describe(), &map);
+    return std::nullopt;
+  }
+  return number(n, child_key(map_key, name), range);
+}
+
+std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::string& key, const ParamInfo& info) {
+  switch (info.kind) {
+    case ParamKind::real: {
+      const auto v = number(node, key, info.range);
+      if (v) return ParamValue{*v};
+      return std::nullopt;
+    }
+    case ParamKind::integer: {
+      const auto v = number(node, key, info.range);
+      if (!v) return std::nullopt;
+      if (std::floor(*v) != *v) {
+        error(key, ErrorKind::wrong_type, "expected a whole number, got " + node.Scalar(), &node);
+        return std::nullopt;
+      }
+      return ParamValue{*v};
+    }
+    case ParamKind::boolean: {
+      const auto v = boolean(node, key);
+      if (v) return ParamValue{*v};
+      return std::nullopt;
+    }
+    case ParamKind::point: {
+      const auto v = point(node, key);
+      if (v) return ParamValue{*v};
+      return std::nullopt;
+    }
+    case ParamKind::point_list: {
+      const auto v = points(node, key);
+      if (v) return ParamValue{*v};
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace lcform::detail
