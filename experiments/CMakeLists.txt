@@ -1,1 +1,27 @@
-add_library(lcform_experiments INTERFACE)
+# lcform_experiments: running scenarios and writing their outputs; the
+# `lcform` program (run, validate, plot, list). The only layer that prints,
+# parses command lines or draws.
+add_library(lcform_experiments
+  src/strategies.cpp
+  src/simulate.cpp
+  src/csv_writers.cpp
+  src/summary_json.cpp
+  src/provenance.cpp
+  src/write_run.cpp
+  src/commands.cpp
+)
+add_dependencies(lcform_experiments lcform_git_info)
+target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${LCFORM_BUILD_INFO_DIR})
+target_link_libraries(lcform_experiments
+  PUBLIC lcform_controllers lcform_planners lcform_core nlohmann_json::nlohmann_json
+  PRIVATE CLI11::CLI11 lcform_warnings)
+target_compile_definitions(lcform_experiments PRIVATE
+  LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  LCFORM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  LCFORM_VERSION="${PROJECT_VERSION}"
+  LCFORM_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
+
+add_executable(lcform src/main.cpp)
+target_link_libraries(lcform PRIVATE lcform_experiments CLI11::CLI11 lcform_warnings)
+set_target_properties(lcform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

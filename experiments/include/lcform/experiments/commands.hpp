@@ -1,0 +1,28 @@
+// The subcommands of the `lcform` program. Each returns the process exit
+// code: 0 success, 1 a run or write failed, 2 bad input (a scenario error,
+// with file, key and reason printed on stderr).
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lcform::experiments {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;                  // empty: out/<scenario name>
+  std::vector<std::string> sets;    // --set key.path=value
+  std::optional<std::uint64_t> seed;
+  bool figures = true;
+  bool quiet = false;
+};
+
+int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
+int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err);
+int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err);
+int list_command(std::ostream& out);
+
+}  // namespace lcform::experiments

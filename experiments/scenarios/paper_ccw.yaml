@@ -1,0 +1,40 @@
+# Mirror image of paper.yaml across the start-target line (the x axis): the
+# obstacle sits LEFT of the line (d_Q = -0.3 m < 0), so the formation passes
+# it counter-clockwise (seed Remark 1). The formation is mirrored too:
+# psi12 = 360 - 260 = 100 deg puts robot 2 on the leader's left, and robot 3
+# takes the other l-l solution (mirror: false). Everything else is as in
+# paper.yaml, so every figure of the run is the mirror of that run's.
+name: paper_ccw
+description: Mirror of the seed paper's run - SB12C & SB13SB23C round one obstacle, counter-clockwise
+seed: 1
+simulation:
+  dt: 0.01
+  duration: 80
+  integrator: rk4
+  record_every: 1
+  settling_time: 2.0
+world:
+  target: [6.0, 0.0]
+  arrival_radius: 0.02
+  obstacles:
+    - {name: obstacle, type: circle, center: [3.0, 0.3], radius: 0.3}
+robot_defaults:
+  radius: 0.05
+  head_offset: 0.05
+  wheel_separation: 0.1
+  limits: {v_max: 0.5, omega_max: 4.0, accel_max: 2.0, angular_accel_max: 20.0, wheel_speed_max: 0.6}
+robots:
+  - {name: r1, pose_deg: [0.0, 0.0, 0.0]}
+  - {name: r2, pose: setpoints}
+  - {name: r3, pose: setpoints, mirror: false}
+leader:
+  reference: {type: limit_cycle, r_v: 1.0, speed: 0.2, release_angle_deg: 2.0}
+  tracking: {type: kanayama, k1: 2.0, k2: 25.0, k3: 10.0}
+formation:
+  preset: SB12C_SB13SB23C
+  l12: 0.2
+  psi12_deg: 100
+  l13: 0.2
+  l23: 0.2
+  k_l: 2.0
+  k_psi: 2.0

@@ -1,0 +1,113 @@
+#include "lcform/experiments/commands.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+#include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/run.hpp"
+#include "lcform/experiments/strategies.hpp"
+
+namespace lcform::experiments {
+
+namespace {
+
+LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed) {
+  LoadOptions o;
+  for (const std::string& s : sets) o.overrides.push_back(parse_override(s));
+  o.seed = seed;
+  return o;
+}
+
+void print_issues(const ScenarioError& e, std::ostream& err) {
+  for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
+}
+
+}  // namespace
+
+int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
+  Scenario scenario;
+  try {
+    scenario = load_scenario_file(args.scenario, strategies(), load_options(args.sets, args.seed));
+  } catch (const ScenarioError& e) {
+    print_issues(e, err);
+    return 2;
+  }
+  const std::string dir = args.out.empty() ? "out/" + scenario.name : args.out;
+  RunResult run = simulate(scenario, strategies());
+  try {
+    write_run(dir, run, WriteOptions{args.figures});
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 1;
+  }
+  if (!args.quiet) {
+    out << run.summary.brief_report(run.simulator->scenario());
+    out << "  wrote " << dir << "/ (trajectory.csv, leader.csv, formation.csv, summary.json, scenario.resolved.yaml"
+        << (args.figures ? ", figures" : "") << ")\n";
+  }
+  const RunStatus s = run.summary.status;
+  return (s == RunStatus::reached || s == RunStatus::completed) ? 0 : 3;
+}
+
+int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err) {
+  try {
+    const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt));
+    out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
+        << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
+    return 0;
+  } catch (const ScenarioError& e) {
+    print_issues(e, err);
+    return 2;
+  }
+}
+
+int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err) {
+  try {
+    draw_figures(run_dir);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return 1;
+  }
+  out << "figures written to " << run_dir << "\n";
+  return 0;
+}
+
+namespace {
+
+void print_params(std::ostream& out, const std::vector<ParamInfo>& params) {
+  for (const ParamInfo& p : params) {
+    out << "    " << std::left << std::setw(18) << p.name << std::setw(9) << (p.unit.empty() ? "-" : p.unit)
+        << "default " << std::setw(10) << format_value(p.default_value);
+    if (p.kind == ParamKind::real || p.kind == ParamKind::integer) out << " range " << std::setw(14) << p.range.describe();
+    else out << " (" << to_string(p.kind) << ")";
+    out << "  " << p.description << "\n";
+  }
+}
+
+template <class Interface>
+void print_registry(std::ostream& out, const char* title, const Registry<Interface>& registry) {
+  out << title << ":\n";
+  for (const auto& [name, entry] : registry.entries()) {
+    out << "  " << name << ": " << entry.description << "\n";
+    print_params(out, entry.params);
+  }
+  out << "\n";
+}
+
+}  // namespace
+
+int list_command(std::ostream& out) {
+  const StrategyRegistry& r = strategies();
+  out << "Strategies, chosen by `type:` in a scenario (angles marked deg are degrees in the file).\n\n";
+  print_registry(out, "Reference generators (leader.reference)", r.references);
+  print_registry(out, "Tracking controllers (leader.tracking)", r.trackers);
+  print_registry(out, "Formation laws (formation.followers[i].law)", r.formations);
+  out << "Formation presets (formation.preset):\n";
+  for (const auto& [name, preset] : r.formation_presets) {
+    out << "  " << name << " (" << preset.num_robots << " robots): " << preset.description << "\n";
+    print_params(out, preset.params);
+  }
+  return 0;
+}
+
+}  // namespace lcform::experiments

@@ -1,0 +1,111 @@
+// The run's CSV files. Numbers are printed with 12 significant digits
+// (sub-nanometre for positions); non-finite values never occur in a run, and
+// would be printed as empty fields rather than "nan".
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "csv_writers.hpp"
+
+namespace lcform::experiments {
+
+namespace {
+
+class CsvFile {
+ public:
+  explicit CsvFile(const std::filesystem::path& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) throw std::runtime_error("cannot write " + path.string());
+  }
+  ~CsvFile() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+
+  void text(const char* s) { std::fputs(s, file_); }
+  void number(double v, bool last = false) {
+    if (std::isfinite(v)) std::fprintf(file_, "%.12g", v);
+    std::fputc(last ? '\n' : ',', file_);
+  }
+  void integer(long long v, bool last = false) { std::fprintf(file_, "%lld%c", v, last ? '\n' : ','); }
+  void field(const std::string& s, bool last = false) {
+    std::fputs(s.c_str(), file_);
+    std::fputc(last ? '\n' : ',', file_);
+  }
+  void close() {
+    const bool failed = std::ferror(file_) != 0;
+    const int rc = std::fclose(file_);
+    file_ = nullptr;
+    if (failed || rc != 0) throw std::runtime_error("error while writing " + path_.string());
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::FILE* file_;
+};
+
+}  // namespace
+
+void write_trajectory_csv(const std::filesystem::path& path, const RunResult& run) {
+  const Scenario& sc = run.simulator->scenario();
+  CsvFile f(path);
+  f.text("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,singular,limited\n");
+  for (const RobotRow& row : run.recorder->robots()) {
+    const RobotFrame& r = row.frame;
+    f.number(row.t);
+    f.field(sc.robots[static_cast<std::size_t>(row.robot)].name);
+    f.number(r.pose.x);
+    f.number(r.pose.y);
+    f.number(r.pose.theta);
+    f.number(r.command.v);
+    f.number(r.command.omega);
+    f.number(r.applied.v);
+    f.number(r.applied.omega);
+    f.number(r.wheels.left);
+    f.number(r.wheels.right);
+    f.integer(r.singular ? 1 : 0);
+    f.integer(r.limit_flags != 0 ? 1 : 0, true);
+  }
+  f.close();
+}
+
+void write_leader_csv(const std::filesystem::path& path, const RunResult& run) {
+  CsvFile f(path);
+  f.text("t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle\n");
+  for (const LeaderRow& row : run.recorder->leader()) {
+    const Reference& ref = row.frame.reference;
+    const TrackingError& e = row.frame.error;
+    f.number(row.t);
+    f.number(ref.pose.x);
+    f.number(ref.pose.y);
+    f.number(ref.pose.theta);
+    f.number(ref.v);
+    f.number(ref.omega);
+    f.number(e.e1);
+    f.number(e.e2);
+    f.number(e.e3);
+    f.field(std::string(to_string(ref.mode)));
+    f.integer(ref.obstacle, true);
+  }
+  f.close();
+}
+
+void write_formation_csv(const std::filesystem::path& path, const RunResult& run) {
+  const Scenario& sc = run.simulator->scenario();
+  const auto& labels = run.simulator->constraint_labels();
+  CsvFile f(path);
+  f.text("t,follower,leader,kind,value,setpoint\n");
+  for (const ConstraintRow& row : run.recorder->constraints()) {
+    const ConstraintLabel& label = labels[static_cast<std::size_t>(row.constraint)];
+    f.number(row.t);
+    f.field(sc.robots[static_cast<std::size_t>(label.follower)].name);
+    f.field(sc.robots[static_cast<std::size_t>(label.leader)].name);
+    f.field(std::string(to_string(label.kind)));
+    f.number(row.sample.value);
+    f.number(row.sample.setpoint, true);
+  }
+  f.close();
+}
+
+}  // namespace lcform::experiments

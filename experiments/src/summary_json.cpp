@@ -1,0 +1,103 @@
+// summary.json: outcome, figures and provenance of one run. Schema version 1.
+// Non-finite numbers (an infinite clearance when there is nothing to clear)
+// are written as null, never as NaN.
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "lcform/experiments/provenance.hpp"
+#include "lcform/experiments/run.hpp"
+
+namespace lcform::experiments {
+
+namespace {
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json point(Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
+
+}  // namespace
+
+std::string summary_json(const RunResult& run) {
+  const Scenario& sc = run.simulator->scenario();
+  const RunSummary& s = run.summary;
+  nlohmann::json j;
+  j["schema_version"] = 1;
+  j["scenario"] = {{"name", sc.name}, {"description", sc.description}, {"source", sc.source}, {"hash", run.scenario_hash}};
+
+  nlohmann::json outcome;
+  outcome["status"] = std::string(to_string(s.status));
+  outcome["reason"] = s.reason;
+  outcome["time_to_target"] = s.time_to_target ? nlohmann::json(*s.time_to_target) : nlohmann::json(nullptr);
+  outcome["end_time"] = s.end_time;
+  outcome["steps"] = s.steps;
+  outcome["leader_path_length"] = s.robots.empty() ? nlohmann::json(nullptr) : number(s.robots[0].path_length);
+  j["outcome"] = outcome;
+
+  nlohmann::json world;
+  world["target"] = sc.world.target ? point(*sc.world.target) : nlohmann::json(nullptr);
+  world["arrival_radius"] = sc.world.arrival_radius;
+  world["obstacles"] = nlohmann::json::array();
+  const auto& avoidance = run.simulator->setup_result().avoidance_radius;
+  for (std::size_t i = 0; i < sc.world.obstacles.size(); ++i) {
+    const Obstacle& o = sc.world.obstacles[i];
+    const Circle c = bounding_circle(o);
+    world["obstacles"].push_back({{"name", o.name},
+                                  {"type", "circle"},
+                                  {"center", point(c.center)},
+                                  {"radius", c.radius},
+                                  {"avoidance_radius", i < avoidance.size() ? number(avoidance[i]) : nlohmann::json(nullptr)}});
+  }
+  j["world"] = world;
+
+  j["robots"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const RobotSpec& r = sc.robots[i];
+    const RobotMetrics& m = s.robots[i];
+    auto name_of = [&](int index) { return index >= 0 ? nlohmann::json(sc.robots[static_cast<std::size_t>(index)].name) : nlohmann::json(nullptr); };
+    j["robots"].push_back({{"name", r.name},
+                           {"radius", r.radius},
+                           {"head_offset", r.head_offset},
+                           {"path_length", m.path_length},
+                           {"min_obstacle_clearance", number(m.min_obstacle_clearance)},
+                           {"min_obstacle", m.min_obstacle >= 0 ? nlohmann::json(sc.world.obstacles[static_cast<std::size_t>(m.min_obstacle)].name) : nlohmann::json(nullptr)},
+                           {"min_obstacle_time", m.min_obstacle >= 0 ? nlohmann::json(m.min_obstacle_time) : nlohmann::json(nullptr)},
+                           {"min_robot_clearance", number(m.min_robot_clearance)},
+                           {"min_robot", name_of(m.min_robot)},
+                           {"min_robot_time", m.min_robot >= 0 ? nlohmann::json(m.min_robot_time) : nlohmann::json(nullptr)},
+                           {"limited_steps", m.limited_steps},
+                           {"singular_steps", m.singular_steps}});
+  }
+
+  j["tracking"] = {{"settling_time", s.settling_time},
+                   {"rms_position_error", s.tracking.rms_position_error},
+                   {"max_position_error", s.tracking.max_position_error},
+                   {"rms_heading_error", s.tracking.rms_heading_error},
+                   {"final", {{"e1", s.tracking.final_error.e1}, {"e2", s.tracking.final_error.e2}, {"e3", s.tracking.final_error.e3}}}};
+
+  j["formation"] = nlohmann::json::array();
+  for (const ConstraintMetrics& c : s.constraints) {
+    const bool bearing = c.label.kind == ConstraintKind::bearing;
+    nlohmann::json e = {{"follower", sc.robots[static_cast<std::size_t>(c.label.follower)].name},
+                        {"leader", sc.robots[static_cast<std::size_t>(c.label.leader)].name},
+                        {"kind", std::string(to_string(c.label.kind))},
+                        {"unit", bearing ? "rad" : "m"},
+                        {"setpoint", c.setpoint},
+                        {"rms_error", c.rms_error},
+                        {"max_error", c.max_error},
+                        {"final_error", c.final_error}};
+    if (bearing) {
+      e["setpoint_deg"] = rad_to_deg(c.setpoint);
+      e["max_error_deg"] = rad_to_deg(c.max_error);
+    }
+    j["formation"].push_back(e);
+  }
+  j["counts"] = {{"singular_steps", s.singular_steps}, {"limited_steps", s.limited_steps}};
+  j["timing"] = {{"wall_time", s.wall_time}, {"mean_step_time", s.mean_step_time}, {"planning_time", s.planning_time}};
+  j["provenance"] = provenance_json();
+  j["provenance"]["seed"] = sc.seed;
+  j["provenance"]["scenario_hash"] = run.scenario_hash;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace lcform::experiments
