@@ -1,6 +1,10 @@
 # lcform_controllers: the leader's tracking law (Kanayama) and the followers'
 # formation laws (l-psi, l-l), as pure templated functions and strategy shells.
 add_library(lcform_controllers
+  src/kanayama_controller.cpp
+  src/separation_bearing_controller.cpp
+  src/separation_separation_controller.cpp
+  src/formation_presets.cpp
   src/register.cpp
 )
 target_include_directories(lcform_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

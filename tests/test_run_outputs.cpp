@@ -21,11 +21,12 @@ namespace fs = std::filesystem;
 
 std::string paper() { return std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml"; }
 
+// Each test gets a parent folder of its own (ctest runs tests in parallel).
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(LCFORM_BINARY_DIR) / "test-output" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir.parent_path());
-  return dir;
+  const fs::path parent = fs::path(LCFORM_BINARY_DIR) / "test-output" / name;
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  return parent / "run";
 }
 
 std::string read(const fs::path& p) {
@@ -130,7 +131,7 @@ TEST(RunOutputs, ABadScenarioWritesNothingAndKeepsAnEarlierRun) {
   EXPECT_NE(err2.str().find("simulation.dt"), std::string::npos);
   EXPECT_EQ(read(dir / "summary.json"), before);
 
-  const fs::path never = fresh_dir("never");
+  const fs::path never = dir.parent_path() / "never";
   args.out = never.string();
   std::ostringstream out3, err3;
   EXPECT_EQ(experiments::run_command(args, out3, err3), 2);

@@ -83,7 +83,8 @@ struct RobotDraft {
 
 class Loader {
  public:
-  Loader(YamlReader& reader, const StrategyRegistry& registry) : r_(reader), registry_(registry) {}
+  Loader(YamlReader& reader, const StrategyRegistry& registry, std::set<std::string> overridden)
+      : r_(reader), registry_(registry), overridden_(std::move(overridden)) {}
 
   Scenario load(const YAML::Node& root, const LoadOptions& options);
 
@@ -100,6 +101,7 @@ class Loader {
 
   YamlReader& r_;
   const StrategyRegistry& registry_;
+  std::set<std::string> overridden_;
   Scenario sc_;
   std::vector<RobotDraft> drafts_;
   YAML::Node formation_node_;
@@ -227,8 +229,14 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
                  "robot name '" + d.spec.name + "' is already used by robots[" + std::to_string(j) + "]", &n);
     }
     read_body(n, key, &d.spec);
-    const YAML::Node pose = n["pose"];
-    const YAML::Node pose_deg = n["pose_deg"];
+    YAML::Node pose = n["pose"];
+    YAML::Node pose_deg = n["pose_deg"];
+    // Both given: an override on the command line wins over the file's other form.
+    const bool pose_set = overridden_.count(child_key(key, "pose")) > 0;
+    const bool pose_deg_set = overridden_.count(child_key(key, "pose_deg")) > 0;
+    if (pose && pose_deg && pose_set != pose_deg_set) {
+      (pose_set ? pose_deg : pose).reset(YAML::Node(YAML::NodeType::Undefined));
+    }
     if (pose && pose_deg) {
       r_.error(child_key(key, "pose_deg"), ErrorKind::infeasible, "give either pose (radians) or pose_deg, not both", &n);
     } else if (pose && pose.IsScalar() && pose.Scalar() == "setpoints") {
@@ -502,7 +510,7 @@ Scenario load_scenario_text(const std::string& text, const std::string& file_nam
   for (const Override& o : options.overrides) overridden.insert(o.path);
   apply_overrides(root, options.overrides, file_name);
   YamlReader reader(file_name, overridden);
-  Loader loader(reader, registry);
+  Loader loader(reader, registry, overridden);
   Scenario scenario = loader.load(root, options);
   if (!reader.ok()) throw ScenarioError(reader.issues());
   scenario.source = file_name;

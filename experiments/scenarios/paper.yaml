@@ -35,7 +35,7 @@ robot_defaults:
   radius: 0.05
   head_offset: 0.05
   wheel_separation: 0.1
-  limits: {v_max: 0.5, omega_max: 4.0, accel_max: 2.0, angular_accel_max: 20.0, wheel_speed_max: 0.6}
+  limits: {v_max: 0.5, omega_max: 4.0, wheel_speed_max: 0.6}
 robots:
   - {name: r1, pose_deg: [0.0, 0.0, 0.0]}
   - {name: r2, pose: setpoints}
