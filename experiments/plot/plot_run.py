@@ -481,9 +481,11 @@ def fig_distances(form, out_dir, written):
         ax.plot(t[s], sp[s], color="blue", lw=1.0, ls="--",
                 label="set-point")
         emax, note = _max_err_after(t, v - sp, 1000.0)
-        ax.set_title("%s (%s follows %s): max |error| (%s) = %.1f mm"
+        ax.set_title("%s (%s follows %s): max |error| (%s) = %.3g mm"
                      % (lab, fol, lea, note, emax), fontsize=10)
         ax.set_ylabel(lab + " [m]")
+        # Errors are sub-millimetre: plain tick labels, not an offset.
+        ax.ticklabel_format(axis="y", useOffset=False, style="plain")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.legend(loc="best", fontsize=8)
     axes[-1, 0].set_xlabel("t [s]")
@@ -515,9 +517,10 @@ def fig_bearing(form, out_dir, written):
         ax.plot(t[s], shown[s], color="red", lw=1.2, label="measured " + lab)
         ax.plot(t[s], sp[s], color="blue", lw=1.0, ls="--", label="set-point")
         emax, note = _max_err_after(t, err, 1.0)
-        ax.set_title("%s (%s follows %s): max |error| (%s) = %.2f deg"
+        ax.set_title("%s (%s follows %s): max |error| (%s) = %.3g deg"
                      % (lab, fol, lea, note, emax), fontsize=10)
         ax.set_ylabel(lab + " [deg]")
+        ax.ticklabel_format(axis="y", useOffset=False, style="plain")
         ax.grid(True, lw=0.4, alpha=0.5)
         ax.legend(loc="best", fontsize=8)
     axes[-1, 0].set_xlabel("t [s]")
