@@ -17,6 +17,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(fcl REQUIRED)                       # target: fcl
+find_package(Ceres REQUIRED)                     # target: Ceres::ceres
+find_package(NLopt CONFIG REQUIRED               # the C++ config gives NLopt::nlopt_cxx
+  PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
+find_package(ompl REQUIRED)                      # 1.5.2 has no imported target: make one
+find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
+if(NOT TARGET lcform_ompl)
+  add_library(lcform_ompl INTERFACE)
+  # OMPL_INCLUDE_DIRS also holds /usr/include, which breaks -isystem ordering: use OMPL_INCLUDE_DIR.
+  target_include_directories(lcform_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
+  target_link_libraries(lcform_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
+endif()
 
 # Warnings for lcform's own code only (not for third-party headers).
 add_library(lcform_warnings INTERFACE)
@@ -32,6 +44,7 @@ include(cmake/BuildInfo.cmake)
 add_subdirectory(core)
 add_subdirectory(controllers)
 add_subdirectory(planners)
+add_subdirectory(tuning)
 add_subdirectory(experiments)
 
 if(LCFORM_BUILD_TESTS)

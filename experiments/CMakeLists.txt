@@ -1,7 +1,11 @@
 # lcform_experiments: running scenarios and writing their outputs; the
 # `lcform` program (run, validate, plot, list). The only layer that prints,
 # parses command lines or draws.
+# Subcommands with folders of their own (compare, tune) are globbed from them.
+file(GLOB LCFORM_COMMAND_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/compare/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/tune/*.cpp)
 add_library(lcform_experiments
+  ${LCFORM_COMMAND_SOURCES}
   src/strategies.cpp
   src/simulate.cpp
   src/csv_writers.cpp
@@ -14,8 +18,8 @@ add_dependencies(lcform_experiments lcform_git_info)
 target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${LCFORM_BUILD_INFO_DIR})
 target_link_libraries(lcform_experiments
-  PUBLIC lcform_controllers lcform_planners lcform_core nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 lcform_warnings)
+  PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE lcform_warnings)
 target_compile_definitions(lcform_experiments PRIVATE
   LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LCFORM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"

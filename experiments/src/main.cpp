@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli_hooks.hpp"
 #include "lcform/experiments/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -34,10 +35,14 @@ int main(int argc, char** argv) {
 
   CLI::App* list_cmd = app.add_subcommand("list", "Print every registered strategy with its options, defaults and units");
 
+  int hook_exit_code = 0;
+  add_compare_command(app, &hook_exit_code);
+  add_tune_command(app, &hook_exit_code);
+
   CLI11_PARSE(app, argc, argv);
   if (*run_cmd) return run_command(run, std::cout, std::cerr);
   if (*validate_cmd) return validate_command(validate_file, validate_sets, std::cout, std::cerr);
   if (*plot_cmd) return plot_command(plot_dir, std::cout, std::cerr);
   if (*list_cmd) return list_command(std::cout);
-  return 1;
+  return hook_exit_code;
 }

@@ -1,0 +1,14 @@
+// Subcommands defined in their own folders (src/compare, src/tune): each adds
+// itself to the program and sets *exit_code when it runs.
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace lcform::experiments {
+
+void add_compare_command(CLI::App& app, int* exit_code);
+void add_tune_command(CLI::App& app, int* exit_code);
+
+}  // namespace lcform::experiments
