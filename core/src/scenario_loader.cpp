@@ -3,6 +3,7 @@
 // declared parameters, so a new strategy plugs in without touching this file.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -72,6 +73,21 @@ std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& nod
   return cfg;
 }
 
+/// Empty if `v` is a proper convex polygon (then put in counter-clockwise
+/// order), else why not.
+std::string convex_polygon_problem(std::vector<Vec2>& v) {
+  if (v.size() < 3) return "a polygon needs at least 3 vertices";
+  double area2 = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) area2 += cross(v[i], v[(i + 1) % v.size()]);
+  if (!(std::abs(area2) > 1e-12)) return "the polygon has no area";
+  if (area2 < 0.0) std::reverse(v.begin(), v.end());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % v.size()], c = v[(i + 2) % v.size()];
+    if (cross(b - a, c - b) <= 0.0) return "the polygon is not strictly convex at vertex " + std::to_string((i + 1) % v.size());
+  }
+  return {};
+}
+
 /// A robot as read, before followers placed on set-points get their pose.
 struct RobotDraft {
   RobotSpec spec;
@@ -91,6 +107,7 @@ class Loader {
  private:
   void read_simulation(const YAML::Node& node);
   void read_world(const YAML::Node& node);
+  std::optional<Obstacle> read_obstacle(const YAML::Node& node, const std::string& key, std::size_t index);
   void read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec);
   void read_robots(const YAML::Node& node, const YAML::Node& defaults);
   void read_formation(const YAML::Node& node);
@@ -104,7 +121,7 @@ class Loader {
   std::set<std::string> overridden_;
   Scenario sc_;
   std::vector<RobotDraft> drafts_;
-  YAML::Node formation_node_;
+  bool formation_is_preset_ = false;
 };
 
 void Loader::read_simulation(const YAML::Node& node) {
@@ -151,31 +168,76 @@ void Loader::read_world(const YAML::Node& node) {
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const YAML::Node o = obstacles[i];
     const std::string key = index_key("world.obstacles", i);
-    if (!r_.check_map(o, key, {"name", "type", "center", "radius"})) continue;
-    Obstacle obstacle;
-    obstacle.name = "o" + std::to_string(i + 1);
-    if (const YAML::Node n = o["name"]) {
-      if (const auto v = r_.text(n, child_key(key, "name"))) obstacle.name = *v;
-    }
-    std::string type = "circle";
-    if (const YAML::Node n = o["type"]) {
-      if (const auto v = r_.text(n, child_key(key, "type"))) type = *v;
-    }
-    if (type != "circle") {
-      r_.error(child_key(key, "type"), ErrorKind::out_of_range,
-               "obstacle type must be circle (boxes and polygons come with the FCL world), got '" + type + "'", &o);
-      continue;
-    }
-    Circle c;
-    if (const YAML::Node n = o["center"]) {
-      if (const auto p = r_.point(n, child_key(key, "center"))) c.center = *p;
-    } else {
-      r_.error(child_key(key, "center"), ErrorKind::missing_key, "required: [x, y] in metres", &o);
-    }
-    if (const auto rad = r_.required_number(o, key, "radius", Range::positive())) c.radius = *rad;
-    obstacle.shape = c;
-    w.obstacles.push_back(obstacle);
+    if (const auto obstacle = read_obstacle(o, key, i)) w.obstacles.push_back(*obstacle);
   }
+}
+
+std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::string& key, std::size_t index) {
+  if (!o.IsMap()) {
+    r_.error(key, ErrorKind::wrong_type, "expected a map: {type: circle|box|polygon, ...}", &o);
+    return std::nullopt;
+  }
+  std::string type = "circle";
+  if (const YAML::Node n = o["type"]) {
+    if (const auto v = r_.text(n, child_key(key, "type"))) type = *v;
+  }
+  Obstacle obstacle;
+  obstacle.name = "o" + std::to_string(index + 1);
+  if (const YAML::Node n = o["name"]) {
+    if (const auto v = r_.text(n, child_key(key, "name"))) obstacle.name = *v;
+  }
+  auto required_point = [&](const char* name) -> std::optional<Vec2> {
+    if (const YAML::Node n = o[name]) return r_.point(n, child_key(key, name));
+    r_.error(child_key(key, name), ErrorKind::missing_key, "required: [x, y] in metres", &o);
+    return std::nullopt;
+  };
+  if (type == "circle") {
+    r_.check_map(o, key, {"name", "type", "center", "radius"});
+    const auto center = required_point("center");
+    const auto radius = r_.required_number(o, key, "radius", Range::positive());
+    if (!center || !radius) return std::nullopt;
+    obstacle.shape = Circle{*center, *radius};
+  } else if (type == "box") {
+    r_.check_map(o, key, {"name", "type", "center", "size", "angle", "angle_deg"});
+    const auto center = required_point("center");
+    const auto size = required_point("size");
+    // The angle in degrees (angle_deg) or radians (angle, as the resolved file writes it).
+    double angle = 0.0;
+    if (o["angle"] && o["angle_deg"]) {
+      r_.error(child_key(key, "angle_deg"), ErrorKind::infeasible, "give either angle (radians) or angle_deg", &o);
+    } else if (o["angle_deg"]) {
+      double angle_deg = 0.0;
+      r_.optional_number(o, key, "angle_deg", Range::closed(-360.0, 360.0), &angle_deg);
+      angle = deg_to_rad(angle_deg);
+    } else {
+      r_.optional_number(o, key, "angle", Range::closed(-2 * kPi, 2 * kPi), &angle);
+    }
+    if (!center || !size) return std::nullopt;
+    if (!(size->x > 0.0) || !(size->y > 0.0)) {
+      r_.error(child_key(key, "size"), ErrorKind::out_of_range, "both side lengths must be > 0", &o);
+      return std::nullopt;
+    }
+    obstacle.shape = Box{*center, *size, angle};
+  } else if (type == "polygon") {
+    r_.check_map(o, key, {"name", "type", "points"});
+    const YAML::Node pts = o["points"];
+    if (!pts) {
+      r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the vertices [[x, y], ...] of a convex polygon", &o);
+      return std::nullopt;
+    }
+    auto vertices = r_.points(pts, child_key(key, "points"));
+    if (!vertices) return std::nullopt;
+    if (const std::string why = convex_polygon_problem(*vertices); !why.empty()) {
+      r_.error(child_key(key, "points"), ErrorKind::infeasible, why, &pts);
+      return std::nullopt;
+    }
+    obstacle.shape = ConvexPolygon{*vertices};
+  } else {
+    r_.error(child_key(key, "type"), ErrorKind::out_of_range,
+             "obstacle type must be circle, box or polygon, got '" + type + "'", &o);
+    return std::nullopt;
+  }
+  return obstacle;
 }
 
 void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec) {
@@ -215,7 +277,7 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
     RobotDraft d;
     d.spec = base;
     d.spec.name = "r" + std::to_string(i + 1);
-    d.node = n;
+    d.node.reset(n);
     if (!r_.check_map(n, key, allowed)) {
       drafts_.push_back(d);
       continue;
@@ -353,7 +415,7 @@ void Loader::read_preset(const YAML::Node& node, const std::string& key) {
 }
 
 void Loader::read_formation(const YAML::Node& node) {
-  formation_node_ = node;
+  formation_is_preset_ = node && node.IsMap() && node["preset"];
   if (!node || node.IsNull()) {
     if (drafts_.size() > 1)
       r_.error("formation", ErrorKind::missing_key, "required when there is more than one robot: a preset or followers");
@@ -377,7 +439,7 @@ void Loader::place_and_check() {
   const int n = static_cast<int>(drafts_.size());
   // The graph: exactly one entry per follower robot, leaders before it.
   std::vector<int> entry_of(static_cast<std::size_t>(n), -1);
-  const std::string fkey = formation_node_ && formation_node_["preset"] ? "formation.preset" : "formation.followers";
+  const std::string fkey = formation_is_preset_ ? "formation.preset" : "formation.followers";
   for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
     const FollowerConfig& f = sc_.followers[i];
     const std::string key = index_key(fkey, i);

@@ -68,11 +68,20 @@ std::string write_scenario_yaml(const Scenario& sc) {
   out << YAML::Key << "arrival_radius" << YAML::Value << sc.world.arrival_radius;
   out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (const Obstacle& o : sc.world.obstacles) {
-    const Circle c = std::get<Circle>(o.shape);
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << o.name << YAML::Key << "type"
-        << YAML::Value << "circle" << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq
-        << c.center.x << c.center.y << YAML::EndSeq << YAML::Key << "radius" << YAML::Value << c.radius
-        << YAML::EndMap;
+        << YAML::Value << shape_name(o.shape);
+    if (const auto* c = std::get_if<Circle>(&o.shape)) {
+      out << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq << c->center.x << c->center.y
+          << YAML::EndSeq << YAML::Key << "radius" << YAML::Value << c->radius;
+    } else if (const auto* b = std::get_if<Box>(&o.shape)) {
+      out << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq << b->center.x << b->center.y
+          << YAML::EndSeq << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << b->size.x
+          << b->size.y << YAML::EndSeq << YAML::Key << "angle" << YAML::Value << b->angle;
+    } else if (const auto* p = std::get_if<ConvexPolygon>(&o.shape)) {
+      out << YAML::Key << "points" << YAML::Value;
+      emit_value(out, ParamValue{p->vertices});
+    }
+    out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
 

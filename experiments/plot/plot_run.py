@@ -32,7 +32,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 DPI = 150
@@ -173,8 +173,14 @@ def read_summary(path):
         if not isinstance(o, dict):
             bad("world.obstacles[%d] is not an object" % i)
         typ = o.get("type", "circle")
-        if typ != "circle":
-            print("note: obstacle %d (%s) has type %r; only circles are drawn"
+        points = None
+        if typ in ("box", "polygon"):
+            try:
+                points = [(float(p[0]), float(p[1])) for p in o["points"]]
+            except (TypeError, ValueError, IndexError, KeyError):
+                bad("world.obstacles[%d] (%s) needs points [[x, y], ...]" % (i, typ))
+        elif typ != "circle":
+            print("note: obstacle %d (%s) has type %r; not drawn"
                   % (i, o.get("name", "?"), typ))
             continue
         try:
@@ -186,7 +192,8 @@ def read_summary(path):
             bad("world.obstacles[%d] needs center [x, y], radius and "
                 "avoidance_radius (number or null)" % i)
         obstacles.append({"name": str(o.get("name", "obstacle %d" % i)),
-                          "center": c, "radius": rad, "avoidance_radius": rv})
+                          "center": c, "radius": rad, "avoidance_radius": rv,
+                          "points": points})
 
     ttt = outcome.get("time_to_target")
     try:
@@ -295,9 +302,12 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
 
     # obstacles
     for k, o in enumerate(summary["obstacles"]):
-        ax.add_patch(Circle(o["center"], o["radius"], facecolor="0.55",
-                            edgecolor="0.3", alpha=0.8, zorder=1,
-                            label="obstacle" if k == 0 else None))
+        style = dict(facecolor="0.55", edgecolor="0.3", alpha=0.8, zorder=1,
+                     label="obstacle" if k == 0 else None)
+        if o.get("points"):
+            ax.add_patch(Polygon(o["points"], closed=True, **style))
+        else:
+            ax.add_patch(Circle(o["center"], o["radius"], **style))
         if o["avoidance_radius"] is not None:
             ax.add_patch(Circle(o["center"], o["avoidance_radius"], fill=False,
                                 edgecolor="0.35", linestyle="--", lw=1.0,

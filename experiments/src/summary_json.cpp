@@ -42,11 +42,21 @@ std::string summary_json(const RunResult& run) {
   for (std::size_t i = 0; i < sc.world.obstacles.size(); ++i) {
     const Obstacle& o = sc.world.obstacles[i];
     const Circle c = bounding_circle(o);
-    world["obstacles"].push_back({{"name", o.name},
-                                  {"type", "circle"},
-                                  {"center", point(c.center)},
-                                  {"radius", c.radius},
-                                  {"avoidance_radius", i < avoidance.size() ? number(avoidance[i]) : nlohmann::json(nullptr)}});
+    // center and radius: the shape itself for a disc, its covering circle otherwise;
+    // points: the vertices (counter-clockwise) of a box or polygon.
+    nlohmann::json entry = {{"name", o.name},
+                            {"type", shape_name(o.shape)},
+                            {"center", point(c.center)},
+                            {"radius", c.radius},
+                            {"avoidance_radius", i < avoidance.size() ? number(avoidance[i]) : nlohmann::json(nullptr)}};
+    std::vector<Vec2> vertices;
+    if (const auto* b = std::get_if<Box>(&o.shape)) vertices = box_corners(*b);
+    if (const auto* p = std::get_if<ConvexPolygon>(&o.shape)) vertices = p->vertices;
+    if (!vertices.empty()) {
+      entry["points"] = nlohmann::json::array();
+      for (const Vec2& v : vertices) entry["points"].push_back(point(v));
+    }
+    world["obstacles"].push_back(entry);
   }
   j["world"] = world;
 

@@ -19,7 +19,24 @@ struct Circle {
   double radius = 0.0;
 };
 
-using Shape = std::variant<Circle>;
+/// A rectangle: centre [m], full side lengths along its own axes [m], and
+/// the angle of its first axis from the world x axis [rad].
+struct Box {
+  Vec2 center;
+  Vec2 size;
+  double angle = 0.0;
+};
+
+/// A convex polygon, vertices in counter-clockwise order [m] (the loader
+/// accepts either order and stores them counter-clockwise).
+struct ConvexPolygon {
+  std::vector<Vec2> vertices;
+};
+
+using Shape = std::variant<Circle, Box, ConvexPolygon>;
+
+/// The corners of a box, counter-clockwise.
+std::vector<Vec2> box_corners(const Box& box);
 
 struct Obstacle {
   std::string name;
@@ -29,8 +46,12 @@ struct Obstacle {
 /// Signed distance from a point to the obstacle's surface [m] (negative inside).
 double surface_distance(const Obstacle& obstacle, Vec2 point);
 
-/// The smallest circle known to cover the obstacle (the obstacle itself for a disc).
+/// A circle that covers the obstacle (the obstacle itself for a disc; for a
+/// box or polygon the circle about its vertex centroid through its farthest vertex).
 Circle bounding_circle(const Obstacle& obstacle);
+
+/// "circle", "box" or "polygon".
+const char* shape_name(const Shape& shape);
 
 struct World {
   std::vector<Obstacle> obstacles;
