@@ -1,17 +1,89 @@
-// `lcform tune TUNE.yaml`: gain tuning over simulated runs (issue 4; being built).
+// `lcform tune TUNE.yaml [--out DIR] [--set key=value ...]`: gain tuning over
+// simulated runs (issue 4). --set overrides keys of the TUNING file (for
+// example backend.type=nlopt). Writes tuned.yaml, report.json, history.csv
+// and cost.png all or nothing (the staging pattern of write_run.cpp). Exit
+// codes: 0 done, 1 a failure while tuning or writing, 2 a bad tuning file
+// or scenario (nothing written).
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "../cli_hooks.hpp"
+#include "lcform/experiments/strategies.hpp"
+#include "lcform/tuning/tuner.hpp"
+#include "tune_output.hpp"
 
 namespace lcform::experiments {
 
+namespace {
+
+struct TuneArgs {
+  std::string file;
+  std::string out;
+  std::vector<std::string> sets;
+  bool figures = true;
+  bool quiet = false;
+};
+
+int tune_command(const TuneArgs& args) {
+  using namespace lcform::tuning;
+  TuningSpec spec;
+  TuningProblem problem;
+  try {
+    std::vector<Override> overrides;
+    for (const std::string& s : args.sets) overrides.push_back(parse_override(s));
+    spec = load_tuning_file(args.file, overrides);
+    problem = build_problem(spec, strategies());
+  } catch (const ScenarioError& e) {
+    for (const ScenarioIssue& i : e.issues()) std::cerr << "error: " << i.message() << "\n";
+    std::cerr << "nothing was written\n";
+    return 2;
+  }
+  const std::string dir = args.out.empty() ? "out/tune-" + spec.name : args.out;
+  TuneOptions options;
+  auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  if (!args.quiet) {
+    options.progress = [&last](const Progress& p) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(200)) return;
+      last = now;
+      std::fprintf(stderr, "\rtune [%s] evaluation %d%s  cost %.6g  best %.6g   ", p.phase.c_str(), p.evaluation,
+                   p.max_evaluations > 0 ? ("/" + std::to_string(p.max_evaluations)).c_str() : "", p.cost, p.best);
+      std::fflush(stderr);
+    };
+  }
+  TuningResult result;
+  try {
+    result = tune(problem, options);
+  } catch (const std::exception& e) {
+    std::cerr << "\nerror: tuning failed: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 1;
+  }
+  if (!args.quiet) std::cerr << "\n";
+  try {
+    write_tuning_outputs(dir, problem, result, args.figures);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 1;
+  }
+  if (!args.quiet) std::cout << tuning_brief_report(problem, result) << "  wrote " << dir << "/ (tuned.yaml, report.json, history.csv"
+                             << (args.figures ? ", cost.png" : "") << ")\n";
+  return 0;
+}
+
+}  // namespace
+
 void add_tune_command(CLI::App& app, int* exit_code) {
-  CLI::App* cmd = app.add_subcommand("tune", "Tune gains over simulated runs (not available yet)");
-  cmd->callback([exit_code] {
-    std::cerr << "error: lcform tune is not available in this build yet\n";
-    *exit_code = 1;
-  });
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* cmd = app.add_subcommand("tune", "Tune gains over simulated runs (Ceres or NLopt), train and held-out test sets");
+  cmd->add_option("file", args->file, "Tuning file (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out,-o", args->out, "Output folder (default: out/tune-<name>); replaced whole, or left as it was");
+  cmd->add_option("--set", args->sets, "Override a key of the tuning file: key.path=value (repeatable)");
+  cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw cost.png");
+  cmd->add_flag("--quiet,-q", args->quiet, "No progress line, no report on success");
+  cmd->callback([args, exit_code] { *exit_code = tune_command(*args); });
 }
 
 }  // namespace lcform::experiments

@@ -33,24 +33,31 @@ struct SingularityGuard {
   double omega_bound = 5.0;  // [rad/s] bound on |omega| of a singular step
 };
 
-/// Set-points and gains of the l-psi law.
-struct SeparationBearingLaw {
-  double l_d = 0.2;       // [m] distance set-point, leader centre to follower head
-  double psi_d = kPi;     // [rad] bearing set-point; pi: head straight behind the leader
-  double k_l = 2.0;       // [1/s] decay rate of the distance error
-  double k_psi = 2.0;     // [1/s] decay rate of the bearing error
+/// Set-points and gains of the l-psi law. Templated on the scalar G (double
+/// for the strategies, ceres::Jet for the tuner, which differentiates a run
+/// with respect to them); the guard's thresholds stay double: they only
+/// decide branches.
+template <class G>
+struct SeparationBearingLaw_ {
+  G l_d = G(0.2);       // [m] distance set-point, leader centre to follower head
+  G psi_d = G(kPi);     // [rad] bearing set-point; pi: head straight behind the leader
+  G k_l = G(2.0);       // [1/s] decay rate of the distance error
+  G k_psi = G(2.0);     // [1/s] decay rate of the bearing error
   SingularityGuard guard;
 };
+using SeparationBearingLaw = SeparationBearingLaw_<double>;
 
 /// Set-points and gains of the l-l law; "a" and "b" are the follower's first
-/// and second leader.
-struct SeparationSeparationLaw {
-  double l_a_d = 0.2;  // [m] distance set-point to leader a
-  double l_b_d = 0.2;  // [m] distance set-point to leader b
-  double k_a = 2.0;    // [1/s] decay rate of the error to leader a
-  double k_b = 2.0;    // [1/s] decay rate of the error to leader b
+/// and second leader. Scalar G as for SeparationBearingLaw_.
+template <class G>
+struct SeparationSeparationLaw_ {
+  G l_a_d = G(0.2);  // [m] distance set-point to leader a
+  G l_b_d = G(0.2);  // [m] distance set-point to leader b
+  G k_a = G(2.0);    // [1/s] decay rate of the error to leader a
+  G k_b = G(2.0);    // [1/s] decay rate of the error to leader b
   SingularityGuard guard;
 };
+using SeparationSeparationLaw = SeparationSeparationLaw_<double>;
 
 /// The follower's command of one step and what it was computed from.
 template <class T>
@@ -100,9 +107,9 @@ FormationSolve_<T> solve_formation_system(const System2_<T>& system, const T& d,
 /// A is a rotation: det = 1, and A^-1 = A^T, so Cramer's rule gives the
 /// closed form v = cos g c0 - sin g c1, d omega = sin g c0 + cos g c1.
 /// (In (v, omega) with the psi row unscaled the determinant is d / l.)
-template <class T>
+template <class T, class G>
 System2_<T> separation_bearing_system(const PairOutputs_<T>& z, const Twist_<T>& leader,
-                                      const SeparationBearingLaw& law) {
+                                      const SeparationBearingLaw_<G>& law) {
   using std::cos;
   using std::sin;
   const T cg = cos(z.gamma);
@@ -119,12 +126,12 @@ System2_<T> separation_bearing_system(const PairOutputs_<T>& z, const Twist_<T>&
 }
 
 /// l-psi law of a follower (pose `follower`, head offset d [m]) to one leader
-/// (pose, applied twist of this step).
-template <class T>
+/// (pose, applied twist of this step). G: double, or T for gains as Jets.
+template <class T, class G>
 SeparationBearingResult_<T> separation_bearing_command(const Pose_<T>& leader,
                                                        const Twist_<T>& leader_twist,
                                                        const Pose_<T>& follower, const T& d,
-                                                       const SeparationBearingLaw& law) {
+                                                       const SeparationBearingLaw_<G>& law) {
   SeparationBearingResult_<T> out;
   out.outputs = pair_outputs(leader, follower, d);
   const System2_<T> system = separation_bearing_system(out.outputs, leader_twist, law);
@@ -138,10 +145,10 @@ SeparationBearingResult_<T> separation_bearing_command(const Pose_<T>& leader,
 ///   cos g_bk v + sin g_bk (d omega) = k_b (l_b_d - l_bk) + v_b cos psi_bk.
 /// det = sin(g_bk - g_ak): zero when the head sees both leaders along one line.
 /// (In (v, omega) the determinant is d sin(g_bk - g_ak).)
-template <class T>
+template <class T, class G>
 System2_<T> separation_separation_system(const PairOutputs_<T>& za, const Twist_<T>& leader_a,
                                          const PairOutputs_<T>& zb, const Twist_<T>& leader_b,
-                                         const SeparationSeparationLaw& law) {
+                                         const SeparationSeparationLaw_<G>& law) {
   using std::cos;
   using std::sin;
   System2_<T> s;
@@ -155,12 +162,12 @@ System2_<T> separation_separation_system(const PairOutputs_<T>& za, const Twist_
 }
 
 /// l-l law of a follower (pose, head offset d [m]) to leaders a and b (poses,
-/// applied twists of this step).
-template <class T>
+/// applied twists of this step). G: double, or T for gains as Jets.
+template <class T, class G>
 SeparationSeparationResult_<T> separation_separation_command(
     const Pose_<T>& leader_a, const Twist_<T>& twist_a, const Pose_<T>& leader_b,
     const Twist_<T>& twist_b, const Pose_<T>& follower, const T& d,
-    const SeparationSeparationLaw& law) {
+    const SeparationSeparationLaw_<G>& law) {
   SeparationSeparationResult_<T> out;
   out.outputs_a = pair_outputs(leader_a, follower, d);
   out.outputs_b = pair_outputs(leader_b, follower, d);

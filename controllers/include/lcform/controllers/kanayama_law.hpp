@@ -14,11 +14,16 @@ namespace lcform::controllers {
 
 /// Gains of the law. Their units follow from v = v_r cos e3 + k1 e1 and
 /// omega = omega_r + k2 v_r e2 + k3 v_r sin e3 with e1, e2 in metres.
-struct KanayamaGains {
-  double k1 = 2.0;   // [1/s]   along-track error -> speed
-  double k2 = 25.0;  // [1/m^2] lateral error -> turn rate (per unit v_r)
-  double k3 = 10.0;  // [1/m]   heading error -> turn rate (per unit v_r)
+/// Templated on the scalar G so that the tuner (lcform_tuning) can
+/// differentiate a run with respect to the gains (G = ceres::Jet); the
+/// strategies use G = double.
+template <class G>
+struct KanayamaGains_ {
+  G k1 = G(2.0);   // [1/s]   along-track error -> speed
+  G k2 = G(25.0);  // [1/m^2] lateral error -> turn rate (per unit v_r)
+  G k3 = G(10.0);  // [1/m]   heading error -> turn rate (per unit v_r)
 };
+using KanayamaGains = KanayamaGains_<double>;
 
 /// Tracking error in the robot's frame: e1 along its heading [m], e2 to its
 /// left [m], e3 = wrap(theta_r - theta) in (-pi, pi] [rad].
@@ -55,9 +60,10 @@ KanayamaError_<T> kanayama_error(const Pose_<T>& pose, const Pose_<T>& ref_pose)
 /// Kanayama's law (seed eq. 4): v = v_r cos e3 + k1 e1,
 /// omega = omega_r + k2 v_r e2 + k3 v_r sin e3.
 /// v_r [m/s] and omega_r [rad/s] are the reference's own velocities.
-template <class T>
+/// The gains' scalar G is double or the state's T (gains as Jets need Jet states).
+template <class T, class G>
 KanayamaCommand_<T> kanayama_command(const Pose_<T>& pose, const Pose_<T>& ref_pose, const T& v_r,
-                                     const T& omega_r, const KanayamaGains& gains) {
+                                     const T& omega_r, const KanayamaGains_<G>& gains) {
   using std::cos;
   using std::sin;
   KanayamaCommand_<T> out;
@@ -78,8 +84,8 @@ T kanayama_lyapunov(const KanayamaError_<T>& e, double k2) {
 }
 
 /// The time derivative of V that the law guarantees in continuous time [m^2/s].
-template <class T>
-T kanayama_lyapunov_rate(const KanayamaError_<T>& e, const T& v_r, const KanayamaGains& gains) {
+template <class T, class G>
+T kanayama_lyapunov_rate(const KanayamaError_<T>& e, const T& v_r, const KanayamaGains_<G>& gains) {
   using std::sin;
   const T s = sin(e.e3);
   return -gains.k1 * e.e1 * e.e1 - (v_r * gains.k3 / gains.k2) * s * s;

@@ -1,0 +1,46 @@
+#!/usr/bin/python3
+"""cost.png of an `lcform tune` output folder: training cost of every
+evaluation, the best so far, and the held-out test cost at its checkpoints,
+against the number of training-set evaluations (log scale of cost).
+
+Usage: plot_tuning.py DIR   (reads DIR/history.csv and DIR/report.json)
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main(folder):
+    rows = list(csv.DictReader(open(os.path.join(folder, "history.csv"))))
+    report = json.load(open(os.path.join(folder, "report.json")))
+    ev = [int(r["evaluation"]) for r in rows]
+    train = [float(r["train_cost"]) for r in rows]
+    best = [float(r["best_train_cost"]) for r in rows]
+    test = [(int(r["evaluation"]), float(r["test_cost"])) for r in rows if r["test_cost"] != ""]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    ax.plot(ev, train, ".", color="0.6", markersize=3, label="training cost, each evaluation")
+    ax.plot(ev, best, "-", color="C0", label="training cost, best so far")
+    if test:
+        ax.plot([t[0] for t in test], [t[1] for t in test], "o-", color="C3", markersize=4,
+                label="held-out test cost")
+    ax.set_yscale("log")
+    ax.set_xlabel("training-set evaluations")
+    ax.set_ylabel("cost (sum of squared residuals)")
+    ax.set_title("%s: %s %s, %.1f s" % (report["name"], report["backend"], report["algorithm"],
+                                        report["wall_time_s"]))
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(folder, "cost.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])

@@ -1,0 +1,117 @@
+// The Ceres backend: the cost as residuals of simulated runs, one residual
+// block per training scenario, with the parameters' bounds, minimised by a
+// trust-region method (Levenberg-Marquardt suits these least-squares terms).
+// The runs of one evaluation are done together, in parallel, by an
+// EvaluationCallback; each block's cost function then copies its slice.
+#include <ceres/ceres.h>
+
+#include <cstring>
+
+#include "lcform/tuning/tuner.hpp"
+
+namespace lcform::tuning::detail {
+
+namespace {
+
+class SharedEvaluation final : public ceres::EvaluationCallback {
+ public:
+  SharedEvaluation(Objective& objective, const double* x) : objective_(objective), x_(x) {}
+  void PrepareForEvaluation(bool evaluate_jacobians, bool /*new_evaluation_point*/) override {
+    // Ceres has written the point into the user's parameter block (x_).
+    current_ = &objective_.evaluate(x_, evaluate_jacobians);
+  }
+  const SetEvaluation* current() const { return current_; }
+
+ private:
+  Objective& objective_;
+  const double* x_;
+  const SetEvaluation* current_ = nullptr;
+};
+
+class ScenarioResiduals final : public ceres::CostFunction {
+ public:
+  ScenarioResiduals(const SharedEvaluation& shared, const SetEvaluator& set, std::size_t member)
+      : shared_(shared), set_(set), member_(member) {
+    set_num_residuals(set.num_residuals(member));
+    mutable_parameter_block_sizes()->push_back(set.num_parameters());
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    const SetEvaluation* e = shared_.current();
+    const std::vector<double>* r = nullptr;
+    const std::vector<double>* j = nullptr;
+    std::vector<double> own_r, own_j;
+    if (e != nullptr && (!want_jacobian || !e->jacobians.empty())) {
+      r = &e->residuals[member_];
+      if (want_jacobian) j = &e->jacobians[member_];
+    } else {
+      // Not prepared (Ceres evaluates without the callback, e.g. for its final report).
+      RolloutSummary ignored;
+      set_.evaluate_member(member_, parameters[0], &own_r, want_jacobian ? &own_j : nullptr, &ignored);
+      r = &own_r;
+      j = &own_j;
+    }
+    std::memcpy(residuals, r->data(), r->size() * sizeof(double));
+    if (want_jacobian) std::memcpy(jacobians[0], j->data(), j->size() * sizeof(double));  // row-major, as Ceres wants
+    for (double v : *r)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+
+ private:
+  const SharedEvaluation& shared_;
+  const SetEvaluator& set_;
+  std::size_t member_;
+};
+
+class CheckpointCallback final : public ceres::IterationCallback {
+ public:
+  CheckpointCallback(Objective& objective, const double* x) : objective_(objective), x_(x) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (s.step_is_successful || s.iteration == 0) objective_.checkpoint(x_);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  Objective& objective_;
+  const double* x_;
+};
+
+}  // namespace
+
+void run_ceres(Objective& objective, std::vector<double>& x) {
+  TuningProblem& p = objective.problem();
+  const BackendOptions& b = p.spec.backend;
+  SharedEvaluation shared(objective, x.data());
+  ceres::Problem::Options po;
+  po.evaluation_callback = &shared;
+  ceres::Problem problem(po);
+  for (std::size_t i = 0; i < p.train->size(); ++i)
+    problem.AddResidualBlock(new ScenarioResiduals(shared, *p.train, i), nullptr, x.data());
+  for (std::size_t i = 0; i < p.parameters.size(); ++i) {
+    problem.SetParameterLowerBound(x.data(), static_cast<int>(i), p.parameters[i].spec.min);
+    problem.SetParameterUpperBound(x.data(), static_cast<int>(i), p.parameters[i].spec.max);
+  }
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type = b.algorithm == "dogleg" ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = b.max_iterations;
+  so.function_tolerance = b.function_tolerance;
+  so.parameter_tolerance = b.parameter_tolerance;
+  so.gradient_tolerance = 1e-12;
+  so.num_threads = 1;  // the callback runs the scenarios in parallel itself
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.update_state_every_iteration = true;
+  CheckpointCallback checkpoints(objective, x.data());
+  so.callbacks.push_back(&checkpoints);
+  std::string why;
+  if (!so.IsValid(&why)) throw std::runtime_error("ceres options: " + why);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  TuningResult& r = objective.result();
+  r.solver_report = summary.BriefReport();
+  r.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " + summary.message;
+}
+
+}  // namespace lcform::tuning::detail

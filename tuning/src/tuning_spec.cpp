@@ -1,0 +1,352 @@
+// Reading and validating a tuning file. Every problem is collected (file,
+// key, kind, reason, line) and thrown at once as a ScenarioError, like the
+// scenario loader does, so `lcform tune` reports them all and writes nothing.
+#include "lcform/tuning/tuning_spec.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace lcform::tuning {
+
+const char* to_string(CostTerm term) {
+  switch (term) {
+    case CostTerm::tracking: return "tracking";
+    case CostTerm::formation: return "formation";
+    case CostTerm::effort: return "effort";
+    case CostTerm::limit_violation: return "limit_violation";
+    case CostTerm::clearance_barrier: return "clearance_barrier";
+    case CostTerm::time_to_target: return "time_to_target";
+    case CostTerm::trajectory_fit: return "trajectory_fit";
+  }
+  return "?";
+}
+
+double CostWeights::weight(CostTerm term) const {
+  switch (term) {
+    case CostTerm::tracking: return tracking;
+    case CostTerm::formation: return formation;
+    case CostTerm::effort: return effort;
+    case CostTerm::limit_violation: return limit_violation;
+    case CostTerm::clearance_barrier: return clearance_barrier;
+    case CostTerm::time_to_target: return time_to_target;
+    case CostTerm::trajectory_fit: return trajectory_fit;
+  }
+  return 0.0;
+}
+
+bool CostWeights::IsValid(std::string* error) const {
+  double sum = 0.0;
+  for (int t = 0; t < kNumCostTerms; ++t) {
+    const double w = weight(static_cast<CostTerm>(t));
+    if (!(w >= 0.0) || !std::isfinite(w)) {
+      *error = std::string("weight of ") + to_string(static_cast<CostTerm>(t)) + " must be a finite number >= 0";
+      return false;
+    }
+    sum += w;
+  }
+  if (!(sum > 0.0)) { *error = "every weight is 0: nothing to minimise"; return false; }
+  if (!(safety_distance >= 0.0)) { *error = "safety_distance must be >= 0"; return false; }
+  if (trajectory_fit > 0.0 && fit_set.empty()) {
+    *error = "trajectory_fit needs `set:`, the overrides of the run to fit";
+    return false;
+  }
+  return true;
+}
+
+bool BackendOptions::IsValid(std::string* error) const {
+  static const std::set<std::string> ceres_algorithms = {"levenberg_marquardt", "dogleg"};
+  static const std::set<std::string> nlopt_algorithms = {"bobyqa", "sbplx", "cobyla", "crs2_lm", "isres", "direct_l"};
+  if (type == "ceres") {
+    if (!algorithm.empty() && !ceres_algorithms.count(algorithm)) {
+      *error = "ceres algorithm must be levenberg_marquardt or dogleg, got '" + algorithm + "'";
+      return false;
+    }
+  } else if (type == "nlopt") {
+    if (!algorithm.empty() && !nlopt_algorithms.count(algorithm)) {
+      *error = "nlopt algorithm must be bobyqa, sbplx, cobyla, crs2_lm, isres or direct_l, got '" + algorithm + "'";
+      return false;
+    }
+  } else {
+    *error = "type must be ceres or nlopt, got '" + type + "'";
+    return false;
+  }
+  if (max_iterations < 1 || max_evaluations < 1) { *error = "max_iterations and max_evaluations must be >= 1"; return false; }
+  if (!(polish_fraction >= 0.0 && polish_fraction < 1.0)) { *error = "polish_fraction must be in [0, 1)"; return false; }
+  if (!(numeric_step > 0.0 && numeric_step < 0.1)) { *error = "numeric_step must be in (0, 0.1)"; return false; }
+  if (threads < 0) { *error = "threads must be >= 0"; return false; }
+  return true;
+}
+
+namespace {
+
+std::string join_key(const std::string& parent, const std::string& name) {
+  return parent.empty() ? name : parent + "." + name;
+}
+
+/// Typed access to the tuning file's tree, collecting issues.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at = nullptr) {
+    ScenarioIssue issue{file_, key, kind, reason, -1, -1};
+    if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
+      issue.line = at->Mark().line + 1;
+      issue.column = at->Mark().column + 1;
+    }
+    issues_.push_back(issue);
+  }
+  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node& at) {
+    error(key, kind, reason, &at);
+  }
+  bool map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) {
+    if (!n.IsMap()) { error(key, ErrorKind::wrong_type, "expected a map", &n); return false; }
+    for (const auto& item : n) {
+      const std::string name = item.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string known;
+        for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
+        error(join_key(key, name), ErrorKind::unknown_key, "'" + name + "' is not a key here; known keys: " + known, &item.first);
+      }
+    }
+    return true;
+  }
+  std::optional<double> number(const YAML::Node& n, const std::string& key) {
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+      error(key, ErrorKind::wrong_type, "expected a number", &n);
+      return std::nullopt;
+    }
+    if (!std::isfinite(v)) { error(key, ErrorKind::out_of_range, "must be finite", &n); return std::nullopt; }
+    return v;
+  }
+  void number(const YAML::Node& map, const std::string& key, const char* name, double* out) {
+    if (const YAML::Node n = map[name]) if (const auto v = number(n, join_key(key, name))) *out = *v;
+  }
+  void integer(const YAML::Node& map, const std::string& key, const char* name, int* out) {
+    if (const YAML::Node n = map[name]) {
+      if (const auto v = number(n, join_key(key, name))) {
+        if (std::floor(*v) != *v || std::abs(*v) > 1e9) error(join_key(key, name), ErrorKind::wrong_type, "expected a whole number", &n);
+        else *out = static_cast<int>(*v);
+      }
+    }
+  }
+  std::optional<std::uint64_t> seed(const YAML::Node& n, const std::string& key) {
+    std::uint64_t v = 0;
+    if (!n.IsScalar() || !YAML::convert<std::uint64_t>::decode(n, v) || n.Scalar().find_first_of("-.eE") != std::string::npos) {
+      error(key, ErrorKind::wrong_type, "expected a whole number >= 0", &n);
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<std::string> text(const YAML::Node& n, const std::string& key) {
+    if (!n.IsScalar()) { error(key, ErrorKind::wrong_type, "expected text", &n); return std::nullopt; }
+    return n.Scalar();
+  }
+  std::vector<Override> overrides(const YAML::Node& n, const std::string& key) {
+    std::vector<Override> out;
+    if (!n.IsSequence()) { error(key, ErrorKind::wrong_type, "expected a list of 'key.path=value' texts", &n); return out; }
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      if (const auto t = text(n[i], k)) {
+        try {
+          out.push_back(parse_override(*t));
+        } catch (const ScenarioError& e) {
+          error(k, ErrorKind::syntax, e.issues().front().reason, n[i]);
+        }
+      }
+    }
+    return out;
+  }
+  const std::vector<ScenarioIssue>& issues() const { return issues_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::vector<ScenarioIssue> issues_;
+};
+
+void read_family(Reader& r, const YAML::Node& n, const std::string& key, FamilySpec* f) {
+  r.map(n, key, {"base", "seeds", "obstacle_offset", "start_offset", "start_heading_deg", "follower_offset",
+                 "follower_heading_deg"});
+  if (const YAML::Node b = n["base"]) { if (const auto t = r.text(b, key + ".base")) f->base = *t; }
+  else r.error(key + ".base", ErrorKind::missing_key, "required: the scenario file the family perturbs", &n);
+  const YAML::Node seeds = n["seeds"];
+  if (!seeds) {
+    r.error(key + ".seeds", ErrorKind::missing_key, "required: a list of seeds, one scenario each", &n);
+  } else if (!seeds.IsSequence() || seeds.size() == 0) {
+    r.error(key + ".seeds", ErrorKind::wrong_type, "expected a non-empty list of whole numbers", &seeds);
+  } else {
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      if (const auto s = r.seed(seeds[i], key + ".seeds[" + std::to_string(i) + "]")) f->seeds.push_back(*s);
+  }
+  r.number(n, key, "obstacle_offset", &f->obstacle_offset);
+  r.number(n, key, "start_offset", &f->start_offset);
+  r.number(n, key, "start_heading_deg", &f->start_heading_deg);
+  r.number(n, key, "follower_offset", &f->follower_offset);
+  r.number(n, key, "follower_heading_deg", &f->follower_heading_deg);
+  for (double v : {f->obstacle_offset, f->start_offset, f->start_heading_deg, f->follower_offset, f->follower_heading_deg})
+    if (v < 0.0) r.error(key, ErrorKind::out_of_range, "offsets are half-widths of uniform ranges: must be >= 0", &n);
+}
+
+void read_set(Reader& r, const YAML::Node& n, const std::string& key, ScenarioSetSpec* s) {
+  if (!n) { r.error(key, ErrorKind::missing_key, "required: {scenarios: [files]} or {family: {...}}"); return; }
+  if (!r.map(n, key, {"scenarios", "family", "set"})) return;
+  if (const YAML::Node files = n["scenarios"]) {
+    if (!files.IsSequence()) r.error(key + ".scenarios", ErrorKind::wrong_type, "expected a list of scenario files", &files);
+    else
+      for (std::size_t i = 0; i < files.size(); ++i)
+        if (const auto t = r.text(files[i], key + ".scenarios[" + std::to_string(i) + "]")) s->files.push_back(*t);
+  }
+  if (const YAML::Node fam = n["family"]) {
+    s->family = FamilySpec{};
+    read_family(r, fam, key + ".family", &*s->family);
+  }
+  if (const YAML::Node set = n["set"]) s->set = r.overrides(set, key + ".set");
+  if (s->empty()) r.error(key, ErrorKind::missing_key, "give scenarios: [files] or family: {base, seeds, ...}", &n);
+}
+
+void read_backend(Reader& r, const YAML::Node& n, BackendOptions* b) {
+  if (!n) return;
+  if (!r.map(n, "backend", {"type", "algorithm", "max_iterations", "max_evaluations", "function_tolerance",
+                            "parameter_tolerance", "polish_fraction", "threads", "numeric_step", "constraints"}))
+    return;
+  if (const YAML::Node t = n["type"]) { if (const auto v = r.text(t, "backend.type")) b->type = *v; }
+  if (const YAML::Node t = n["algorithm"]) { if (const auto v = r.text(t, "backend.algorithm")) b->algorithm = *v; }
+  r.integer(n, "backend", "max_iterations", &b->max_iterations);
+  r.integer(n, "backend", "max_evaluations", &b->max_evaluations);
+  r.integer(n, "backend", "threads", &b->threads);
+  r.number(n, "backend", "function_tolerance", &b->function_tolerance);
+  r.number(n, "backend", "parameter_tolerance", &b->parameter_tolerance);
+  r.number(n, "backend", "polish_fraction", &b->polish_fraction);
+  r.number(n, "backend", "numeric_step", &b->numeric_step);
+  if (const YAML::Node cs = n["constraints"]) {
+    if (!cs.IsSequence()) { r.error("backend.constraints", ErrorKind::wrong_type, "expected a list", &cs); return; }
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const std::string key = "backend.constraints[" + std::to_string(i) + "]";
+      if (!r.map(cs[i], key, {"min_clearance", "max_wheel_speed"})) continue;
+      ConstraintSpec c;
+      if (cs[i]["min_clearance"]) {
+        c.kind = ConstraintSpec::Kind::min_clearance;
+        r.number(cs[i], key, "min_clearance", &c.bound);
+      } else if (cs[i]["max_wheel_speed"]) {
+        c.kind = ConstraintSpec::Kind::max_wheel_speed;
+        r.number(cs[i], key, "max_wheel_speed", &c.bound);
+      } else {
+        r.error(key, ErrorKind::missing_key, "give min_clearance: metres or max_wheel_speed: m/s", cs[i]);
+        continue;
+      }
+      b->constraints.push_back(c);
+    }
+  }
+  std::string why;
+  if (!b->IsValid(&why)) r.error("backend", ErrorKind::out_of_range, why, &n);
+}
+
+void read_cost(Reader& r, const YAML::Node& n, CostWeights* c) {
+  if (!n) { r.error("cost", ErrorKind::missing_key, "required: the weights of the cost terms"); return; }
+  if (!r.map(n, "cost", {"tracking", "formation", "effort", "limit_violation", "clearance_barrier", "safety_distance",
+                         "time_to_target", "trajectory_fit"}))
+    return;
+  r.number(n, "cost", "tracking", &c->tracking);
+  r.number(n, "cost", "formation", &c->formation);
+  r.number(n, "cost", "effort", &c->effort);
+  r.number(n, "cost", "limit_violation", &c->limit_violation);
+  r.number(n, "cost", "clearance_barrier", &c->clearance_barrier);
+  r.number(n, "cost", "safety_distance", &c->safety_distance);
+  r.number(n, "cost", "time_to_target", &c->time_to_target);
+  if (const YAML::Node fit = n["trajectory_fit"]) {
+    if (r.map(fit, "cost.trajectory_fit", {"weight", "set"})) {
+      r.number(fit, "cost.trajectory_fit", "weight", &c->trajectory_fit);
+      if (const YAML::Node s = fit["set"]) c->fit_set = r.overrides(s, "cost.trajectory_fit.set");
+    }
+  }
+  std::string why;
+  if (!c->IsValid(&why)) r.error("cost", ErrorKind::out_of_range, why, &n);
+}
+
+void read_parameters(Reader& r, const YAML::Node& n, std::vector<ParameterSpec>* out) {
+  if (!n) { r.error("parameters", ErrorKind::missing_key, "required: a list of {key, min, max}"); return; }
+  if (!n.IsSequence() || n.size() == 0) {
+    r.error("parameters", ErrorKind::wrong_type, "expected a non-empty list of {key, min, max}", &n);
+    return;
+  }
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string key = "parameters[" + std::to_string(i) + "]";
+    if (!r.map(n[i], key, {"key", "min", "max", "initial"})) continue;
+    ParameterSpec p;
+    bool ok = true;
+    if (const YAML::Node k = n[i]["key"]) {
+      if (const auto t = r.text(k, key + ".key")) {
+        p.key = *t;
+        try {
+          parse_override(p.key + "=0");
+        } catch (const ScenarioError& e) {
+          r.error(key + ".key", ErrorKind::syntax, e.issues().front().reason, &k);
+          ok = false;
+        }
+        if (!seen.insert(p.key).second) r.error(key + ".key", ErrorKind::infeasible, "'" + p.key + "' is tuned twice", &k);
+      }
+    } else {
+      r.error(key + ".key", ErrorKind::missing_key, "required: the key path, as --set takes it", n[i]);
+      ok = false;
+    }
+    for (const char* bound : {"min", "max"}) {
+      if (!n[i][bound]) { r.error(key + "." + bound, ErrorKind::missing_key, "required: every parameter needs bounds", n[i]); ok = false; }
+    }
+    r.number(n[i], key, "min", &p.min);
+    r.number(n[i], key, "max", &p.max);
+    if (const YAML::Node v = n[i]["initial"]) p.initial = r.number(v, key + ".initial");
+    if (ok && !(p.min < p.max)) r.error(key, ErrorKind::out_of_range, "min must be < max", n[i]);
+    if (ok && p.initial && !(*p.initial >= p.min && *p.initial <= p.max))
+      r.error(key + ".initial", ErrorKind::out_of_range, "the initial value lies outside [min, max]", n[i]);
+    out->push_back(p);
+  }
+}
+
+}  // namespace
+
+TuningSpec load_tuning_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                            const std::vector<Override>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError({ScenarioIssue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1}});
+  }
+  apply_overrides(root, overrides, file_name);
+  Reader r(file_name);
+  TuningSpec spec;
+  spec.source = file_name;
+  spec.base_dir = base_dir;
+  if (!r.map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost"}))
+    throw ScenarioError(r.issues());
+  if (const YAML::Node n = root["name"]) { if (const auto t = r.text(n, "name")) spec.name = *t; }
+  if (const YAML::Node n = root["seed"]) { if (const auto s = r.seed(n, "seed")) spec.seed = *s; }
+  r.number(root, "", "horizon_tail", &spec.horizon_tail);
+  if (!(spec.horizon_tail >= 0.0)) r.error("horizon_tail", ErrorKind::out_of_range, "must be >= 0 [s]");
+  read_backend(r, root["backend"], &spec.backend);
+  read_parameters(r, root["parameters"], &spec.parameters);
+  read_set(r, root["train"], "train", &spec.train);
+  read_set(r, root["test"], "test", &spec.test);
+  read_cost(r, root["cost"], &spec.cost);
+  if (!r.issues().empty()) throw ScenarioError(r.issues());
+  return spec;
+}
+
+TuningSpec load_tuning_file(const std::string& path, const std::vector<Override>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot open the file", -1, -1}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return load_tuning_text(text.str(), path, dir.empty() ? "." : dir, overrides);
+}
+
+}  // namespace lcform::tuning
