@@ -16,3 +16,4 @@ add_library(lcform_core
 )
 target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_warnings)
+add_subdirectory(collision)

@@ -18,7 +18,7 @@ add_dependencies(lcform_experiments lcform_git_info)
 target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${LCFORM_BUILD_INFO_DIR})
 target_link_libraries(lcform_experiments
-  PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
+  PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_collision lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE lcform_warnings)
 target_compile_definitions(lcform_experiments PRIVATE
   LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -15,7 +15,6 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       setpoint_(simulator.constraint_labels().size(), 0.0) {}
 
 void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame) {
-  const Scenario& sc = simulator.scenario();
   const std::size_t n = frame.robots.size();
   for (std::size_t i = 0; i < n; ++i) {
     const RobotFrame& rf = frame.robots[i];
@@ -24,27 +23,48 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     last_pose_[i] = rf.pose;
     if (rf.limit_flags != kLimitNone) ++m.limited_steps;
     if (rf.singular) ++m.singular_steps;
-    const Vec2 p{rf.pose.x, rf.pose.y};
-    const double radius = sc.robots[i].radius;
-    for (std::size_t o = 0; o < sc.world.obstacles.size(); ++o) {
-      const double c = surface_distance(sc.world.obstacles[o], p) - radius;
-      if (c < m.min_obstacle_clearance) {
-        m.min_obstacle_clearance = c;
-        m.min_obstacle = static_cast<int>(o);
-        m.min_obstacle_time = frame.t;
-      }
+    // Safety: one source, the probe's samples (FCL for obstacles).
+    const SafetySample& safety = rf.safety;
+    if (safety.obstacle >= 0 && safety.obstacle_clearance < m.min_obstacle_clearance) {
+      m.min_obstacle_clearance = safety.obstacle_clearance;
+      m.min_obstacle = safety.obstacle;
+      m.min_obstacle_time = frame.t;
     }
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const Pose& q = frame.robots[j].pose;
-      const double c = std::hypot(p.x - q.x, p.y - q.y) - radius - sc.robots[j].radius;
-      if (c < m.min_robot_clearance) {
-        m.min_robot_clearance = c;
-        m.min_robot = static_cast<int>(j);
-        m.min_robot_time = frame.t;
-      }
+    if (safety.robot >= 0 && safety.robot_clearance < m.min_robot_clearance) {
+      m.min_robot_clearance = safety.robot_clearance;
+      m.min_robot = safety.robot;
+      m.min_robot_time = frame.t;
+    }
+    if (safety.in_collision) {
+      ++m.collision_steps;
+      if (safety.swept_only) ++m.swept_collision_steps;
+      if (!m.first_collision_time) m.first_collision_time = frame.t;
+    }
+    if (m.min_obstacle_clearance < safety_.min_obstacle_clearance) {
+      safety_.min_obstacle_clearance = m.min_obstacle_clearance;
+      safety_.min_obstacle_robot = static_cast<int>(i);
+      safety_.min_obstacle = m.min_obstacle;
+      safety_.min_obstacle_time = m.min_obstacle_time;
+    }
+    if (m.min_robot_clearance < safety_.min_robot_clearance) {
+      safety_.min_robot_clearance = m.min_robot_clearance;
+      safety_.min_robot_pair[0] = std::min(static_cast<int>(i), m.min_robot);
+      safety_.min_robot_pair[1] = std::max(static_cast<int>(i), m.min_robot);
+      safety_.min_robot_time = m.min_robot_time;
     }
   }
+  bool any_collision = false, any_swept = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const SafetySample& safety = frame.robots[i].safety;
+    if (safety.in_collision && !safety_.first_collision_time) {
+      safety_.first_collision_time = frame.t;
+      safety_.first_collision_robot = static_cast<int>(i);
+    }
+    any_collision = any_collision || safety.in_collision;
+    any_swept = any_swept || (safety.in_collision && safety.swept_only);
+  }
+  if (any_collision) ++safety_.collision_steps;
+  if (any_swept) ++safety_.swept_collision_steps;
   first_ = false;
   const TrackingError& e = frame.leader.error;
   final_tracking_ = e;
@@ -69,9 +89,26 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   s.end_time = simulator.time();
   s.steps = simulator.step_index();
   s.settling_time = settling_time_;
-  if (s.status == RunStatus::reached) s.time_to_target = simulator.time();
+  s.time_to_target = simulator.time_to_target();
+  s.end_without_collision = simulator.end_without_collision();
   s.planning_time = simulator.setup_result().planning_time;
-  if (!simulator.setup_result().ok) s.reason = simulator.setup_result().message;
+  if (!simulator.setup_result().ok) {
+    s.reason = simulator.setup_result().message;
+  } else if (s.status == RunStatus::collision && safety_.first_collision_robot >= 0) {
+    const Scenario& sc = simulator.scenario();
+    const RobotMetrics& r = robots_[static_cast<std::size_t>(safety_.first_collision_robot)];
+    char line[160];
+    std::snprintf(line, sizeof line, "robot '%s' first collided at t = %.3f s%s",
+                  sc.robots[static_cast<std::size_t>(safety_.first_collision_robot)].name.c_str(),
+                  *safety_.first_collision_time, r.swept_collision_steps > 0 ? " (continuous check)" : "");
+    s.reason = line;
+    if (s.end_without_collision != RunStatus::running)
+      s.reason += "; without it the run would have ended as " + std::string(to_string(s.end_without_collision));
+  } else {
+    s.reason = simulator.end_reason();
+  }
+  s.safety = safety_;
+  s.safety.measured = simulator.safety_probe() != nullptr;
   s.tracking.rms_position_error = position_.rms();
   s.tracking.max_position_error = position_.max_abs;
   s.tracking.rms_heading_error = heading_.rms();
@@ -131,9 +168,16 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
     std::snprintf(line, sizeof line, "  min clearance: robot-obstacle %.3f m, robot-robot %.3f m\n", min_obstacle, min_robot);
     o << line;
   }
-  std::snprintf(line, sizeof line, "  singular steps %lld, limited steps %lld; %lld steps in %.3f s wall (%.2f us/step)\n",
+  if (safety.collision_steps > 0) {
+    std::snprintf(line, sizeof line, "  collision: %lld steps, first at %.3f s (%lld seen only by the continuous check)\n",
+                  static_cast<long long>(safety.collision_steps), safety.first_collision_time.value_or(0.0),
+                  static_cast<long long>(safety.swept_collision_steps));
+    o << line;
+  }
+  std::snprintf(line, sizeof line,
+                "  singular steps %lld, limited steps %lld; %lld steps in %.3f s wall (step %.2f us mean, %.2f us max)\n",
                 static_cast<long long>(singular_steps), static_cast<long long>(limited_steps),
-                static_cast<long long>(steps), wall_time, 1e6 * mean_step_time);
+                static_cast<long long>(steps), wall_time, 1e6 * mean_step_time, 1e6 * max_step_time);
   o << line;
   return o.str();
 }

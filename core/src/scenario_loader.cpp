@@ -127,10 +127,19 @@ class Loader {
 void Loader::read_simulation(const YAML::Node& node) {
   SimulationConfig& sim = sc_.simulation;
   if (!node) return;
-  if (!r_.check_map(node, "simulation", {"dt", "duration", "integrator", "record_every", "settling_time"})) return;
+  if (!r_.check_map(node, "simulation",
+                    {"dt", "duration", "integrator", "record_every", "settling_time", "stop_on_collision",
+                     "stuck_window", "stuck_progress"}))
+    return;
   r_.optional_number(node, "simulation", "dt", Range::positive(), &sim.dt);
   r_.optional_number(node, "simulation", "duration", Range::positive(), &sim.duration);
   r_.optional_number(node, "simulation", "settling_time", Range::non_negative(), &sim.settling_time);
+  // Stuck check: 0 in either disables it.
+  r_.optional_number(node, "simulation", "stuck_window", Range::non_negative(), &sim.stuck_window);
+  r_.optional_number(node, "simulation", "stuck_progress", Range::non_negative(), &sim.stuck_progress);
+  if (const YAML::Node n = node["stop_on_collision"]) {
+    if (const auto v = r_.boolean(n, "simulation.stop_on_collision")) sim.stop_on_collision = *v;
+  }
   if (const YAML::Node n = node["record_every"]) {
     if (const auto v = r_.number(n, "simulation.record_every", Range::closed(1, 1e9))) {
       if (std::floor(*v) != *v)
@@ -147,6 +156,9 @@ void Loader::read_simulation(const YAML::Node& node) {
   }
   if (sim.dt > sim.duration)
     r_.error("simulation.dt", ErrorKind::out_of_range, "the time step exceeds the duration", &node);
+  if (sim.stuck_window > 0.0 && sim.stuck_window < sim.dt)
+    r_.error("simulation.stuck_window", ErrorKind::out_of_range,
+             "shorter than one time step: give at least dt, or 0 to disable the stuck check", &node);
   if (sim.duration / sim.dt > 5e7)
     r_.error("simulation.duration", ErrorKind::out_of_range, "more than 5e7 steps: raise dt or shorten the run", &node);
 }

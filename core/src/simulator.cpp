@@ -51,7 +51,7 @@ Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
 
 Simulator::~Simulator() = default;
 
-void Simulator::compute_commands() {
+void Simulator::compute_controls() {
   const double t = time();
   frame_.step = step_;
   frame_.t = t;
@@ -73,6 +73,7 @@ void Simulator::compute_commands() {
   }
   frame_.leader.reference = ref;
   frame_.leader.error = tracked.error;
+  last_reference_ = ref;
 
   // Followers in graph order, each with its leaders' applied commands of this step.
   for (std::size_t k = 0; k < laws_.size(); ++k) {
@@ -97,21 +98,69 @@ void Simulator::compute_commands() {
     rf.singular = out.singular;
     rf.wheels = to_wheels(limited.applied, spec.half_wheel_separation());
   }
+}
 
-  // Does the run end at this time?
+// Status precedence, from the first that applies:
+// 1. a failed setup (no_path, invalid) was decided before the first step;
+// 2. invalid: a robot's state or command became non-finite;
+// 3. collision with stop_on_collision: the run ends at its first collision;
+// 4. whatever ends the run (reached, stuck, timeout, completed) is kept in
+//    end_without_collision(), and the status is collision if any robot
+//    collided during the run (time_to_target is still reported).
+void Simulator::conclude_step() {
+  const double t = time();
+  for (const RobotFrame& rf : frame_.robots) {
+    const bool finite = std::isfinite(rf.pose.x) && std::isfinite(rf.pose.y) && std::isfinite(rf.pose.theta) &&
+                        std::isfinite(rf.applied.v) && std::isfinite(rf.applied.omega);
+    if (!finite && status_ == RunStatus::running) {
+      status_ = RunStatus::invalid;
+      end_reason_ = "a robot's pose or command became non-finite";
+      return;  // nothing to measure
+    }
+  }
+  if (probe_ != nullptr && probe_->measure(frame_) && !first_collision_time_) first_collision_time_ = t;
   if (status_ != RunStatus::running) return;
+  if (first_collision_time_ && scenario_.simulation.stop_on_collision) {
+    status_ = RunStatus::collision;
+    return;
+  }
+
+  RunStatus end = RunStatus::running;
   if (scenario_.world.target) {
     const Vec2 target = *scenario_.world.target;
     if (std::hypot(poses_[0].x - target.x, poses_[0].y - target.y) <= scenario_.world.arrival_radius) {
-      status_ = RunStatus::reached;
-      return;
+      end = RunStatus::reached;
+      time_to_target_ = t;
     }
   }
-  if (ref.mode == ReferenceMode::stuck) {
-    status_ = RunStatus::stuck;
-  } else if (step_ >= max_steps_) {
-    status_ = scenario_.world.target ? RunStatus::timeout : RunStatus::completed;
+  if (end == RunStatus::running) {
+    if (last_reference_.mode == ReferenceMode::stuck) {
+      end = RunStatus::stuck;
+      end_reason_ = "the reference generator reports that it cannot make progress";
+    } else if (stuck_without_progress(t)) {
+      end = RunStatus::stuck;
+      end_reason_ = "the leader made no progress towards the target within simulation.stuck_window";
+    } else if (step_ >= max_steps_) {
+      end = scenario_.world.target ? RunStatus::timeout : RunStatus::completed;
+    }
   }
+  if (end == RunStatus::running) return;
+  end_without_collision_ = end;
+  status_ = first_collision_time_ ? RunStatus::collision : end;
+}
+
+bool Simulator::stuck_without_progress(double t) {
+  const SimulationConfig& sim = scenario_.simulation;
+  if (!scenario_.world.target || !(sim.stuck_window > 0.0) || !(sim.stuck_progress > 0.0)) return false;
+  const Vec2 target = *scenario_.world.target;
+  const double d = std::hypot(poses_[0].x - target.x, poses_[0].y - target.y);
+  if (d <= best_target_distance_ - sim.stuck_progress || !std::isfinite(best_target_distance_)) {
+    best_target_distance_ = d;
+    best_target_time_ = t;
+    return false;
+  }
+  // Gains smaller than stuck_progress do not restart the window.
+  return t - best_target_time_ >= sim.stuck_window;
 }
 
 void Simulator::integrate() {

@@ -50,7 +50,9 @@ class CsvFile {
 void write_trajectory_csv(const std::filesystem::path& path, const RunResult& run) {
   const Scenario& sc = run.simulator->scenario();
   CsvFile f(path);
-  f.text("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,singular,limited\n");
+  // clearance_*: signed [m] from the safety monitor, empty when there is nothing to clear.
+  f.text("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,singular,limited,clearance_obstacle,clearance_robot,"
+         "in_collision\n");
   for (const RobotRow& row : run.recorder->robots()) {
     const RobotFrame& r = row.frame;
     f.number(row.t);
@@ -65,7 +67,10 @@ void write_trajectory_csv(const std::filesystem::path& path, const RunResult& ru
     f.number(r.wheels.left);
     f.number(r.wheels.right);
     f.integer(r.singular ? 1 : 0);
-    f.integer(r.limit_flags != 0 ? 1 : 0, true);
+    f.integer(r.limit_flags != 0 ? 1 : 0);
+    f.number(r.safety.obstacle_clearance);
+    f.number(r.safety.robot_clearance);
+    f.integer(r.safety.in_collision ? 1 : 0, true);
   }
   f.close();
 }

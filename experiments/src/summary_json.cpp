@@ -28,6 +28,10 @@ std::string summary_json(const RunResult& run) {
   nlohmann::json outcome;
   outcome["status"] = std::string(to_string(s.status));
   outcome["reason"] = s.reason;
+  // For status collision: what would have ended the run without it (else null).
+  outcome["end_without_collision"] = s.status == RunStatus::collision && s.end_without_collision != RunStatus::running
+                                         ? nlohmann::json(std::string(to_string(s.end_without_collision)))
+                                         : nlohmann::json(nullptr);
   outcome["time_to_target"] = s.time_to_target ? nlohmann::json(*s.time_to_target) : nlohmann::json(nullptr);
   outcome["end_time"] = s.end_time;
   outcome["steps"] = s.steps;
@@ -79,6 +83,49 @@ std::string summary_json(const RunResult& run) {
                            {"singular_steps", m.singular_steps}});
   }
 
+  // safety: from the FCL safety monitor, the same for every method.
+  const SafetyMetrics& safety = s.safety;
+  auto robot_name = [&](int index) {
+    return index >= 0 ? nlohmann::json(sc.robots[static_cast<std::size_t>(index)].name) : nlohmann::json(nullptr);
+  };
+  auto obstacle_name = [&](int index) {
+    return index >= 0 ? nlohmann::json(sc.world.obstacles[static_cast<std::size_t>(index)].name) : nlohmann::json(nullptr);
+  };
+  auto optional_time = [](const std::optional<double>& t) { return t ? nlohmann::json(*t) : nlohmann::json(nullptr); };
+  nlohmann::json safety_json;
+  safety_json["measured"] = safety.measured;
+  safety_json["stop_on_collision"] = sc.simulation.stop_on_collision;
+  safety_json["min_obstacle_clearance"] = {{"clearance", number(safety.min_obstacle_clearance)},
+                                           {"robot", robot_name(safety.min_obstacle_robot)},
+                                           {"obstacle", obstacle_name(safety.min_obstacle)},
+                                           {"time", safety.min_obstacle >= 0 ? nlohmann::json(safety.min_obstacle_time) : nlohmann::json(nullptr)}};
+  safety_json["min_robot_clearance"] = {
+      {"clearance", number(safety.min_robot_clearance)},
+      {"robots", safety.min_robot_pair[0] >= 0
+                     ? nlohmann::json::array({robot_name(safety.min_robot_pair[0]), robot_name(safety.min_robot_pair[1])})
+                     : nlohmann::json(nullptr)},
+      {"time", safety.min_robot_pair[0] >= 0 ? nlohmann::json(safety.min_robot_time) : nlohmann::json(nullptr)}};
+  safety_json["collision_steps"] = safety.collision_steps;
+  safety_json["swept_collision_steps"] = safety.swept_collision_steps;
+  safety_json["first_collision_time"] = optional_time(safety.first_collision_time);
+  safety_json["first_collision_robot"] = robot_name(safety.first_collision_robot);
+  safety_json["robots"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < sc.robots.size() && i < s.robots.size(); ++i) {
+    const RobotMetrics& m = s.robots[i];
+    safety_json["robots"].push_back(
+        {{"name", sc.robots[i].name},
+         {"min_obstacle_clearance", number(m.min_obstacle_clearance)},
+         {"min_obstacle", obstacle_name(m.min_obstacle)},
+         {"min_obstacle_time", m.min_obstacle >= 0 ? nlohmann::json(m.min_obstacle_time) : nlohmann::json(nullptr)},
+         {"min_robot_clearance", number(m.min_robot_clearance)},
+         {"min_robot", robot_name(m.min_robot)},
+         {"min_robot_time", m.min_robot >= 0 ? nlohmann::json(m.min_robot_time) : nlohmann::json(nullptr)},
+         {"collision_steps", m.collision_steps},
+         {"swept_collision_steps", m.swept_collision_steps},
+         {"first_collision_time", optional_time(m.first_collision_time)}});
+  }
+  j["safety"] = safety_json;
+
   j["tracking"] = {{"settling_time", s.settling_time},
                    {"rms_position_error", s.tracking.rms_position_error},
                    {"max_position_error", s.tracking.max_position_error},
@@ -103,7 +150,10 @@ std::string summary_json(const RunResult& run) {
     j["formation"].push_back(e);
   }
   j["counts"] = {{"singular_steps", s.singular_steps}, {"limited_steps", s.limited_steps}};
-  j["timing"] = {{"wall_time", s.wall_time}, {"mean_step_time", s.mean_step_time}, {"planning_time", s.planning_time}};
+  j["timing"] = {{"wall_time", s.wall_time},
+                 {"mean_step_time", s.mean_step_time},
+                 {"max_step_time", s.max_step_time},
+                 {"planning_time", s.planning_time}};
   j["provenance"] = provenance_json();
   j["provenance"]["seed"] = sc.seed;
   j["provenance"]["scenario_hash"] = run.scenario_hash;

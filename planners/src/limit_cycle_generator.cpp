@@ -2,6 +2,7 @@
 // the integration of the reference point (equations.md section 5; rules in the header).
 #include "lcform/planners/limit_cycle_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -23,6 +24,11 @@ const ParamTable<LimitCycleGenerator::Options>& LimitCycleGenerator::param_table
     t.degrees("release_angle_deg", &Options::release_angle,
               "leave the cycle once the field direction is this close to the target direction",
               Range{0.0, 90.0, true, false});
+    t.real("cover_aspect", &Options::cover_aspect, "",
+           "boxes and polygons: covering-disc slice length over width (1: near-square slices)",
+           Range::positive());
+    t.integer("cover_max_discs", &Options::cover_max_discs,
+              "boxes and polygons: at most this many covering discs per obstacle", Range::closed(1, 256));
     return t;
   }();
   return table;
@@ -55,25 +61,39 @@ SetupResult LimitCycleGenerator::setup(const PlanningProblem& problem) {
   target_ = *world.target;
   obstacles_ = world.obstacles;
   circles_.clear();
+  obstacle_centres_.clear();
+  const CoveringRule rule{options_.cover_aspect, options_.cover_max_discs};
+  std::ostringstream covers;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    const Circle c = bounding_circle(obstacles_[i]);
-    const double r_v =
-        options_.r_v > 0.0 ? options_.r_v : problem.formation_radius + c.radius + options_.delta;
-    circles_.push_back({c.center, r_v});
-    result.avoidance_radius.push_back(r_v);
-    if (!(r_v > 0.0)) {
-      return fail("limit_cycle: obstacle '" + obstacles_[i].name +
-                  "' has r_v = 0 (zero radius, formation_radius and delta)");
+    obstacle_centres_.push_back(bounding_circle(obstacles_[i]).center);
+    const std::vector<Circle> discs = covering_discs(obstacles_[i], rule);
+    if (discs.empty()) return fail("limit_cycle: obstacle '" + obstacles_[i].name + "' has no covering disc");
+    double largest = 0.0;
+    for (const Circle& c : discs) {
+      const double r_v =
+          options_.r_v > 0.0 ? options_.r_v : problem.formation_radius + c.radius + options_.delta;
+      if (!(r_v > 0.0)) {
+        return fail("limit_cycle: obstacle '" + obstacles_[i].name +
+                    "' has r_v = 0 (zero radius, formation_radius and delta)");
+      }
+      // A target inside a cycle is never reached: the reference would orbit forever.
+      if (norm(target_ - c.center) < r_v) {
+        std::ostringstream why;
+        why << "limit_cycle: the target lies inside the r_v = " << r_v << " m circle of obstacle '"
+            << obstacles_[i].name << "'; the reference would orbit it forever";
+        return fail(why.str());
+      }
+      circles_.push_back({c.center, c.radius, r_v, static_cast<int>(i)});
+      largest = std::max(largest, r_v);
     }
-    // A target inside a cycle is never reached: the reference would orbit forever.
-    if (norm(target_ - c.center) < r_v) {
-      std::ostringstream why;
-      why << "limit_cycle: the target lies inside the r_v = " << r_v << " m circle of obstacle '"
-          << obstacles_[i].name << "'; the reference would orbit it forever";
-      return fail(why.str());
+    result.avoidance_radius.push_back(largest);
+    if (discs.size() > 1) {
+      covers << (covers.tellp() > 0 ? "; " : "") << "'" << obstacles_[i].name << "' as " << discs.size()
+             << " discs";
     }
   }
-  released_.assign(obstacles_.size(), 0);
+  if (covers.tellp() > 0) result.message = "limit_cycle: covering " + covers.str();
+  released_.assign(circles_.size(), 0);  // one flag per covering disc
 
   point_ = {problem.leader_start.x, problem.leader_start.y};
   heading_ = problem.leader_start.theta;
@@ -111,6 +131,7 @@ void LimitCycleGenerator::advance(double /*t*/, double dt) {
 
 void LimitCycleGenerator::clear() {
   obstacles_.clear();
+  obstacle_centres_.clear();
   circles_.clear();
   released_.clear();
   target_ = {};
@@ -125,8 +146,18 @@ void LimitCycleGenerator::clear() {
   current_ = Reference{};
 }
 
+double LimitCycleGenerator::cycle_radius(int obstacle) const {
+  double largest = 0.0;
+  for (const AvoidanceCircle& c : circles_)
+    if (c.obstacle == obstacle) largest = std::max(largest, c.r_v);
+  return largest;
+}
+
 bool LimitCycleGenerator::in_sensing_range(int i) const {
-  return options_.sensing_range <= 0.0 || surface_distance_to(i) <= options_.sensing_range;
+  // What a sensor sees: the obstacle's true surface, not its covering disc.
+  if (options_.sensing_range <= 0.0) return true;
+  const int owner = circles_[static_cast<std::size_t>(i)].obstacle;
+  return surface_distance(obstacles_[static_cast<std::size_t>(owner)], point_) <= options_.sensing_range;
 }
 
 bool LimitCycleGenerator::disturbs(int i) const {
@@ -136,7 +167,9 @@ bool LimitCycleGenerator::disturbs(int i) const {
 }
 
 double LimitCycleGenerator::surface_distance_to(int i) const {
-  return surface_distance(obstacles_[static_cast<std::size_t>(i)], point_);
+  // Surface of the covering disc (for a circle obstacle its true surface).
+  const AvoidanceCircle& c = circles_[static_cast<std::size_t>(i)];
+  return norm(point_ - c.center) - c.radius;
 }
 
 int LimitCycleGenerator::nearest_disturbing() const {
@@ -177,8 +210,13 @@ Vec2 LimitCycleGenerator::radial_hint(int i) const {
 }
 
 void LimitCycleGenerator::activate(int i) {
+  const int owner = circles_[static_cast<std::size_t>(i)].obstacle;
+  // Along the discs of one obstacle the direction stays frozen; a new obstacle
+  // gets the rule about its own centre.
+  const bool same_obstacle = active_ >= 0 && circles_[static_cast<std::size_t>(active_)].obstacle == owner;
   active_ = i;
-  direction_ = rotation_direction(point_, target_, circles_[static_cast<std::size_t>(i)].center);
+  if (!same_obstacle)
+    direction_ = rotation_direction(point_, target_, obstacle_centres_[static_cast<std::size_t>(owner)]);
   have_last_misalignment_ = false;
 }
 
@@ -221,7 +259,7 @@ void LimitCycleGenerator::update_reference() {
     const Vec2 along = unit_field_direction(point_, c.center, direction_, c.r_v, radial_hint(active_));
     heading_ = std::atan2(along.y, along.x);
     r.mode = ReferenceMode::limit_cycle;
-    r.obstacle = active_;
+    r.obstacle = c.obstacle;
     r.v = options_.speed;
     // omega_r = v_r kappa, analytic (seed eq. 17 without a finite difference).
     r.omega = options_.speed *

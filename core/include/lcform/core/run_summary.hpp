@@ -1,8 +1,10 @@
 // The figures of one run (RunSummary) and the observer that accumulates them
 // step by step (MetricsObserver), as Ceres' Solver::Summary with a
 // BriefReport(). Formation and tracking metrics are taken after the
-// scenario's settling time; clearances are exact for disc obstacles and disc
-// footprints (the FCL safety monitor generalises them to other shapes).
+// scenario's settling time. Clearances and collisions are aggregated from the
+// per-step SafetySample that the safety probe (lcform_collision's FCL
+// monitor) writes into each frame, so every method is measured the same way;
+// without a probe they stay infinite and `safety.measured` is false.
 #pragma once
 
 #include <cstdint>
@@ -25,14 +27,34 @@ struct ConstraintMetrics {
 
 struct RobotMetrics {
   double path_length = 0.0;  // [m]
+  // Safety, from the probe: signed clearances (negative: overlap).
   double min_obstacle_clearance = std::numeric_limits<double>::infinity();  // footprint to obstacle surface [m]
   int min_obstacle = -1;                 // which obstacle
   double min_obstacle_time = 0.0;        // when [s]
   double min_robot_clearance = std::numeric_limits<double>::infinity();     // footprint to footprint [m]
   int min_robot = -1;
   double min_robot_time = 0.0;
+  std::int64_t collision_steps = 0;        // frames in collision (at the frame or on the way to it)
+  std::int64_t swept_collision_steps = 0;  // of those, contacts only the continuous check saw
+  std::optional<double> first_collision_time;  // [s]
   std::int64_t limited_steps = 0;        // steps where a drive limit changed the command
   std::int64_t singular_steps = 0;       // steps solved by damped least squares
+};
+
+/// Run-level safety figures: the minima over all robots, and collisions.
+struct SafetyMetrics {
+  bool measured = false;  // a safety probe was attached to the run
+  double min_obstacle_clearance = std::numeric_limits<double>::infinity();  // [m]
+  int min_obstacle_robot = -1;           // which robot
+  int min_obstacle = -1;                 // which obstacle
+  double min_obstacle_time = 0.0;        // [s]
+  double min_robot_clearance = std::numeric_limits<double>::infinity();     // [m]
+  int min_robot_pair[2] = {-1, -1};      // which two robots
+  double min_robot_time = 0.0;           // [s]
+  std::int64_t collision_steps = 0;        // frames in which any robot was in collision
+  std::int64_t swept_collision_steps = 0;  // frames with a contact only the continuous check saw
+  std::optional<double> first_collision_time;  // [s]
+  int first_collision_robot = -1;
 };
 
 struct TrackingMetrics {
@@ -55,8 +77,12 @@ struct RunSummary {
   std::int64_t singular_steps = 0;       // summed over robots
   std::int64_t limited_steps = 0;
   double planning_time = 0.0;            // [s]
-  double wall_time = 0.0;                // [s] of the whole run loop
-  double mean_step_time = 0.0;           // [s]
+  SafetyMetrics safety;
+  /// What would have ended the run without its collision (status collision only).
+  RunStatus end_without_collision = RunStatus::running;
+  double wall_time = 0.0;                // [s] of the whole run loop, observers included
+  double mean_step_time = 0.0;           // [s] phase 1 + phase 2 per step (the method's own cost)
+  double max_step_time = 0.0;            // [s] the slowest step
 
   /// A few lines for the terminal.
   std::string brief_report(const Scenario& scenario) const;
@@ -90,6 +116,7 @@ class MetricsObserver : public StepObserver {
   std::vector<double> final_error_;
   std::vector<double> setpoint_;
   TrackingError final_tracking_;
+  SafetyMetrics safety_;
 };
 
 }  // namespace lcform

@@ -34,6 +34,11 @@ struct SimulationConfig {
   Integrator integrator = Integrator::rk4;
   int record_every = 1;          // record every n-th step
   double settling_time = 2.0;    // [s] formation and tracking metrics are taken after this
+  bool stop_on_collision = false;  // end the run at its first collision (else it goes on, marked)
+  /// Stuck: the leader's closest approach to the target has not improved by
+  /// stuck_progress [m] within the last stuck_window [s]. 0 in either disables it.
+  double stuck_window = 10.0;
+  double stuck_progress = 0.05;
 };
 
 struct Scenario {

@@ -6,17 +6,26 @@
 // The reference does not look at the leader's measured pose: it starts at the
 // leader's start position and moves at `speed` along the normalised field.
 //
+// Obstacles are seen through their covering discs (covering_discs.hpp): a
+// circle is its own disc, a box or polygon a chain of discs along its long
+// axis (so a long thin wall is not one huge circle). Each disc k of obstacle
+// i has its own cycle radius r_v_k = formation_radius + r_k + delta (or the
+// option r_v). The rules below act on discs ("disc" where the paper says
+// obstacle); the direction rule uses the OBSTACLE's centre (its
+// bounding_circle centre), so every disc of one obstacle is passed on the same side.
+//
 // Rules, all evaluated at the reference point P (not at the leader):
-// - disturbing: obstacle i (circle of its bounding_circle, cycle radius r_v_i)
-//   whose r_v_i disc the segment P -> target enters, which is within the
-//   sensing range (surface distance from P <= sensing_range; 0: unlimited)
-//   and which is not in the released state below;
-// - activation: with no active obstacle, the disturbing obstacle nearest to P
-//   by SURFACE distance becomes active; s follows the direction rule (tie:
-//   clockwise) and is frozen while it stays active;
-// - switching: while one is active, a different disturbing obstacle that is
-//   strictly nearer to P (surface distance) becomes active, with a new s;
-// - release: the active obstacle is released when P is on the target's side,
+// - disturbing: disc k whose r_v_k disc the segment P -> target enters, whose
+//   obstacle is within the sensing range (its true surface distance from P
+//   <= sensing_range; 0: unlimited) and which is not in the released state below;
+// - activation: with no active disc, the disturbing disc nearest to P by
+//   SURFACE distance of the disc (|P - Q_k| - r_k) becomes active; s follows
+//   the direction rule (tie: clockwise) and is frozen while that obstacle stays active;
+// - switching: while one is active, a different disturbing disc that is
+//   strictly nearer to P (disc surface distance) becomes active; a new s only
+//   if it belongs to another obstacle (along one wall s stays, so the
+//   reference runs along the chain instead of turning back);
+// - release: the active disc is released when P is on the target's side,
 //   (P - Q).(G - Q) > 0, and the field direction meets the direction P -> G:
 //   |wrap(angle(G - P) - angle(f(P)))| < release_angle, or that signed angle
 //   changed sign between two steps (both within +-90 deg; catches large steps
@@ -24,7 +33,7 @@
 //   circle, after a start there -- when the straight path to the target moves
 //   away from Q from P on, (G - P).(P - Q) >= 0 (so an inside start on the
 //   target's side leaves at once instead of going a full lap). So it works
-//   from outside and from inside the r_v circle. A released obstacle is not
+//   from outside and from inside the r_v circle. A released disc is not
 //   re-activated while P stays on the target's side (the segment is tangent
 //   to the circle at release and would re-trigger it); once P is back on the
 //   far side it may be again;
@@ -36,6 +45,7 @@
 
 #include "lcform/core/params.hpp"
 #include "lcform/core/reference_generator.hpp"
+#include "lcform/planners/covering_discs.hpp"
 #include "lcform/planners/limit_cycle_field.hpp"
 
 namespace lcform::planners {
@@ -48,6 +58,8 @@ class LimitCycleGenerator final : public ReferenceGenerator {
     double delta = 0.1;          // safety distance of the automatic r_v [m]
     double sensing_range = 0.0;  // obstacles whose surface is farther from P are ignored [m]; 0: unlimited
     double release_angle = deg_to_rad(2.0);  // [rad]; written `release_angle_deg` in degrees
+    double cover_aspect = 1.0;   // slice length / width of the covering discs of boxes and polygons
+    int cover_max_discs = 16;    // at most this many covering discs per obstacle
   };
 
   static const ParamTable<Options>& param_table();
@@ -63,15 +75,20 @@ class LimitCycleGenerator final : public ReferenceGenerator {
   /// The reference point P [m] and the frozen direction s of the active obstacle (for tests).
   Vec2 point() const { return point_; }
   double direction() const { return direction_; }
-  /// Cycle radius used for obstacle i [m] (after setup).
-  double cycle_radius(int obstacle) const { return circles_[static_cast<std::size_t>(obstacle)].r_v; }
+  /// Largest cycle radius among the discs of obstacle i [m] (after setup);
+  /// also what SetupResult::avoidance_radius reports per obstacle.
+  double cycle_radius(int obstacle) const;
+
+  struct AvoidanceCircle {
+    Vec2 center;          // Q_k, centre of the covering disc [m]
+    double radius = 0.0;  // r_k, radius of the covering disc [m]
+    double r_v = 0.0;     // cycle radius [m]
+    int obstacle = -1;    // index into World::obstacles
+  };
+  /// Every covering disc with its cycle (after setup).
+  const std::vector<AvoidanceCircle>& discs() const { return circles_; }
 
  private:
-  struct AvoidanceCircle {
-    Vec2 center;       // Q [m]
-    double r_v = 0.0;  // [m]
-  };
-
   bool in_sensing_range(int i) const;
   bool disturbs(int i) const;
   double surface_distance_to(int i) const;
@@ -84,12 +101,13 @@ class LimitCycleGenerator final : public ReferenceGenerator {
 
   Options options_;
   std::vector<Obstacle> obstacles_;       // copy of World::obstacles (for surface_distance)
-  std::vector<AvoidanceCircle> circles_;  // per obstacle: bounding circle centre and r_v
-  std::vector<char> released_;            // per obstacle: released, P still on the target's side
+  std::vector<Vec2> obstacle_centres_;    // per obstacle: bounding_circle centre (direction rule)
+  std::vector<AvoidanceCircle> circles_;  // per covering disc: centre, radius, r_v, obstacle
+  std::vector<char> released_;            // per disc: released, P still on the target's side
   Vec2 target_;
   Vec2 point_;                      // reference point P [m]
   double heading_ = 0.0;            // theta_r [rad]
-  int active_ = -1;                 // index of the active obstacle, -1: none
+  int active_ = -1;                 // index of the active disc in circles_, -1: none
   double direction_ = kClockwise;   // s of the active obstacle
   double last_misalignment_ = 0.0;  // signed angle target vs field at the last check [rad]
   bool have_last_misalignment_ = false;

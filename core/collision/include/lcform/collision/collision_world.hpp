@@ -1,0 +1,67 @@
+// One collision world per scenario, built once with FCL and a broadphase
+// manager, shared by the safety monitor and by the OMPL validity checker.
+// Robots are discs of their footprint radius. (Contract agreed between the
+// safety monitor and the planners; implemented in core/collision/src.)
+//
+// Shapes, chosen so that every robot-obstacle distance is exact: the plane is
+// z = 0; a robot is an fcl::Sphered of its footprint radius centred in it, and
+// obstacles are prisms standing on it, tall enough that their caps are never
+// nearest: a disc is an fcl::Cylinderd, a box an fcl::Boxd, a convex polygon
+// an fcl::Convexd extrusion. The sphere's section in the plane is the disc,
+// so sphere-prism distance = disc-polygon distance. FCL has closed forms for
+// sphere-cylinder and sphere-box (exact to ~1e-15 m, also in penetration).
+// For a polygon, the centre's distance to the prism comes from libccd's GJK
+// with tightened tolerances (~1e-9 m, see the tests), minus the radius; with
+// the centre inside, from the polygon's sides as FCL half-spaces (exact),
+// because libccd's MPR penetration depth is only directional (0.6 m off).
+// Cylinder-cylinder GJK (1.8e-4 m off) is never used: robot-robot distance is
+// analytic, |p_i - p_j| - r_i - r_j, in the safety monitor.
+//
+// Queries do not allocate on lcform's side (scratch objects are made once);
+// FCL's GJK/MPR for convex polygons may allocate inside libccd. Queries reuse
+// that scratch, so one CollisionWorld must not be queried from two threads.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+
+#include "lcform/core/types.hpp"
+#include "lcform/core/world.hpp"
+
+namespace lcform::collision {
+
+struct DistanceResult {
+  double distance = 0.0;  // signed: footprint surface to obstacle surface [m]; < 0 in contact
+  int obstacle = -1;      // index into World::obstacles, -1 if the world is empty
+};
+
+class CollisionWorld {
+ public:
+  /// Builds one FCL object per obstacle and a dynamic AABB tree over them.
+  explicit CollisionWorld(const World& world);
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  /// Signed distance from a disc of `radius` at `centre` to the nearest obstacle.
+  DistanceResult disc_distance(Vec2 centre, double radius) const;
+  /// True if the disc touches or overlaps an obstacle.
+  bool disc_collides(Vec2 centre, double radius) const;
+  /// True if a disc moving in a straight line from `from` to `to` touches an
+  /// obstacle anywhere on the way (continuous check: no tunnelling). The swept
+  /// disc is exactly a capsule (fcl::Capsuled lying in the plane); the test is
+  /// libccd's boolean GJK, decided to within its tolerance (~1e-9 m here).
+  bool swept_disc_collides(Vec2 from, Vec2 to, double radius) const;
+
+  /// Signed distance from the disc to one obstacle, without the broadphase
+  /// (for checks against brute force) [m].
+  double obstacle_distance(std::size_t obstacle, Vec2 centre, double radius) const;
+
+  std::size_t num_obstacles() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lcform::collision

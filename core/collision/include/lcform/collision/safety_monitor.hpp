@@ -1,0 +1,50 @@
+// The safety monitor: at every frame, each robot's signed clearance to the
+// nearest obstacle (FCL, through the shared CollisionWorld) and to the
+// nearest other robot (analytic for discs), plus a continuous check of the
+// motion since the previous frame, written into the frame's SafetySample.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "lcform/collision/collision_world.hpp"
+#include "lcform/core/scenario.hpp"
+#include "lcform/core/simulator.hpp"
+
+namespace lcform::collision {
+
+/// A SafetyProbe for the simulator (Simulator::set_safety_probe): it runs
+/// inside the step after phase 1, so the simulator can end a run on a
+/// collision (simulation.stop_on_collision), and its per-frame samples go to
+/// the recorder (trajectory.csv) and to MetricsObserver (the run's minima),
+/// identically for every method.
+///
+/// Continuous check, obstacles: over one step a robot follows a path of
+/// length L = |v| dt (its applied speed, held over the step) from the previous
+/// centre p0 to the new one p1, |p1 - p0| = c. Every point q of such a path
+/// has |q - p0| + |q - p1| <= L, so it lies in the ellipse with foci p0, p1,
+/// within b = sqrt(L^2 - c^2) / 2 of the segment p0 p1. The capsule about
+/// that segment of radius r + b therefore covers everything the disc swept,
+/// whatever its turn (b is ~3e-6 m for 0.2 m/s, 1 rad/s, dt = 0.01 s): a
+/// contact cannot be missed, however large the step. Between robots the check
+/// is the closest approach of the two centres moved in straight lines.
+class SafetyMonitor : public SafetyProbe {
+ public:
+  /// `world` is shared (e.g. with a planner's validity checker) and must outlive the monitor.
+  SafetyMonitor(const CollisionWorld& world, const Scenario& scenario);
+
+  bool measure(StepFrame& frame) override;
+
+ private:
+  const CollisionWorld& world_;
+  double dt_ = 0.0;
+  std::vector<double> radius_;
+  // The previous frame, per robot: centre, applied speed, and whether the
+  // disc itself touched something there.
+  std::vector<Vec2> previous_centre_;
+  std::vector<double> previous_speed_;
+  std::vector<char> previous_touching_;
+  std::int64_t previous_step_ = -1;
+};
+
+}  // namespace lcform::collision

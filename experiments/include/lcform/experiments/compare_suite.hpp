@@ -1,0 +1,76 @@
+// A comparison suite (`lcform compare SUITE.yaml`): the methods to compare,
+// the scenario families they run on and how many seeds each family draws.
+// The format is documented in README.md ("Comparison suites"); errors are
+// reported as scenario errors are: file, key, kind and reason, all at once.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lcform/core/registry.hpp"
+#include "lcform/core/scenario_io.hpp"
+
+namespace lcform::experiments {
+
+/// One method: a reference generator with its options, and optionally other
+/// scenario keys (tracking gains, formation gains) as overrides.
+struct MethodSpec {
+  std::string name;                  // unique; a column value and a planner name in benchmark.log
+  std::string description;
+  std::string reference_type;        // registered reference generator
+  /// The generator's options as given, in file order: (name, YAML text).
+  std::vector<std::pair<std::string, std::string>> reference_options;
+  std::vector<Override> sets;        // applied to each of its scenarios after the family's world
+};
+
+enum class FamilyType { single_obstacle, disc_field, corridor, u_trap };
+
+/// One scenario family: a generator of worlds from a seed, its knobs and how
+/// many seeds it draws.
+struct FamilySpec {
+  std::string name;                  // unique; defaults to the type's name
+  FamilyType type = FamilyType::single_obstacle;
+  int seeds = 1;                     // episodes per method
+  std::map<std::string, double> knobs;  // every knob of the type, defaults filled in (file units)
+};
+
+struct Suite {
+  std::string name = "suite";
+  std::string description;
+  std::string file;                  // where it was loaded from (for messages)
+  std::uint64_t seed = 1;            // the suite seed: every episode's seed derives from it
+  /// Reproducible mode: planners that can plan to an iteration budget do so
+  /// (their `reproducible` option is set), so their paths repeat run to run.
+  bool reproducible = true;
+  int jobs = 0;                      // default worker count; 0: every core
+  int plot_seeds = 3;                // seeds per family whose paths are saved and overlaid
+  double path_every = 0.1;           // [s] spacing of the saved path samples
+  std::string base_yaml;             // the base scenario as YAML text (file contents or the inline `base:`)
+  std::string base_source;           // its file name, or "<suite>:base"
+  std::vector<Override> sets;        // applied to every scenario before the family's world
+  std::vector<MethodSpec> methods;
+  std::vector<FamilySpec> families;
+};
+
+/// What the command line changes in a suite before it is checked.
+struct SuiteLoadOptions {
+  std::vector<Override> overrides;           // --set: keys of the suite file
+  std::vector<Override> scenario_overrides;  // --scenario-set: appended to the suite's `set:`
+  int seeds = 0;                             // --seeds: > 0 sets every family's seed count
+};
+
+/// Reads and validates a suite: its own keys, then every method on every
+/// family at the first seed is loaded as a scenario, so that bad options or
+/// overrides are reported before anything runs. Throws ScenarioError listing
+/// every problem (file, key, kind, reason).
+Suite load_suite_file(const std::string& path, const StrategyRegistry& registry, const SuiteLoadOptions& options = {});
+/// `base_dir`: the folder that a relative base_scenario is relative to.
+Suite load_suite_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                      const StrategyRegistry& registry, const SuiteLoadOptions& options = {});
+
+const char* to_string(FamilyType type);
+
+}  // namespace lcform::experiments

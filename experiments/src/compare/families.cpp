@@ -1,0 +1,189 @@
+// The family table (knobs, defaults, ranges), episode seeds, the shared
+// random draws, and the overrides that put a family's world into a scenario.
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+
+#include "lcform/experiments/compare_families.hpp"
+
+namespace lcform::experiments {
+
+namespace {
+
+FamilyKnob length_knob() {
+  return {"length", "m", 6.0, Range::closed(2.0, 100.0), "distance from the start to the target along +x"};
+}
+
+std::vector<FamilyInfo> make_infos() {
+  std::vector<FamilyInfo> infos;
+  infos.push_back({FamilyType::single_obstacle,
+                   "the paper's single disc, its centre drawn about the middle of the start-target line",
+                   "radius",
+                   {length_knob(),
+                    {"radius", "m", 0.3, Range::closed(0.05, 2.0), "radius of the disc"},
+                    {"lateral", "m", 0.3, Range::non_negative(), "centre offset from the line, uniform in [-lateral, lateral]"},
+                    {"along", "m", 0.5, Range::non_negative(), "centre offset along the line from its middle, uniform in [-along, along]"}}});
+  infos.push_back({FamilyType::disc_field,
+                   "random discs in a band about the line, a minimum gap between any two, start and target kept clear",
+                   "density",
+                   {length_knob(),
+                    {"density", "1/m^2", 0.25, Range::closed(0.0, 10.0), "discs asked for per square metre of the band (length x width)"},
+                    {"width", "m", 3.0, Range::positive(), "full width of the band, centred on the line"},
+                    {"radius_min", "m", 0.1, Range::positive(), "smallest disc radius"},
+                    {"radius_max", "m", 0.25, Range::positive(), "largest disc radius"},
+                    {"min_gap", "m", 0.6, Range::non_negative(), "least surface-to-surface gap between two discs (the formation is about 0.35 m across)"},
+                    {"clear_radius", "m", 0.8, Range::non_negative(), "no disc surface within this of the start or the target"},
+                    {"max_attempts", "", 200.0, Range::closed(1.0, 1e6), "rejection-sampling draws per disc asked for"}}});
+  infos.push_back({FamilyType::corridor,
+                   "a wall across the line made of two long boxes with a gap between them",
+                   "gap",
+                   {length_knob(),
+                    {"gap", "m", 1.2, Range::closed(0.2, 20.0), "width of the gap in the wall"},
+                    {"thickness", "m", 0.2, Range::positive(), "thickness of the wall along the line"},
+                    {"half_span", "m", 3.0, Range::positive(), "the wall reaches this far on each side of the line"},
+                    {"wall_jitter", "m", 0.5, Range::non_negative(), "wall offset from the middle of the line, uniform in [-wall_jitter, wall_jitter]"},
+                    {"gap_offset", "m", 1.5, Range::non_negative(), "gap centre offset from the line, uniform in [-gap_offset, gap_offset] (the straight line is mostly blocked)"}}});
+  infos.push_back({FamilyType::u_trap,
+                   "three boxes forming a U open towards the start, the target behind its base",
+                   "depth",
+                   {length_knob(),
+                    {"depth", "m", 1.0, Range::closed(0.1, 20.0), "inner depth of the U along the line"},
+                    {"width", "m", 1.2, Range::closed(0.1, 20.0), "inner width of the U across the line"},
+                    {"thickness", "m", 0.2, Range::positive(), "thickness of the three walls"},
+                    {"behind", "m", 1.5, Range::positive(), "distance from the outer face of the base to the target"},
+                    {"along", "m", 0.3, Range::non_negative(), "U offset along the line, uniform in [-along, along]"},
+                    {"lateral", "m", 0.2, Range::non_negative(), "U centre offset from the line, uniform in [-lateral, lateral]"}}});
+  return infos;
+}
+
+/// Numbers written with 17 significant digits, so the scenario holds exactly the drawn value.
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+const std::vector<FamilyInfo>& family_infos() {
+  static const std::vector<FamilyInfo> infos = make_infos();
+  return infos;
+}
+
+const FamilyInfo& family_info(FamilyType type) { return family_infos().at(static_cast<std::size_t>(type)); }
+
+const char* to_string(FamilyType type) {
+  switch (type) {
+    case FamilyType::single_obstacle: return "single_obstacle";
+    case FamilyType::disc_field: return "disc_field";
+    case FamilyType::corridor: return "corridor";
+    case FamilyType::u_trap: return "u_trap";
+  }
+  return "?";
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double uniform01(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+std::uint64_t episode_seed(std::uint64_t suite_seed, const std::string& family_name, int seed_index) {
+  std::uint64_t name_hash = 0xcbf29ce484222325ULL;  // FNV-1a
+  for (const unsigned char c : family_name) name_hash = (name_hash ^ c) * 0x100000001b3ULL;
+  std::uint64_t s = splitmix64(suite_seed);
+  s = splitmix64(s ^ name_hash);
+  s = splitmix64(s ^ static_cast<std::uint64_t>(seed_index));
+  const std::uint64_t cut = s & 0xffffffffULL;
+  return cut == 0 ? 1 : cut;
+}
+
+std::vector<std::pair<std::string, std::string>> family_knob_problems(const FamilySpec& family) {
+  // Start and target need room: the formation starts behind the leader, about 0.35 m across.
+  constexpr double kStartRoom = 0.6;  // [m]
+  const std::string kRoomText = "0.6";
+  std::vector<std::pair<std::string, std::string>> problems;
+  const auto k = [&](const char* name) { return family.knobs.at(name); };
+  const double half = 0.5 * k("length");
+  switch (family.type) {
+    case FamilyType::single_obstacle:
+      if (half - k("along") - k("radius") < kStartRoom)
+        problems.emplace_back("along", "the disc could come within " + kRoomText +
+                                           " m of the start or target: need length/2 - along - radius >= " + kRoomText);
+      break;
+    case FamilyType::disc_field:
+      if (k("radius_min") > k("radius_max")) problems.emplace_back("radius_min", "must not exceed radius_max");
+      break;
+    case FamilyType::corridor:
+      if (k("gap_offset") + 0.5 * k("gap") >= k("half_span"))
+        problems.emplace_back("gap", "the gap (gap/2 + gap_offset) must end inside the wall's half_span");
+      if (half - k("wall_jitter") - 0.5 * k("thickness") < kStartRoom)
+        problems.emplace_back("wall_jitter", "the wall could come within " + kRoomText +
+                                                 " m of the start or target: need length/2 - wall_jitter - thickness/2 >= " + kRoomText);
+      break;
+    case FamilyType::u_trap: {
+      const double open_end = k("length") - k("behind") - k("thickness") - k("depth") - k("along");
+      if (open_end < kStartRoom)
+        problems.emplace_back("depth", "the U's open end could come within " + kRoomText +
+                                           " m of the start: need length - behind - thickness - depth - along >= " + kRoomText);
+      if (k("behind") - k("along") < kStartRoom)
+        problems.emplace_back("behind", "the target could come within " + kRoomText +
+                                            " m of the base: need behind - along >= " + kRoomText);
+      break;
+    }
+  }
+  return problems;
+}
+
+FamilyWorld generate_family(const FamilySpec& family, std::uint64_t seed) {
+  switch (family.type) {
+    case FamilyType::single_obstacle: return single_obstacle_world(family.knobs, seed);
+    case FamilyType::disc_field: return disc_field_world(family.knobs, seed);
+    case FamilyType::corridor: return corridor_world(family.knobs, seed);
+    case FamilyType::u_trap: return u_trap_world(family.knobs, seed);
+  }
+  throw std::logic_error("unknown family type");
+}
+
+std::vector<Override> world_overrides(const FamilyWorld& world) {
+  std::string obstacles = "[";
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const Obstacle& o = world.obstacles[i];
+    if (i > 0) obstacles += ", ";
+    obstacles += "{name: " + o.name;
+    if (const auto* c = std::get_if<Circle>(&o.shape)) {
+      obstacles += ", type: circle, center: [" + num(c->center.x) + ", " + num(c->center.y) + "], radius: " +
+                   num(c->radius) + "}";
+    } else if (const auto* b = std::get_if<Box>(&o.shape)) {
+      obstacles += ", type: box, center: [" + num(b->center.x) + ", " + num(b->center.y) + "], size: [" +
+                   num(b->size.x) + ", " + num(b->size.y) + "], angle: " + num(b->angle) + "}";
+    } else {
+      throw std::logic_error("families make circles and boxes only");
+    }
+  }
+  obstacles += "]";
+  return {
+      {"world.obstacles", obstacles},
+      {"world.target", "[" + num(world.target.x) + ", " + num(world.target.y) + "]"},
+      {"robots[0].pose", "[" + num(world.start.x) + ", " + num(world.start.y) + ", " + num(world.start.theta) + "]"},
+  };
+}
+
+FamilyWorld single_obstacle_world(const std::map<std::string, double>& knobs, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const double length = knobs.at("length");
+  FamilyWorld w;
+  w.start = {0.0, 0.0, 0.0};
+  w.target = {length, 0.0};
+  // Two draws in a fixed order: along, then across.
+  const double along = (2.0 * uniform01(rng()) - 1.0) * knobs.at("along");
+  const double lateral = (2.0 * uniform01(rng()) - 1.0) * knobs.at("lateral");
+  w.obstacles.push_back({"obstacle", Circle{{0.5 * length + along, lateral}, knobs.at("radius")}});
+  w.requested_obstacles = 1;
+  return w;
+}
+
+}  // namespace lcform::experiments

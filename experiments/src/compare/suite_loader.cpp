@@ -1,0 +1,359 @@
+// Reading a suite file: every key is checked for type and range and every
+// problem is collected (file, key, kind, reason, line), as the scenario
+// loader does; then each method is loaded on each family's first seed, so
+// that a bad generator option or override is reported before anything runs.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "lcform/experiments/compare.hpp"
+#include "lcform/experiments/compare_families.hpp"
+
+namespace lcform::experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string join(const std::vector<std::string>& words) {
+  std::string all;
+  for (const std::string& w : words) all += (all.empty() ? "" : ", ") + w;
+  return all;
+}
+
+class SuiteReader {
+ public:
+  explicit SuiteReader(std::string file) : file_(std::move(file)) {}
+
+  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at = nullptr) {
+    ScenarioIssue issue{file_, key, kind, reason, -1, -1};
+    if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
+      issue.line = at->Mark().line + 1;
+      issue.column = at->Mark().column + 1;
+    }
+    issues_.push_back(std::move(issue));
+  }
+  std::vector<ScenarioIssue>& issues() { return issues_; }
+  const std::string& file() const { return file_; }
+
+  bool check_map(const YAML::Node& node, const std::string& key, const std::vector<std::string>& allowed) {
+    if (!node.IsMap()) {
+      error(key, ErrorKind::wrong_type, "expected a map", &node);
+      return false;
+    }
+    for (const auto& kv : node) {
+      const std::string name = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+        error(sub(key, name), ErrorKind::unknown_key, "not a key here; known: " + join(allowed), &kv.first);
+    }
+    return true;
+  }
+  std::optional<std::string> text(const YAML::Node& node, const std::string& key) {
+    if (!node.IsScalar()) {
+      error(key, ErrorKind::wrong_type, "expected text", &node);
+      return std::nullopt;
+    }
+    return node.Scalar();
+  }
+  std::optional<double> number(const YAML::Node& node, const std::string& key, Range range) {
+    double v = 0.0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) {
+      error(key, ErrorKind::wrong_type, "expected a number", &node);
+      return std::nullopt;
+    }
+    if (!range.contains(v)) {
+      error(key, ErrorKind::out_of_range, "must be " + range.describe(), &node);
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<long long> integer(const YAML::Node& node, const std::string& key, Range range) {
+    long long v = 0;
+    if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v)) {
+      error(key, ErrorKind::wrong_type, "expected a whole number", &node);
+      return std::nullopt;
+    }
+    if (!range.contains(static_cast<double>(v))) {
+      error(key, ErrorKind::out_of_range, "must be " + range.describe(), &node);
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<bool> boolean(const YAML::Node& node, const std::string& key) {
+    bool v = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
+      error(key, ErrorKind::wrong_type, "expected true or false", &node);
+      return std::nullopt;
+    }
+    return v;
+  }
+  /// A list of "key.path=value" overrides.
+  std::vector<Override> overrides(const YAML::Node& node, const std::string& key) {
+    std::vector<Override> out;
+    if (!node.IsSequence()) {
+      error(key, ErrorKind::wrong_type, "expected a list of \"key.path=value\" overrides", &node);
+      return out;
+    }
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item_key = key + "[" + std::to_string(i) + "]";
+      const YAML::Node item = node[i];
+      const auto t = text(item, item_key);
+      if (!t) continue;
+      try {
+        out.push_back(parse_override(*t));
+      } catch (const ScenarioError& e) {
+        for (const ScenarioIssue& issue : e.issues()) error(item_key, issue.kind, issue.reason, &item);
+      }
+    }
+    return out;
+  }
+
+  static std::string sub(const std::string& parent, const std::string& name) {
+    return parent.empty() ? name : parent + "." + name;
+  }
+
+ private:
+  std::string file_;
+  std::vector<ScenarioIssue> issues_;
+};
+
+std::string flow_yaml(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << YAML::DoublePrecision(17) << node;
+  return out.c_str();
+}
+
+void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key, const StrategyRegistry& registry,
+                 Suite* suite) {
+  if (!r.check_map(node, key, {"name", "description", "reference", "set"})) return;
+  MethodSpec m;
+  if (const YAML::Node n = node["name"]) {
+    if (const auto v = r.text(n, key + ".name")) {
+      m.name = *v;
+      if (!std::regex_match(m.name, std::regex("[A-Za-z0-9_.+-]+")))
+        r.error(key + ".name", ErrorKind::out_of_range, "a method name is letters, digits and _ . + - only", &n);
+    }
+  } else {
+    r.error(key + ".name", ErrorKind::missing_key, "required: the method's name", &node);
+  }
+  if (const YAML::Node n = node["description"]) m.description = r.text(n, key + ".description").value_or("");
+  const YAML::Node ref = node["reference"];
+  if (!ref) {
+    r.error(key + ".reference", ErrorKind::missing_key, "required: {type: <reference generator>, options...}", &node);
+  } else if (!ref.IsMap()) {
+    r.error(key + ".reference", ErrorKind::wrong_type, "expected a map {type: ..., options...}", &ref);
+  } else if (!ref["type"]) {
+    r.error(key + ".reference.type", ErrorKind::missing_key, "required: the reference generator's name", &ref);
+  } else if (const YAML::Node type_node = ref["type"]; const auto type = r.text(type_node, key + ".reference.type")) {
+    m.reference_type = *type;
+    if (registry.references.find(*type) == nullptr)
+      r.error(key + ".reference.type", ErrorKind::unknown_strategy,
+              "no reference generator '" + *type + "'; known: " + join(registry.references.names()), &type_node);
+    for (const auto& kv : ref) {
+      const std::string name = kv.first.as<std::string>();
+      if (name != "type") m.reference_options.emplace_back(name, flow_yaml(kv.second));
+    }
+  }
+  if (const YAML::Node n = node["set"]) m.sets = r.overrides(n, key + ".set");
+  suite->methods.push_back(std::move(m));
+}
+
+void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key, Suite* suite) {
+  if (!node.IsMap()) {
+    r.error(key, ErrorKind::wrong_type, "expected a map {type: ..., seeds: N, knobs...}", &node);
+    return;
+  }
+  FamilySpec f;
+  const YAML::Node type_node = node["type"];
+  std::vector<std::string> type_names;
+  for (const FamilyInfo& info : family_infos()) type_names.emplace_back(to_string(info.type));
+  if (!type_node) {
+    r.error(key + ".type", ErrorKind::missing_key, "required: one of " + join(type_names), &node);
+    return;
+  }
+  const auto type = r.text(type_node, key + ".type");
+  if (!type) return;
+  const auto it = std::find(type_names.begin(), type_names.end(), *type);
+  if (it == type_names.end()) {
+    r.error(key + ".type", ErrorKind::out_of_range, "no family '" + *type + "'; known: " + join(type_names), &type_node);
+    return;
+  }
+  f.type = static_cast<FamilyType>(it - type_names.begin());
+  const FamilyInfo& info = family_info(f.type);
+  std::vector<std::string> allowed = {"type", "name", "seeds", "difficulty"};
+  for (const FamilyKnob& k : info.knobs) {
+    allowed.push_back(k.name);
+    f.knobs[k.name] = k.default_value;
+  }
+  r.check_map(node, key, allowed);
+  f.name = *type;
+  if (const YAML::Node n = node["name"]) {
+    if (const auto v = r.text(n, key + ".name")) {
+      f.name = *v;
+      if (!std::regex_match(f.name, std::regex("[A-Za-z0-9_.+-]+")))
+        r.error(key + ".name", ErrorKind::out_of_range, "a family name is letters, digits and _ . + - only", &n);
+    }
+  }
+  if (const YAML::Node n = node["seeds"]) {
+    if (const auto v = r.integer(n, key + ".seeds", Range::closed(1, 1e6))) f.seeds = static_cast<int>(*v);
+  } else {
+    r.error(key + ".seeds", ErrorKind::missing_key, "required: how many seeds (episodes per method)", &node);
+  }
+  if (node["difficulty"] && node[info.difficulty])
+    r.error(key + ".difficulty", ErrorKind::infeasible, "give either difficulty or " + info.difficulty + " (the same knob)", &node);
+  for (const FamilyKnob& k : info.knobs) {
+    const bool is_difficulty = k.name == info.difficulty;
+    const bool direct = static_cast<bool>(node[k.name]);
+    if (!direct && !(is_difficulty && node["difficulty"])) continue;
+    const YAML::Node n = direct ? node[k.name] : node["difficulty"];
+    const std::string kkey = key + "." + (direct ? k.name : std::string("difficulty"));
+    if (const auto v = r.number(n, kkey, k.range)) f.knobs[k.name] = *v;
+  }
+  for (const auto& [knob, reason] : family_knob_problems(f)) r.error(key + "." + knob, ErrorKind::infeasible, reason, &node);
+  suite->families.push_back(std::move(f));
+}
+
+void read_base(SuiteReader& r, const YAML::Node& root, const std::string& base_dir, Suite* suite) {
+  if (root["base"] && root["base_scenario"]) {
+    r.error("base", ErrorKind::infeasible, "give either base_scenario (a file) or base (inline), not both", &root);
+    return;
+  }
+  if (const YAML::Node n = root["base"]) {
+    if (!n.IsMap()) {
+      r.error("base", ErrorKind::wrong_type, "expected a scenario map", &n);
+      return;
+    }
+    suite->base_yaml = YAML::Dump(n);
+    suite->base_source = r.file() + ":base";
+    return;
+  }
+  fs::path path = fs::path(LCFORM_SOURCE_DIR) / "experiments/scenarios/paper.yaml";
+  if (const YAML::Node n = root["base_scenario"]) {
+    const auto v = r.text(n, "base_scenario");
+    if (!v) return;
+    path = fs::path(*v).is_absolute() ? fs::path(*v) : fs::path(base_dir) / *v;
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) {
+    r.error("base_scenario", ErrorKind::io, "cannot read " + path.string());
+    return;
+  }
+  suite->base_yaml = text.str();
+  suite->base_source = path.lexically_normal().string();
+}
+
+template <class Spec>
+void check_unique(SuiteReader& r, const std::vector<Spec>& specs, const std::string& list) {
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (!specs[i].name.empty() && !seen.insert(specs[i].name).second)
+      r.error(list + "[" + std::to_string(i) + "].name", ErrorKind::infeasible, "'" + specs[i].name + "' is used twice");
+  }
+}
+
+/// Loads every method on each family's first seed; a problem is reported
+/// against the suite, under the method's reference where it lies there.
+void check_episodes(SuiteReader& r, const Suite& suite, const StrategyRegistry& registry) {
+  for (std::size_t j = 0; j < suite.families.size(); ++j) {
+    const FamilySpec& f = suite.families[j];
+    const FamilyWorld world = generate_family(f, episode_seed(suite.seed, f.name, 0));
+    for (std::size_t i = 0; i < suite.methods.size(); ++i) {
+      const std::string label = "method '" + suite.methods[i].name + "' on family '" + f.name + "', seed 0";
+      try {
+        (void)episode_scenario(suite, static_cast<int>(i), world, 1, registry, suite.base_source);
+      } catch (const ScenarioError& e) {
+        for (const ScenarioIssue& issue : e.issues()) {
+          std::string key = issue.key;
+          const std::string ref = "leader.reference";
+          if (key.rfind(ref, 0) == 0) key = "methods[" + std::to_string(i) + "].reference" + key.substr(ref.size());
+          r.error(key, issue.kind, issue.reason + " (in the scenario of " + label + ", from " + issue.file + ")");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Suite load_suite_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                      const StrategyRegistry& registry, const SuiteLoadOptions& options) {
+  SuiteReader r(file_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+    apply_overrides(root, options.overrides, file_name);
+  } catch (const YAML::Exception& e) {
+    ScenarioIssue issue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1};
+    throw ScenarioError({issue});
+  }
+  if (!root.IsMap()) {
+    r.error("", ErrorKind::wrong_type, "a suite file is a YAML map (name, methods, families, ...)", &root);
+    throw ScenarioError(r.issues());
+  }
+  Suite suite;
+  suite.file = file_name;
+  suite.name = fs::path(file_name).stem().string();
+  r.check_map(root, "", {"name", "description", "seed", "reproducible", "jobs", "plot_seeds", "path_every",
+                         "base_scenario", "base", "set", "methods", "families"});
+  if (const YAML::Node n = root["name"]) {
+    if (const auto v = r.text(n, "name")) {
+      suite.name = *v;
+      if (!std::regex_match(suite.name, std::regex("[A-Za-z0-9_.+-]+")))
+        r.error("name", ErrorKind::out_of_range, "a suite name is letters, digits and _ . + - only (it names the output folder)", &n);
+    }
+  }
+  if (const YAML::Node n = root["description"]) suite.description = r.text(n, "description").value_or("");
+  if (const YAML::Node n = root["seed"])
+    if (const auto v = r.integer(n, "seed", Range::closed(0, 9.2e18))) suite.seed = static_cast<std::uint64_t>(*v);
+  if (const YAML::Node n = root["reproducible"]) suite.reproducible = r.boolean(n, "reproducible").value_or(true);
+  if (const YAML::Node n = root["jobs"])
+    if (const auto v = r.integer(n, "jobs", Range::closed(0, 4096))) suite.jobs = static_cast<int>(*v);
+  if (const YAML::Node n = root["plot_seeds"])
+    if (const auto v = r.integer(n, "plot_seeds", Range::closed(0, 1e6))) suite.plot_seeds = static_cast<int>(*v);
+  if (const YAML::Node n = root["path_every"])
+    if (const auto v = r.number(n, "path_every", Range::positive())) suite.path_every = *v;
+  read_base(r, root, base_dir, &suite);
+  if (const YAML::Node n = root["set"]) suite.sets = r.overrides(n, "set");
+  suite.sets.insert(suite.sets.end(), options.scenario_overrides.begin(), options.scenario_overrides.end());
+  const YAML::Node methods = root["methods"];
+  if (!methods || !methods.IsSequence() || methods.size() == 0) {
+    r.error("methods", methods ? ErrorKind::wrong_type : ErrorKind::missing_key,
+            "required: a non-empty list of methods [{name, reference: {type, ...}, set: [...]}]", methods ? &methods : &root);
+  } else {
+    for (std::size_t i = 0; i < methods.size(); ++i)
+      read_method(r, methods[i], "methods[" + std::to_string(i) + "]", registry, &suite);
+  }
+  const YAML::Node families = root["families"];
+  if (!families || !families.IsSequence() || families.size() == 0) {
+    r.error("families", families ? ErrorKind::wrong_type : ErrorKind::missing_key,
+            "required: a non-empty list of families [{type, seeds, knobs...}]", families ? &families : &root);
+  } else {
+    for (std::size_t i = 0; i < families.size(); ++i)
+      read_family(r, families[i], "families[" + std::to_string(i) + "]", &suite);
+  }
+  if (options.seeds > 0)
+    for (FamilySpec& f : suite.families) f.seeds = options.seeds;
+  check_unique(r, suite.methods, "methods");
+  check_unique(r, suite.families, "families");
+  // Episodes are only tried on a suite whose own keys are sound.
+  if (r.issues().empty()) check_episodes(r, suite, registry);
+  if (!r.issues().empty()) throw ScenarioError(r.issues());
+  return suite;
+}
+
+Suite load_suite_file(const std::string& path, const StrategyRegistry& registry, const SuiteLoadOptions& options) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot read the file", -1, -1}});
+  return load_suite_text(text.str(), path, fs::path(path).parent_path().string(), registry, options);
+}
+
+}  // namespace lcform::experiments

@@ -1,0 +1,194 @@
+// Khatib's potential field as a leader reference: options, the gradient, the
+// motion of the reference point and the local-minimum test (see the header).
+#include "lcform/planners/potential_field_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+namespace lcform::planners {
+
+const ParamTable<PotentialFieldGenerator::Options>& PotentialFieldGenerator::param_table() {
+  static const ParamTable<Options> table = [] {
+    ParamTable<Options> t;
+    t.real("speed", &Options::speed, "m/s", "reference speed along the normalised negative gradient",
+           Range::positive());
+    t.real("k_att", &Options::k_att, "", "attractive gain (U_att = k_att d^2 / 2 within conic_distance)",
+           Range::positive());
+    t.real("conic_distance", &Options::conic_distance, "m",
+           "attraction is quadratic within this distance of the target and conic beyond", Range::positive());
+    t.real("k_rep", &Options::k_rep, "m^4", "repulsive gain (U_rep = k_rep (1/rho - 1/rho0)^2 / 2)",
+           Range::non_negative());
+    t.real("rho0", &Options::rho0, "m",
+           "influence distance: obstacles farther than this from the formation disc do not repel",
+           Range::positive());
+    t.real("rho_min", &Options::rho_min, "m", "floor of the distance rho, keeps the repulsion finite",
+           Range::positive());
+    t.real("fd_step", &Options::fd_step, "m", "central finite-difference step of the distance gradient",
+           Range{0.0, 0.1, true, false});
+    t.real("stuck_window", &Options::stuck_window, "s", "window of the local-minimum progress test",
+           Range::positive());
+    t.real("stuck_progress", &Options::stuck_progress, "m",
+           "stuck when the reference moves less than this (net) over stuck_window", Range::non_negative());
+    t.real("min_gradient", &Options::min_gradient, "m",
+           "stuck when |grad U| falls below this away from the target", Range::non_negative());
+    t.real("max_turn_rate", &Options::max_turn_rate, "rad/s", "largest turn rate of the reference",
+           Range::positive());
+    return t;
+  }();
+  return table;
+}
+
+PotentialFieldGenerator::PotentialFieldGenerator(Options options) : options_(options) {}
+
+GeneratorSpecs PotentialFieldGenerator::specs() const {
+  GeneratorSpecs s;
+  s.reactive = true;
+  s.needs_target = true;
+  return s;
+}
+
+SetupResult PotentialFieldGenerator::setup(const PlanningProblem& problem) {
+  clear();
+  SetupResult result;
+  auto fail = [&result](std::string why) {
+    result.ok = false;
+    result.message = std::move(why);
+    return result;
+  };
+  if (problem.world == nullptr) return fail("potential_field: no world given");
+  if (!problem.world->target) return fail("potential_field: the world has no target");
+  if (!(problem.dt > 0.0)) return fail("potential_field: the control period must be > 0");
+  obstacles_ = problem.world->obstacles;
+  formation_radius_ = problem.formation_radius;
+  target_ = *problem.world->target;
+  point_ = {problem.leader_start.x, problem.leader_start.y};
+  heading_ = problem.leader_start.theta;
+  dt_ = problem.dt;
+  window_steps_ = std::max(1L, static_cast<long>(std::llround(options_.stuck_window / dt_)));
+  history_.assign(static_cast<std::size_t>(window_steps_ + 1), point_);
+  ready_ = true;
+  arrived_ = norm(target_ - point_) == 0.0;
+  update_reference(dt_);
+  return result;
+}
+
+Reference PotentialFieldGenerator::reference(double /*t*/, const Pose& /*leader*/) {
+  return current_;
+}
+
+Vec2 PotentialFieldGenerator::gradient(Vec2 p, int* dominant) const {
+  // Attraction: quadratic within d*, conic beyond (constant magnitude k_att d*).
+  const Vec2 to_p = p - target_;
+  const double d = norm(to_p);
+  Vec2 g = d <= options_.conic_distance ? options_.k_att * to_p
+                                        : (options_.k_att * options_.conic_distance / d) * to_p;
+  int best = -1;
+  double best_magnitude = 0.0;
+  const double h = options_.fd_step;
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const Obstacle& o = obstacles_[i];
+    const double surface = surface_distance(o, p) - formation_radius_;
+    if (surface >= options_.rho0) continue;
+    const double rho = std::max(surface, options_.rho_min);
+    // d rho / dp by central differences of the surface distance.
+    const Vec2 grad_rho{(surface_distance(o, {p.x + h, p.y}) - surface_distance(o, {p.x - h, p.y})) / (2.0 * h),
+                        (surface_distance(o, {p.x, p.y + h}) - surface_distance(o, {p.x, p.y - h})) / (2.0 * h)};
+    // dU_rep / dp = -k_rep (1/rho - 1/rho0) / rho^2 * d rho / dp.
+    const double factor = -options_.k_rep * (1.0 / rho - 1.0 / options_.rho0) / (rho * rho);
+    const Vec2 rep = factor * grad_rho;
+    g = g + rep;
+    const double magnitude = norm(rep);
+    if (best < 0 || magnitude > best_magnitude) {
+      best = static_cast<int>(i);
+      best_magnitude = magnitude;
+    }
+  }
+  if (dominant != nullptr) *dominant = best;
+  return g;
+}
+
+Vec2 PotentialFieldGenerator::descent_direction(Vec2 p, double* gradient_norm, int* dominant) const {
+  const Vec2 g = gradient(p, dominant);
+  const double n = norm(g);
+  if (gradient_norm != nullptr) *gradient_norm = n;
+  if (!(n > 0.0)) return {std::cos(heading_), std::sin(heading_)};
+  return (-1.0 / n) * g;
+}
+
+void PotentialFieldGenerator::advance(double /*t*/, double dt) {
+  if (!ready_ || arrived_ || stuck_ || !(dt > 0.0)) return;
+  const double step = v_ * dt;  // path length of this step [m]
+  if (norm(target_ - point_) <= options_.speed * dt) {
+    point_ = target_;
+    arrived_ = true;
+  } else {
+    const double mean_heading = heading_ + 0.5 * omega_ * dt;
+    point_ = point_ + step * Vec2{std::cos(mean_heading), std::sin(mean_heading)};
+    heading_ = wrap_angle(heading_ + omega_ * dt);
+  }
+  ++steps_;
+  history_[static_cast<std::size_t>(steps_ % (window_steps_ + 1))] = point_;
+  if (!arrived_ && steps_ >= window_steps_) {
+    const Vec2 before = history_[static_cast<std::size_t>((steps_ - window_steps_) % (window_steps_ + 1))];
+    if (norm(point_ - before) < options_.stuck_progress) stuck_ = true;
+  }
+  update_reference(dt);
+}
+
+void PotentialFieldGenerator::clear() {
+  obstacles_.clear();
+  formation_radius_ = 0.0;
+  target_ = {};
+  point_ = {};
+  heading_ = 0.0;
+  history_.clear();
+  steps_ = 0;
+  window_steps_ = 1;
+  arrived_ = false;
+  stuck_ = false;
+  ready_ = false;
+  dt_ = 0.01;
+  omega_ = 0.0;
+  v_ = 0.0;
+  current_ = Reference{};
+}
+
+void PotentialFieldGenerator::update_reference(double dt) {
+  Reference r;
+  if (!ready_) {
+    current_ = r;
+    return;
+  }
+  omega_ = 0.0;
+  v_ = 0.0;
+  if (arrived_ || stuck_) {
+    r.mode = arrived_ ? ReferenceMode::arrived : ReferenceMode::stuck;
+    r.pose = {point_.x, point_.y, heading_};
+    current_ = r;
+    return;
+  }
+  double gradient_norm = 0.0;
+  int dominant = -1;
+  const Vec2 along = descent_direction(point_, &gradient_norm, &dominant);
+  if (gradient_norm < options_.min_gradient) {
+    stuck_ = true;  // an exact equilibrium away from the target
+    r.mode = ReferenceMode::stuck;
+    r.pose = {point_.x, point_.y, heading_};
+    current_ = r;
+    return;
+  }
+  // The turn and speed of the next step (see the header).
+  const double delta = wrap_angle(std::atan2(along.y, along.x) - heading_);
+  omega_ = std::clamp(delta / dt, -options_.max_turn_rate, options_.max_turn_rate);
+  v_ = options_.speed * std::max(0.0, std::cos(delta));
+  r.omega = omega_;
+  r.v = v_;
+  r.pose = {point_.x, point_.y, heading_};
+  r.mode = dominant < 0 ? ReferenceMode::to_target : ReferenceMode::trajectory;
+  r.obstacle = dominant;
+  current_ = r;
+}
+
+}  // namespace lcform::planners
