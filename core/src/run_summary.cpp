@@ -153,8 +153,11 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
       std::snprintf(line, sizeof line, "  l(%s,%s)   set-point %.4f m: RMS error %.3g mm, max %.3g mm\n", l.c_str(),
                     f.c_str(), c.setpoint, 1e3 * c.rms_error, 1e3 * c.max_error);
     } else {
+      // Set-points are printed in [0, 360) as scenario files give them (psi12 = 260, not -100).
+      double setpoint_deg = rad_to_deg(c.setpoint);
+      if (setpoint_deg < 0.0) setpoint_deg += 360.0;
       std::snprintf(line, sizeof line, "  psi(%s,%s) set-point %.2f deg: RMS error %.3g deg, max %.3g deg\n",
-                    l.c_str(), f.c_str(), rad_to_deg(c.setpoint), rad_to_deg(c.rms_error), rad_to_deg(c.max_error));
+                    l.c_str(), f.c_str(), setpoint_deg, rad_to_deg(c.rms_error), rad_to_deg(c.max_error));
     }
     o << line;
   }
@@ -165,8 +168,14 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
     min_robot = std::min(min_robot, r.min_robot_clearance);
   }
   if (std::isfinite(min_obstacle) || std::isfinite(min_robot)) {
-    std::snprintf(line, sizeof line, "  min clearance: robot-obstacle %.3f m, robot-robot %.3f m\n", min_obstacle, min_robot);
-    o << line;
+    // "none" where there is nothing to clear (no obstacle, or a single robot).
+    auto clearance = [](double c) {
+      char text[32];
+      if (std::isfinite(c)) std::snprintf(text, sizeof text, "%.3f m", c);
+      else std::snprintf(text, sizeof text, "none");
+      return std::string(text);
+    };
+    o << "  min clearance: robot-obstacle " << clearance(min_obstacle) << ", robot-robot " << clearance(min_robot) << "\n";
   }
   if (safety.collision_steps > 0) {
     std::snprintf(line, sizeof line, "  collision: %lld steps, first at %.3f s (%lld seen only by the continuous check)\n",
