@@ -11,6 +11,7 @@ endif()
 
 option(LCFORM_BUILD_TESTS "Build the test suite" ON)
 option(LCFORM_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
+option(LCFORM_BUILD_FUZZERS "Build the libFuzzer targets (clang only, see quickstart.sh fuzz)" OFF)
 
 # Every dependency comes from Debian 12's packages (see README.md, quick start).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -9,8 +9,10 @@ add_library(lcform_core
   src/yaml_reader.cpp
   src/overrides.cpp
   src/scenario_loader.cpp
+  src/scenario_checks.cpp
   src/scenario_writer.cpp
   src/simulator.cpp
+  src/faults.cpp
   src/recorder.cpp
   src/run_summary.cpp
 )

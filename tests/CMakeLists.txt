@@ -12,3 +12,8 @@ foreach(source ${LCFORM_TEST_SOURCES})
     LCFORM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# libFuzzer targets (clang only; see tests/fuzz/CMakeLists.txt and `./quickstart.sh fuzz`).
+if(LCFORM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

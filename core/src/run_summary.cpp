@@ -12,7 +12,14 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       last_pose_(simulator.scenario().robots.size()),
       constraint_acc_(simulator.constraint_labels().size()),
       final_error_(simulator.constraint_labels().size(), 0.0),
-      setpoint_(simulator.constraint_labels().size(), 0.0) {}
+      setpoint_(simulator.constraint_labels().size(), 0.0),
+      constraint_ended_(simulator.constraint_labels().size()),
+      fault_steps_(simulator.scenario().robots.size(), 0) {
+  // Room for every fallback event, so that the run does not allocate.
+  const std::size_t events = simulator.scenario().robots.size() * (simulator.scenario().faults.dropouts.size() + 1);
+  fallback_l_.reserve(events);
+  fallback_psi_.reserve(events);
+}
 
 void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame) {
   const std::size_t n = frame.robots.size();
@@ -23,6 +30,7 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     last_pose_[i] = rf.pose;
     if (rf.limit_flags != kLimitNone) ++m.limited_steps;
     if (rf.singular) ++m.singular_steps;
+    if (rf.fault_flags != 0) ++fault_steps_[i];
     // Safety: one source, the probe's samples (FCL for obstacles).
     const SafetySample& safety = rf.safety;
     if (safety.obstacle >= 0 && safety.obstacle_clearance < m.min_obstacle_clearance) {
@@ -79,7 +87,27 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     const double err = labels[c].kind == ConstraintKind::bearing ? wrap_angle(s.value - s.setpoint) : s.value - s.setpoint;
     final_error_[c] = err;
     setpoint_[c] = s.setpoint;
+    // A follower that dropped out or fell back no longer keeps this constraint.
+    if (frame.robots[static_cast<std::size_t>(labels[c].follower)].fault_flags & (kFaultDropped | kFaultFallback)) {
+      if (!constraint_ended_[c]) constraint_ended_[c] = frame.t;
+      continue;
+    }
     if (settled) constraint_acc_[c].add(err);
+  }
+  if (const FaultModel* faults = simulator.faults()) {
+    const auto& events = faults->fallback_events();
+    while (fallback_l_.size() < events.size()) {
+      fallback_l_.emplace_back();
+      fallback_psi_.emplace_back();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const int e = faults->active_fallback(i);
+      if (e < 0 || !settled || !(frame.robots[i].fault_flags & kFaultFallback)) continue;
+      const FallbackEvent& ev = events[static_cast<std::size_t>(e)];
+      const ConstraintSample* fs = faults->fallback_samples(i);
+      fallback_l_[static_cast<std::size_t>(e)].add(fs[0].value - ev.l);
+      fallback_psi_[static_cast<std::size_t>(e)].add(wrap_angle(fs[1].value - ev.psi));
+    }
   }
 }
 
@@ -126,7 +154,27 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     m.rms_error = constraint_acc_[c].rms();
     m.max_error = constraint_acc_[c].max_abs;
     m.final_error = final_error_[c];
+    m.ended = constraint_ended_[c];
     s.constraints.push_back(m);
+  }
+  if (const FaultModel* faults = simulator.faults()) {
+    s.faults.active = true;
+    s.faults.fault_steps = fault_steps_;
+    s.faults.dropouts = faults->dropout_events();
+    const auto& events = faults->fallback_events();
+    for (std::size_t e = 0; e < events.size(); ++e) {
+      FallbackMetrics f;
+      f.event = events[e];
+      if (e < fallback_l_.size()) {
+        f.rms_l_error = fallback_l_[e].rms();
+        f.max_l_error = fallback_l_[e].max_abs;
+        f.rms_psi_error = fallback_psi_[e].rms();
+        f.max_psi_error = fallback_psi_[e].max_abs;
+      }
+      s.faults.fallbacks.push_back(f);
+    }
+  } else {
+    s.faults.fault_steps.assign(robots_.size(), 0);
   }
   return s;
 }
@@ -181,6 +229,21 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
     std::snprintf(line, sizeof line, "  collision: %lld steps, first at %.3f s (%lld seen only by the continuous check)\n",
                   static_cast<long long>(safety.collision_steps), safety.first_collision_time.value_or(0.0),
                   static_cast<long long>(safety.swept_collision_steps));
+    o << line;
+  }
+  for (const DropoutEvent& d : faults.dropouts) {
+    std::snprintf(line, sizeof line, "  dropout: '%s' %s at t = %.3f s\n",
+                  scenario.robots[static_cast<std::size_t>(d.robot)].name.c_str(),
+                  d.mode == DropoutMode::leave ? "left" : "stopped", d.time);
+    o << line;
+  }
+  for (const FallbackMetrics& f : faults.fallbacks) {
+    std::snprintf(line, sizeof line,
+                  "  fallback: '%s' lost '%s' at t = %.3f s, keeps (l %.4f m, psi %.2f deg) to '%s': max error %.3g mm, %.3g deg\n",
+                  scenario.robots[static_cast<std::size_t>(f.event.follower)].name.c_str(),
+                  scenario.robots[static_cast<std::size_t>(f.event.lost)].name.c_str(), f.event.time, f.event.l,
+                  rad_to_deg(f.event.psi), scenario.robots[static_cast<std::size_t>(f.event.leader)].name.c_str(),
+                  1e3 * f.max_l_error, rad_to_deg(f.max_psi_error));
     o << line;
   }
   std::snprintf(line, sizeof line,

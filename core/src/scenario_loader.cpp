@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include "lcform/core/scenario_io.hpp"
+#include "scenario_checks.hpp"
 #include "yaml_reader.hpp"
 
 namespace lcform {
@@ -21,10 +23,9 @@ using detail::child_key;
 using detail::index_key;
 using detail::YamlReader;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
-                                           "robots", "robot_defaults", "leader", "formation"};
+                                           "robots", "robot_defaults", "leader", "formation", "faults"};
 const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel_separation", "limits"};
 const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
                                              "wheel_speed_max"};
@@ -114,6 +115,7 @@ class Loader {
   void read_followers(const YAML::Node& node, const std::string& key);
   void read_preset(const YAML::Node& node, const std::string& key);
   std::optional<int> robot_index(const YAML::Node& node, const std::string& key);
+  bool check_graph(std::vector<int>* entry_of);
   void place_and_check();
 
   YamlReader& r_;
@@ -122,6 +124,7 @@ class Loader {
   Scenario sc_;
   std::vector<RobotDraft> drafts_;
   bool formation_is_preset_ = false;
+  detail::CheckContext checks_;  // keys of the laws, the preset's values: for the physical checks
 };
 
 void Loader::read_simulation(const YAML::Node& node) {
@@ -383,6 +386,7 @@ void Loader::read_followers(const YAML::Node& node, const std::string& key) {
                  &leaders);
     }
     sc_.followers.push_back(cfg);
+    checks_.law_key.push_back(child_key(fkey, "law"));
   }
 }
 
@@ -423,7 +427,12 @@ void Loader::read_preset(const YAML::Node& node, const std::string& key) {
              &node);
     return;
   }
-  if (r_.ok()) sc_.followers = preset.expand(values, registry_.formations);
+  if (!r_.ok()) return;
+  sc_.followers = preset.expand(values, registry_.formations);
+  checks_.law_key.assign(sc_.followers.size(), "formation");
+  checks_.preset = true;
+  checks_.preset_params = preset.params;
+  checks_.preset_values = values;
 }
 
 void Loader::read_formation(const YAML::Node& node) {
@@ -447,11 +456,14 @@ void Loader::read_formation(const YAML::Node& node) {
   }
 }
 
-void Loader::place_and_check() {
+/// The formation graph: exactly one entry per follower robot, each leader
+/// before its follower in `robots` (so no cycles). Fills `entry_of` (robot ->
+/// entry of Scenario::followers); false if the graph is broken.
+bool Loader::check_graph(std::vector<int>* entry_of) {
   const int n = static_cast<int>(drafts_.size());
-  // The graph: exactly one entry per follower robot, leaders before it.
-  std::vector<int> entry_of(static_cast<std::size_t>(n), -1);
+  entry_of->assign(static_cast<std::size_t>(n), -1);
   const std::string fkey = formation_is_preset_ ? "formation.preset" : "formation.followers";
+  auto name = [&](int robot) { return "'" + drafts_[static_cast<std::size_t>(robot)].spec.name + "'"; };
   for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
     const FollowerConfig& f = sc_.followers[i];
     const std::string key = index_key(fkey, i);
@@ -460,68 +472,227 @@ void Loader::place_and_check() {
       r_.error(key + ".robot", ErrorKind::infeasible, "robots[0] is the leader and follows no one");
       continue;
     }
-    if (entry_of[static_cast<std::size_t>(f.robot)] >= 0) {
-      r_.error(key + ".robot", ErrorKind::infeasible, "robot '" + drafts_[static_cast<std::size_t>(f.robot)].spec.name + "' has two entries");
+    if ((*entry_of)[static_cast<std::size_t>(f.robot)] >= 0) {
+      r_.error(key + ".robot", ErrorKind::infeasible, "robot " + name(f.robot) + " has two entries");
       continue;
     }
-    entry_of[static_cast<std::size_t>(f.robot)] = static_cast<int>(i);
+    (*entry_of)[static_cast<std::size_t>(f.robot)] = static_cast<int>(i);
+  }
+  // The leaders of each robot (its first entry), to name a cycle by its robots.
+  std::vector<std::vector<int>> leaders_of(static_cast<std::size_t>(n));
+  for (int robot = 1; robot < n; ++robot)
+    if (const int e = (*entry_of)[static_cast<std::size_t>(robot)]; e >= 0)
+      leaders_of[static_cast<std::size_t>(robot)] = sc_.followers[static_cast<std::size_t>(e)].leaders;
+  // A path from `from` along "follows" to `to`, as robot names (depth-first).
+  std::function<bool(int, int, std::vector<int>&, std::vector<char>&)> path =
+      [&](int from, int to, std::vector<int>& trail, std::vector<char>& seen) {
+        trail.push_back(from);
+        if (from == to) return true;
+        if (!seen[static_cast<std::size_t>(from)]) {
+          seen[static_cast<std::size_t>(from)] = 1;
+          for (int next : leaders_of[static_cast<std::size_t>(from)])
+            if (path(next, to, trail, seen)) return true;
+        }
+        trail.pop_back();
+        return false;
+      };
+  for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
+    const FollowerConfig& f = sc_.followers[i];
+    if (f.robot <= 0) continue;
     for (int leader : f.leaders) {
-      if (leader >= f.robot)
-        r_.error(key + ".leaders", ErrorKind::infeasible,
-                 "leader '" + drafts_[static_cast<std::size_t>(leader)].spec.name +
-                     "' does not come before its follower in `robots` (the graph must be ordered, without cycles)");
+      if (leader < f.robot) continue;
+      const std::string key = index_key(fkey, i) + ".leaders";
+      std::vector<int> trail{f.robot};
+      std::vector<char> seen(static_cast<std::size_t>(n), 0);
+      if (leader == f.robot) {
+        r_.error(key, ErrorKind::infeasible,
+                 "robot " + name(f.robot) + " follows itself: a loop in the formation graph (a follower's leaders are other robots, before it in `robots`)");
+      } else if (path(leader, f.robot, trail, seen)) {
+        std::string cycle;
+        for (std::size_t k = 0; k + 1 < trail.size(); ++k)
+          cycle += name(trail[k]) + " follows " + name(trail[k + 1]) + (k + 2 < trail.size() ? ", " : "");
+        r_.error(key, ErrorKind::infeasible,
+                 "the formation graph has a cycle: " + cycle + "; every follower's leaders must come before it in `robots`");
+      } else {
+        r_.error(key, ErrorKind::infeasible,
+                 "leader " + name(leader) + " does not come before its follower " + name(f.robot) +
+                     " in `robots` (the graph must be ordered, without cycles)");
+      }
     }
   }
   for (int i = 1; i < n; ++i) {
-    if (entry_of[static_cast<std::size_t>(i)] < 0)
-      r_.error(fkey, ErrorKind::missing_key, "robot '" + drafts_[static_cast<std::size_t>(i)].spec.name + "' has no formation law");
+    if ((*entry_of)[static_cast<std::size_t>(i)] < 0)
+      r_.error(fkey, ErrorKind::missing_key, "robot " + name(i) + " has no formation law");
   }
+  return r_.ok();
+}
+
+void Loader::place_and_check() {
+  const int n = static_cast<int>(drafts_.size());
+  std::vector<int> entry_of;
+  if (!check_graph(&entry_of)) return;
+
+  // Order followers (and their keys) by robot.
+  std::vector<FollowerConfig> ordered;
+  std::vector<std::string> keys;
+  for (int i = 1; i < n; ++i) {
+    const auto e = static_cast<std::size_t>(entry_of[static_cast<std::size_t>(i)]);
+    ordered.push_back(sc_.followers[e]);
+    keys.push_back(checks_.law_key[e]);
+  }
+  sc_.followers = ordered;
+  checks_.law_key = keys;
+  checks_.registry = &registry_;
+  for (const RobotDraft& d : drafts_) {
+    sc_.robots.push_back(d.spec);
+    checks_.on_setpoints.push_back(d.on_setpoints);
+  }
+
+  // Set-points no start can meet, then the gains against dt.
+  detail::check_setpoint_geometry(r_, sc_, checks_);
+  detail::check_gains(r_, sc_, checks_);
   if (!r_.ok()) return;
 
-  // Order followers by robot, and place those that start on their set-points.
-  std::vector<FollowerConfig> ordered;
-  for (int i = 1; i < n; ++i) ordered.push_back(sc_.followers[static_cast<std::size_t>(entry_of[static_cast<std::size_t>(i)])]);
-  sc_.followers = ordered;
+  // Place those that start on their set-points, in robot order (leaders first).
   for (const FollowerConfig& f : sc_.followers) {
     RobotDraft& d = drafts_[static_cast<std::size_t>(f.robot)];
     if (!d.on_setpoints) continue;
     auto law = registry_.formations.find(f.law.type)->create(f.law.params);
     law->setup(FollowerGeometry{d.spec.head_offset});
     std::vector<Pose> leader_poses;
-    for (int leader : f.leaders) leader_poses.push_back(drafts_[static_cast<std::size_t>(leader)].spec.initial_pose);
+    for (int leader : f.leaders) leader_poses.push_back(sc_.robots[static_cast<std::size_t>(leader)].initial_pose);
     const auto placed = law->place_on_setpoints(leader_poses, leader_poses.front().theta, d.mirror);
     if (!placed) {
       r_.error(index_key("robots", static_cast<std::size_t>(f.robot)) + ".pose", ErrorKind::infeasible,
-               "no pose of '" + d.spec.name + "' meets its set-points (mind that l runs from a leader's centre to the follower's head, d = " +
-                   std::to_string(d.spec.head_offset) + " m)",
+               "no pose of '" + d.spec.name + "' with its leader's heading meets its set-points from where its leaders start "
+               "(mind that l runs from a leader's centre to the follower's head, d = " + std::to_string(d.spec.head_offset) + " m)",
                &d.node);
     } else {
-      d.spec.initial_pose = *placed;
+      sc_.robots[static_cast<std::size_t>(f.robot)].initial_pose = *placed;
     }
   }
-  for (const RobotDraft& d : drafts_) sc_.robots.push_back(d.spec);
   if (!r_.ok()) return;
+  detail::check_start(r_, sc_, checks_);
+}
 
-  // Physical feasibility of the start.
-  for (int i = 0; i < n; ++i) {
-    const RobotSpec& a = sc_.robots[static_cast<std::size_t>(i)];
-    const Vec2 pa{a.initial_pose.x, a.initial_pose.y};
-    const std::string key = index_key("robots", static_cast<std::size_t>(i)) + ".pose";
-    for (const Obstacle& o : sc_.world.obstacles) {
-      if (surface_distance(o, pa) <= a.radius)
-        r_.error(key, ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'");
-    }
-    for (int j = 0; j < i; ++j) {
-      const RobotSpec& b = sc_.robots[static_cast<std::size_t>(j)];
-      if (norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y}) <= a.radius + b.radius)
-        r_.error(key, ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
+/// The `faults:` section (README "Faults"): every fault off unless set here.
+void read_faults(YamlReader& r, const YAML::Node& node, const std::vector<std::string>& robots, Scenario* sc) {
+  if (!node || node.IsNull()) return;
+  if (!r.check_map(node, "faults", {"sensing", "actuation", "communication", "dropouts"})) return;
+  FaultConfig& f = sc->faults;
+  const double dt = sc->simulation.dt;
+  // A delay is held in a ring buffer of delay / dt steps.
+  auto check_delay = [&](const YAML::Node& map, const std::string& key, const char* name, double value) {
+    if (dt > 0.0 && value / dt > 1e6)
+      r.error(child_key(key, name), ErrorKind::out_of_range, "more than 1e6 time steps: shorten it or raise dt", &map);
+  };
+  if (const YAML::Node s = node["sensing"]) {
+    const std::string key = "faults.sensing";
+    if (r.check_map(s, key, {"pose_noise_std", "rate", "latency", "drop_probability"})) {
+      SensingFaults& c = f.sensing;
+      if (const YAML::Node n = s["pose_noise_std"]) {
+        const std::string nkey = child_key(key, "pose_noise_std");
+        if (n.IsSequence()) {
+          if (const auto v = r.numbers(n, nkey, 3)) {
+            for (std::size_t i = 0; i < 3; ++i) {
+              if ((*v)[i] < 0.0)
+                r.error(index_key(nkey, i), ErrorKind::out_of_range, "a standard deviation must be >= 0", &n);
+              else
+                c.pose_noise_std[i] = (*v)[i];
+            }
+          }
+        } else if (n.IsMap()) {
+          r.check_map(n, nkey, {"position", "heading", "heading_deg"});
+          double position = 0.0, heading = 0.0, heading_deg = 0.0;
+          r.optional_number(n, nkey, "position", Range::non_negative(), &position);
+          if (n["heading"] && n["heading_deg"]) {
+            r.error(child_key(nkey, "heading_deg"), ErrorKind::infeasible, "give either heading (radians) or heading_deg", &n);
+          } else if (n["heading_deg"]) {
+            r.optional_number(n, nkey, "heading_deg", Range::closed(0.0, 180.0), &heading_deg);
+            heading = deg_to_rad(heading_deg);
+          } else {
+            r.optional_number(n, nkey, "heading", Range::closed(0.0, kPi), &heading);
+          }
+          c.pose_noise_std = {position, position, heading};
+        } else {
+          r.error(nkey, ErrorKind::wrong_type,
+                  "expected [x_m, y_m, theta_rad] or {position: m, heading_deg: deg}", &n);
+        }
+      }
+      r.optional_number(s, key, "rate", Range::non_negative(), &c.rate);
+      if (c.rate > 0.0 && dt > 0.0 && c.rate * dt > 1.0 + 1e-9)
+        r.error(child_key(key, "rate"), ErrorKind::out_of_range,
+                "faster than the control rate 1/dt = " + std::to_string(1.0 / dt) +
+                    " Hz: give at most that, or 0 for a frame every step",
+                &s);
+      r.optional_number(s, key, "latency", Range::non_negative(), &c.latency);
+      check_delay(s, key, "latency", c.latency);
+      r.optional_number(s, key, "drop_probability", Range::closed(0.0, 1.0), &c.drop_probability);
     }
   }
-  if (sc_.world.target) {
-    for (const Obstacle& o : sc_.world.obstacles) {
-      if (surface_distance(o, *sc_.world.target) <= 0.0)
-        r_.error("world.target", ErrorKind::infeasible, "the target lies inside obstacle '" + o.name + "'");
+  if (const YAML::Node a = node["actuation"]) {
+    const std::string key = "faults.actuation";
+    if (r.check_map(a, key, {"wheel_speed_max", "dead_band", "delay"})) {
+      ActuationFaults& c = f.actuation;
+      r.optional_number(a, key, "wheel_speed_max", Range::positive(), &c.wheel_speed_max);
+      r.optional_number(a, key, "dead_band", Range::non_negative(), &c.dead_band);
+      if (c.dead_band > 0.0 && !(c.dead_band < c.wheel_speed_max))
+        r.error(child_key(key, "dead_band"), ErrorKind::out_of_range, "must be below wheel_speed_max", &a);
+      r.optional_number(a, key, "delay", Range::non_negative(), &c.delay);
+      check_delay(a, key, "delay", c.delay);
     }
+  }
+  if (const YAML::Node m = node["communication"]) {
+    const std::string key = "faults.communication";
+    if (r.check_map(m, key, {"latency", "drop_probability", "on_loss"})) {
+      CommunicationFaults& c = f.communication;
+      r.optional_number(m, key, "latency", Range::non_negative(), &c.latency);
+      check_delay(m, key, "latency", c.latency);
+      r.optional_number(m, key, "drop_probability", Range::closed(0.0, 1.0), &c.drop_probability);
+      if (const YAML::Node n = m["on_loss"]) {
+        if (const auto v = r.text(n, child_key(key, "on_loss"))) {
+          if (*v == "hold") c.on_loss = CommandLoss::hold;
+          else if (*v == "estimate") c.on_loss = CommandLoss::estimate;
+          else r.error(child_key(key, "on_loss"), ErrorKind::out_of_range, "must be hold or estimate, got '" + *v + "'", &n);
+        }
+      }
+    }
+  }
+  const YAML::Node drops = node["dropouts"];
+  if (!drops || drops.IsNull() || !r.check_sequence(drops, "faults.dropouts")) return;
+  for (std::size_t i = 0; i < drops.size(); ++i) {
+    const YAML::Node d = drops[i];
+    const std::string key = index_key("faults.dropouts", i);
+    if (!r.check_map(d, key, {"robot", "time", "mode"})) continue;
+    Dropout out;
+    if (const YAML::Node n = d["robot"]) {
+      if (const auto name = r.text(n, child_key(key, "robot"))) {
+        const auto it = std::find(robots.begin(), robots.end(), *name);
+        if (it == robots.end()) {
+          std::string reason = "no robot named '" + *name + "'";
+          if (const auto guess = detail::closest_match(*name, robots)) reason += " (did you mean '" + *guess + "'?)";
+          r.error(child_key(key, "robot"), ErrorKind::infeasible, reason, &n);
+        } else if (it == robots.begin()) {
+          r.error(child_key(key, "robot"), ErrorKind::infeasible, "the leader (robots[0]) cannot drop out; only followers", &n);
+        } else {
+          out.robot = static_cast<int>(it - robots.begin());
+          for (const Dropout& e : f.dropouts)
+            if (e.robot == out.robot)
+              r.error(child_key(key, "robot"), ErrorKind::infeasible, "robot '" + *name + "' already drops out", &n);
+        }
+      }
+    } else {
+      r.error(child_key(key, "robot"), ErrorKind::missing_key, "required: the follower's name", &d);
+    }
+    if (const auto t = r.required_number(d, key, "time", Range::non_negative())) out.time = *t;
+    if (const YAML::Node n = d["mode"]) {
+      if (const auto v = r.text(n, child_key(key, "mode"))) {
+        if (*v == "stop") out.mode = DropoutMode::stop;
+        else if (*v == "leave") out.mode = DropoutMode::leave;
+        else r.error(child_key(key, "mode"), ErrorKind::out_of_range, "must be stop or leave, got '" + *v + "'", &n);
+      }
+    }
+    if (out.robot > 0) f.dropouts.push_back(out);
   }
 }
 
@@ -559,6 +730,11 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
       sc_.tracking = *s;
   }
   read_formation(root["formation"]);
+  {
+    std::vector<std::string> names;
+    for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+    read_faults(r_, root["faults"], names, &sc_);
+  }
   if (!r_.ok()) return sc_;
   place_and_check();
   if (!sc_.reference.type.empty() && r_.ok()) {
@@ -566,6 +742,7 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
     if (generator->specs().needs_target && !sc_.world.target)
       r_.error("world.target", ErrorKind::missing_key, "reference '" + sc_.reference.type + "' needs a target");
   }
+  if (!sc_.reference.type.empty() && r_.ok()) detail::check_reference_setup(r_, sc_, checks_);
   return sc_;
 }
 
@@ -582,10 +759,22 @@ Scenario load_scenario_text(const std::string& text, const std::string& file_nam
   }
   std::set<std::string> overridden;
   for (const Override& o : options.overrides) overridden.insert(o.path);
-  apply_overrides(root, options.overrides, file_name);
   YamlReader reader(file_name, overridden);
-  Loader loader(reader, registry, overridden);
-  Scenario scenario = loader.load(root, options);
+  Scenario scenario;
+  try {
+    apply_overrides(root, options.overrides, file_name);
+    Loader loader(reader, registry, overridden);
+    scenario = loader.load(root, options);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's other exceptions (a subscript or conversion the loader did
+    // not foresee on a strange tree): still a problem of the file, never a crash.
+    ScenarioIssue issue{file_name, "", ErrorKind::wrong_type, "unexpected YAML structure: " + e.msg, -1, -1};
+    if (!e.mark.is_null()) {
+      issue.line = e.mark.line + 1;
+      issue.column = e.mark.column + 1;
+    }
+    reader.issues().push_back(issue);
+  }
   if (!reader.ok()) throw ScenarioError(reader.issues());
   scenario.source = file_name;
   return scenario;

@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "lcform/core/faults.hpp"
 #include "lcform/core/scenario_io.hpp"
 
 namespace lcform {
@@ -127,6 +128,34 @@ std::string write_scenario_yaml(const Scenario& sc) {
       emit_strategy(out, f.law);
       out << YAML::EndMap;
     }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  // Faults: written only when one is on, so a file without faults resolves as before.
+  if (sc.faults.any()) {
+    const FaultConfig& f = sc.faults;
+    out << YAML::Key << "faults" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "pose_noise_std" << YAML::Value << YAML::Flow << YAML::BeginSeq << f.sensing.pose_noise_std[0]
+        << f.sensing.pose_noise_std[1] << f.sensing.pose_noise_std[2] << YAML::EndSeq;
+    out << YAML::Key << "rate" << YAML::Value << f.sensing.rate;
+    out << YAML::Key << "latency" << YAML::Value << f.sensing.latency;
+    out << YAML::Key << "drop_probability" << YAML::Value << f.sensing.drop_probability;
+    out << YAML::EndMap;
+    out << YAML::Key << "actuation" << YAML::Value << YAML::BeginMap;
+    emit_limit(out, "wheel_speed_max", f.actuation.wheel_speed_max);  // absent: no saturation
+    out << YAML::Key << "dead_band" << YAML::Value << f.actuation.dead_band;
+    out << YAML::Key << "delay" << YAML::Value << f.actuation.delay;
+    out << YAML::EndMap;
+    out << YAML::Key << "communication" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "latency" << YAML::Value << f.communication.latency;
+    out << YAML::Key << "drop_probability" << YAML::Value << f.communication.drop_probability;
+    out << YAML::Key << "on_loss" << YAML::Value << std::string(to_string(f.communication.on_loss));
+    out << YAML::EndMap;
+    out << YAML::Key << "dropouts" << YAML::Value << YAML::BeginSeq;
+    for (const Dropout& d : f.dropouts)
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "robot" << YAML::Value
+          << sc.robots[static_cast<std::size_t>(d.robot)].name << YAML::Key << "time" << YAML::Value << d.time
+          << YAML::Key << "mode" << YAML::Value << std::string(to_string(d.mode)) << YAML::EndMap;
     out << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndMap;

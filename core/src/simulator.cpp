@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lcform/core/faults.hpp"
+
 namespace lcform {
 
 Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
@@ -30,6 +32,8 @@ Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
   }
   leader_buffer_.resize(max_leaders);
   frame_.constraints.resize(labels_.size());
+  // Faults in the loop: only when the scenario has any (else the step is unchanged, bit for bit).
+  if (scenario_.faults.any()) faults_ = std::make_unique<FaultModel>(scenario_, registry);
 
   // r_r of seed eq. 15 for the whole formation: a disc about the leader's
   // centre covering every robot's footprint at the start.
@@ -58,8 +62,10 @@ void Simulator::compute_controls() {
 
   // Leader: reference, tracking law, limits.
   const RobotSpec& leader_spec = scenario_.robots[0];
-  const Reference ref = reference_->reference(t, poses_[0]);
-  const TrackingOutput tracked = tracking_->command(poses_[0], ref);
+  if (faults_) faults_->begin_step(step_, poses_);  // dropouts, and every robot's sensed pose
+  const Pose& leader_seen = faults_ ? faults_->sensed(0) : poses_[0];
+  const Reference ref = reference_->reference(t, leader_seen);
+  const TrackingOutput tracked = tracking_->command(leader_seen, ref);
   {
     RobotFrame& rf = frame_.robots[0];
     const LimitedTwist_<double> limited =
@@ -70,6 +76,10 @@ void Simulator::compute_controls() {
     rf.limit_flags = limited.flags;
     rf.singular = false;
     rf.wheels = to_wheels(limited.applied, leader_spec.half_wheel_separation());
+    rf.limited = limited.applied;
+    rf.sensed = leader_seen;
+    rf.fault_flags = 0;
+    if (faults_) faults_->command_sent(0, limited.applied);
   }
   frame_.leader.reference = ref;
   frame_.leader.error = tracked.error;
@@ -81,12 +91,14 @@ void Simulator::compute_controls() {
     const std::size_t j = static_cast<std::size_t>(f.robot);
     for (std::size_t s = 0; s < f.leaders.size(); ++s) {
       const std::size_t i = static_cast<std::size_t>(f.leaders[s]);
-      leader_buffer_[s] = LeaderState{poses_[i], frame_.robots[i].applied};
+      leader_buffer_[s] = faults_ ? faults_->leader_state(j, i) : LeaderState{poses_[i], frame_.robots[i].applied};
     }
     const std::span<const LeaderState> leaders(leader_buffer_.data(), f.leaders.size());
     const std::span<ConstraintSample> samples(frame_.constraints.data() + constraint_offset_[k],
                                               static_cast<std::size_t>(laws_[k]->num_constraints()));
-    const FormationOutput out = laws_[k]->command(poses_[j], leaders, samples);
+    const Pose& self_seen = faults_ ? faults_->sensed(j) : poses_[j];
+    FormationOutput out = laws_[k]->command(self_seen, leaders, samples);
+    if (faults_) out = faults_->follower_command(k, out);  // dropped: zero; lost a leader: the fallback law
     const RobotSpec& spec = scenario_.robots[j];
     const LimitedTwist_<double> limited =
         apply_limits(out.command, previous_applied_[j], dt_, spec.limits, spec.half_wheel_separation());
@@ -97,7 +109,14 @@ void Simulator::compute_controls() {
     rf.limit_flags = limited.flags;
     rf.singular = out.singular;
     rf.wheels = to_wheels(limited.applied, spec.half_wheel_separation());
+    rf.limited = limited.applied;
+    rf.sensed = self_seen;
+    rf.fault_flags = 0;
+    if (faults_) faults_->command_sent(j, limited.applied);
   }
+  // Actuation faults: what the wheels do with each limited command (sets applied).
+  if (faults_)
+    for (std::size_t i = 0; i < frame_.robots.size(); ++i) faults_->actuate(i, frame_.robots[i]);
 }
 
 // Status precedence, from the first that applies:
@@ -118,7 +137,11 @@ void Simulator::conclude_step() {
       return;  // nothing to measure
     }
   }
-  if (probe_ != nullptr && probe_->measure(frame_) && !first_collision_time_) first_collision_time_ = t;
+  if (probe_ != nullptr) {
+    bool collided = probe_->measure(frame_);
+    if (faults_) collided = faults_->remove_left_robots(frame_, collided);  // robots that left are not obstacles
+    if (collided && !first_collision_time_) first_collision_time_ = t;
+  }
   if (status_ != RunStatus::running) return;
   if (first_collision_time_ && scenario_.simulation.stop_on_collision) {
     status_ = RunStatus::collision;
@@ -167,7 +190,7 @@ void Simulator::integrate() {
   const Integrator method = scenario_.simulation.integrator;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     poses_[i] = lcform::integrate(method, poses_[i], frame_.robots[i].applied, dt_);
-    previous_applied_[i] = frame_.robots[i].applied;
+    previous_applied_[i] = frame_.robots[i].limited;  // the drive limits act on what the robot sent
   }
   reference_->advance(time(), dt_);
   ++step_;

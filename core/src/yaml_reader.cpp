@@ -82,7 +82,11 @@ bool YamlReader::check_map(const YAML::Node& node, const std::string& key, const
     return false;
   }
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    if (!item.first.IsScalar()) {
+      error(key, ErrorKind::wrong_type, "a key of this map is " + type_name(item.first) + ", not a name", &item.first);
+      continue;
+    }
+    const std::string name = item.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
       std::string reason = "'" + name + "' is not a key here";
       if (const auto guess = closest_match(name, allowed)) reason += " (did you mean '" + *guess + "'?)";

@@ -1,11 +1,19 @@
 #include "lcform/experiments/commands.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/compare_suite.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
+#include "lcform/tuning/tuning_problem.hpp"
+#include "lcform/tuning/tuning_spec.hpp"
 
 namespace lcform::experiments {
 
@@ -49,16 +57,60 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   return (s == RunStatus::reached || s == RunStatus::completed) ? 0 : 3;
 }
 
+namespace {
+
+enum class FileKind { scenario, suite, tuning };
+
+/// What a file is, by its top-level keys: a suite has methods or families, a
+/// tuning file parameters, train or test; anything else is read as a scenario
+/// (whose loader then reports what is wrong with it).
+FileKind file_kind(const std::string& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    const YAML::Node root = YAML::Load(text.str());
+    if (!root.IsMap()) return FileKind::scenario;
+    if (root["methods"] || root["families"]) return FileKind::suite;
+    if (root["parameters"] || root["train"] || root["test"]) return FileKind::tuning;
+  } catch (const YAML::Exception&) {
+  }
+  return FileKind::scenario;
+}
+
+}  // namespace
+
 int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err) {
   try {
-    const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt));
-    out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
-        << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
-    return 0;
+    switch (file_kind(file)) {
+      case FileKind::suite: {
+        SuiteLoadOptions options;
+        for (const std::string& s : sets) options.overrides.push_back(parse_override(s));
+        const Suite suite = load_suite_file(file, strategies(), options);
+        out << file << ": valid suite '" << suite.name << "' (" << suite.methods.size() << " methods, "
+            << suite.families.size() << " families)\n";
+        return 0;
+      }
+      case FileKind::tuning: {
+        std::vector<Override> overrides;
+        for (const std::string& s : sets) overrides.push_back(parse_override(s));
+        const tuning::TuningSpec spec = tuning::load_tuning_file(file, overrides);
+        const tuning::TuningProblem problem = tuning::build_problem(spec, strategies());
+        out << file << ": valid tuning file '" << spec.name << "' (" << problem.parameters.size() << " parameters)\n";
+        return 0;
+      }
+      case FileKind::scenario: {
+        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt));
+        out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
+            << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
+        return 0;
+      }
+    }
   } catch (const ScenarioError& e) {
     print_issues(e, err);
     return 2;
   }
+  return 2;
 }
 
 int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err) {

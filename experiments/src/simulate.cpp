@@ -4,6 +4,7 @@
 // safety probe and the observers), timed here, outside the step.
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 
 #include "lcform/collision/collision_world.hpp"
 #include "lcform/collision/safety_monitor.hpp"
@@ -11,6 +12,30 @@
 #include "lcform/experiments/run.hpp"
 
 namespace lcform::experiments {
+
+std::string trajectory_hash(const Recorder& recorder) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&h](double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int b = 0; b < 8; ++b, bits >>= 8) {
+      h ^= bits & 0xFFu;
+      h *= 1099511628211ull;
+    }
+  };
+  for (const RobotRow& row : recorder.robots()) {
+    add(row.t);
+    add(row.frame.pose.x);
+    add(row.frame.pose.y);
+    add(row.frame.pose.theta);
+    add(row.frame.applied.v);
+    add(row.frame.applied.omega);
+  }
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int i = 15; i >= 0; --i, h >>= 4) out[static_cast<std::size_t>(i)] = digits[h & 0xF];
+  return out;
+}
 
 RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry) {
   using Clock = std::chrono::steady_clock;
@@ -52,6 +77,7 @@ RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry) {
   run.summary.max_step_time = step_time_max;
   run.resolved_yaml = write_scenario_yaml(scenario);
   run.scenario_hash = fnv1a_hex(run.resolved_yaml);
+  run.trajectory_hash = trajectory_hash(*run.recorder);
   return run;
 }
 

@@ -150,6 +150,33 @@ std::string summary_json(const RunResult& run) {
     j["formation"].push_back(e);
   }
   j["counts"] = {{"singular_steps", s.singular_steps}, {"limited_steps", s.limited_steps}};
+
+  // faults: what the faults in the loop did (README "Faults"); constraints of a
+  // follower that dropped out or fell back leave the metrics at formation[].ended.
+  for (std::size_t c = 0; c < s.constraints.size(); ++c)
+    j["formation"][c]["ended"] = s.constraints[c].ended ? nlohmann::json(*s.constraints[c].ended) : nlohmann::json(nullptr);
+  nlohmann::json faults;
+  faults["active"] = s.faults.active;
+  faults["fault_steps"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < sc.robots.size() && i < s.faults.fault_steps.size(); ++i)
+    faults["fault_steps"][sc.robots[i].name] = s.faults.fault_steps[i];
+  faults["dropouts"] = nlohmann::json::array();
+  for (const DropoutEvent& d : s.faults.dropouts)
+    faults["dropouts"].push_back({{"robot", robot_name(d.robot)}, {"time", d.time}, {"mode", std::string(to_string(d.mode))}});
+  faults["fallbacks"] = nlohmann::json::array();
+  for (const FallbackMetrics& f : s.faults.fallbacks)
+    faults["fallbacks"].push_back({{"robot", robot_name(f.event.follower)},
+                                   {"lost", robot_name(f.event.lost)},
+                                   {"leader", robot_name(f.event.leader)},
+                                   {"time", f.event.time},
+                                   {"law", "separation_bearing"},
+                                   {"l", f.event.l},
+                                   {"psi_deg", rad_to_deg(f.event.psi)},
+                                   {"rms_l_error", number(f.rms_l_error)},
+                                   {"max_l_error", number(f.max_l_error)},
+                                   {"rms_psi_error_deg", number(rad_to_deg(f.rms_psi_error))},
+                                   {"max_psi_error_deg", number(rad_to_deg(f.max_psi_error))}});
+  j["faults"] = faults;
   j["timing"] = {{"wall_time", s.wall_time},
                  {"mean_step_time", s.mean_step_time},
                  {"max_step_time", s.max_step_time},
@@ -157,6 +184,8 @@ std::string summary_json(const RunResult& run) {
   j["provenance"] = provenance_json();
   j["provenance"]["seed"] = sc.seed;
   j["provenance"]["scenario_hash"] = run.scenario_hash;
+  // FNV-1a 64 of the recorded poses and applied commands (run.hpp, trajectory_hash).
+  j["provenance"]["trajectory_hash"] = run.trajectory_hash;
   return j.dump(2) + "\n";
 }
 

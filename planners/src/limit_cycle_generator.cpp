@@ -94,6 +94,9 @@ SetupResult LimitCycleGenerator::setup(const PlanningProblem& problem) {
   }
   if (covers.tellp() > 0) result.message = "limit_cycle: covering " + covers.str();
   released_.assign(circles_.size(), 0);  // one flag per covering disc
+  released_list_.clear();
+  released_list_.reserve(circles_.size());
+  build_grid();
 
   point_ = {problem.leader_start.x, problem.leader_start.y};
   heading_ = problem.leader_start.theta;
@@ -134,6 +137,12 @@ void LimitCycleGenerator::clear() {
   obstacle_centres_.clear();
   circles_.clear();
   released_.clear();
+  released_list_.clear();
+  grid_ = DiscGrid{};
+  max_r_v_ = 0.0;
+  max_disc_radius_ = 0.0;
+  seen_.clear();
+  search_ = 0;
   target_ = {};
   point_ = {};
   heading_ = 0.0;
@@ -172,7 +181,94 @@ double LimitCycleGenerator::surface_distance_to(int i) const {
   return norm(point_ - c.center) - c.radius;
 }
 
+void LimitCycleGenerator::build_grid() {
+  grid_ = DiscGrid{};
+  max_r_v_ = 0.0;
+  max_disc_radius_ = 0.0;
+  if (circles_.empty()) return;
+  Vec2 lo = circles_[0].center, hi = lo;
+  for (const AvoidanceCircle& c : circles_) {
+    max_r_v_ = std::max(max_r_v_, c.r_v);
+    max_disc_radius_ = std::max(max_disc_radius_, c.radius);
+    lo = {std::min(lo.x, c.center.x), std::min(lo.y, c.center.y)};
+    hi = {std::max(hi.x, c.center.x), std::max(hi.y, c.center.y)};
+  }
+  if (circles_.size() < options_.grid_min_discs) return;
+  // Cells about one disc each on average, and never smaller than a cycle:
+  // a sample point then looks at no more than 4 x 4 cells.
+  const double n = static_cast<double>(circles_.size());
+  const double area = std::max((hi.x - lo.x) * (hi.y - lo.y), 1e-12);
+  DiscGrid& g = grid_;
+  g.cell = std::max({max_r_v_, std::sqrt(area / n), 1e-6});
+  g.origin = lo;
+  g.nx = static_cast<int>((hi.x - lo.x) / g.cell) + 1;
+  g.ny = static_cast<int>((hi.y - lo.y) / g.cell) + 1;
+  auto cell_of = [&g](Vec2 p) {
+    const int ix = std::clamp(static_cast<int>((p.x - g.origin.x) / g.cell), 0, g.nx - 1);
+    const int iy = std::clamp(static_cast<int>((p.y - g.origin.y) / g.cell), 0, g.ny - 1);
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix);
+  };
+  // Counting sort of the discs into their cells (compressed rows).
+  g.first.assign(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) + 1, 0);
+  for (const AvoidanceCircle& c : circles_) ++g.first[cell_of(c.center) + 1];
+  for (std::size_t k = 1; k < g.first.size(); ++k) g.first[k] += g.first[k - 1];
+  g.items.assign(circles_.size(), -1);
+  std::vector<int> fill(g.first.begin(), g.first.end() - 1);
+  for (int i = 0; i < static_cast<int>(circles_.size()); ++i)
+    g.items[static_cast<std::size_t>(fill[cell_of(circles_[static_cast<std::size_t>(i)].center)]++)] = i;
+  seen_.assign(circles_.size(), 0);
+  search_ = 0;
+}
+
+int LimitCycleGenerator::nearest_disturbing_in_grid() const {
+  const DiscGrid& g = grid_;
+  if (++search_ == 0) {  // the stamps wrapped round: forget them all
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    search_ = 1;
+  }
+  const Vec2 to_target = target_ - point_;
+  const double length = norm(to_target);
+  const Vec2 u = length > 0.0 ? (1.0 / length) * to_target : Vec2{1.0, 0.0};
+  // A disturbing disc's centre lies within r_v of the segment; with its
+  // projection t along the segment it is within r_v + cell / 2 of the sample
+  // nearest to t, so the box of half-side `reach` about that sample holds it.
+  const double reach = max_r_v_ + 0.5 * g.cell + 1e-9 * (1.0 + max_r_v_);
+  const auto samples = static_cast<std::int64_t>(std::ceil(length / g.cell));
+  int best = -1;
+  double best_distance = 0.0;
+  for (std::int64_t k = 0; k <= samples; ++k) {
+    const double along = std::min(static_cast<double>(k) * g.cell, length);
+    // Discs not seen yet project at t >= (k - 1/2) cell: |P - Q| >= t, so their
+    // surface distance is at least that minus the largest radius.
+    if (best >= 0 && (static_cast<double>(k) - 0.5) * g.cell - max_disc_radius_ > best_distance + 1e-9) break;
+    const Vec2 s = point_ + along * u;
+    const int x0 = std::max(0, static_cast<int>(std::floor((s.x - reach - g.origin.x) / g.cell)));
+    const int x1 = std::min(g.nx - 1, static_cast<int>(std::floor((s.x + reach - g.origin.x) / g.cell)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((s.y - reach - g.origin.y) / g.cell)));
+    const int y1 = std::min(g.ny - 1, static_cast<int>(std::floor((s.y + reach - g.origin.y) / g.cell)));
+    for (int iy = y0; iy <= y1; ++iy) {
+      for (int ix = x0; ix <= x1; ++ix) {
+        const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix);
+        for (int k2 = g.first[c]; k2 < g.first[c + 1]; ++k2) {
+          const int i = g.items[static_cast<std::size_t>(k2)];
+          std::uint32_t& stamp = seen_[static_cast<std::size_t>(i)];
+          if (stamp == search_) continue;
+          stamp = search_;
+          if (!disturbs(i)) continue;
+          const double d = surface_distance_to(i);
+          if (best < 0 || d < best_distance || (d == best_distance && i < best)) {  // ties: the lower index
+            best = i;
+            best_distance = d;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
 int LimitCycleGenerator::nearest_disturbing() const {
+  if (grid_.cell > 0.0) return nearest_disturbing_in_grid();
   int best = -1;
   double best_distance = 0.0;
   for (int i = 0; i < static_cast<int>(circles_.size()); ++i) {
@@ -222,8 +318,15 @@ void LimitCycleGenerator::activate(int i) {
 
 void LimitCycleGenerator::update_mode() {
   // Forget a release once P is back on the far side of that obstacle.
-  for (std::size_t i = 0; i < circles_.size(); ++i) {
-    if (released_[i] && !on_target_side(point_, target_, circles_[i].center)) released_[i] = 0;
+  for (std::size_t k = 0; k < released_list_.size();) {
+    const auto i = static_cast<std::size_t>(released_list_[k]);
+    if (on_target_side(point_, target_, circles_[i].center)) {
+      ++k;
+      continue;
+    }
+    released_[i] = 0;
+    released_list_[k] = released_list_.back();
+    released_list_.pop_back();
   }
   // Activation and switching first, then the release test, so that an
   // obstacle activated here (e.g. at a start inside its circle, already on the
@@ -239,6 +342,7 @@ void LimitCycleGenerator::update_mode() {
   }
   if (active_ >= 0 && release_due(active_)) {
     released_[static_cast<std::size_t>(active_)] = 1;
+    released_list_.push_back(active_);  // within the capacity reserved in setup
     active_ = -1;
   }
 }

@@ -107,7 +107,11 @@ class Reader {
   bool map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) {
     if (!n.IsMap()) { error(key, ErrorKind::wrong_type, "expected a map", &n); return false; }
     for (const auto& item : n) {
-      const std::string name = item.first.as<std::string>();
+      if (!item.first.IsScalar()) {
+        error(key, ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &item.first);
+        continue;
+      }
+      const std::string name = item.first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         std::string known;
         for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
@@ -312,8 +316,10 @@ void read_parameters(Reader& r, const YAML::Node& n, std::vector<ParameterSpec>*
 
 }  // namespace
 
-TuningSpec load_tuning_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
-                            const std::vector<Override>& overrides) {
+namespace {
+
+TuningSpec read_tuning(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                       const std::vector<Override>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -338,6 +344,23 @@ TuningSpec load_tuning_text(const std::string& text, const std::string& file_nam
   read_cost(r, root["cost"], &spec.cost);
   if (!r.issues().empty()) throw ScenarioError(r.issues());
   return spec;
+}
+
+}  // namespace
+
+TuningSpec load_tuning_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                            const std::vector<Override>& overrides) {
+  try {
+    return read_tuning(text, file_name, base_dir, overrides);
+  } catch (const YAML::Exception& e) {
+    // A subscript or conversion on a tree of an unforeseen shape: still a problem of the file.
+    ScenarioIssue issue{file_name, "", ErrorKind::wrong_type, "unexpected YAML structure: " + e.msg, -1, -1};
+    if (!e.mark.is_null()) {
+      issue.line = e.mark.line + 1;
+      issue.column = e.mark.column + 1;
+    }
+    throw ScenarioError({issue});
+  }
 }
 
 TuningSpec load_tuning_file(const std::string& path, const std::vector<Override>& overrides) {

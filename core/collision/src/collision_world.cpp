@@ -80,7 +80,10 @@ struct CollisionWorld::Impl {
   void place_disc(Vec2 centre, double radius) {
     disc->radius = radius;
     disc->computeLocalAABB();
-    disc_object.setTransform(planar_transform(centre, 0.0));
+    // A disc needs no rotation: the identity (what planar_transform(centre, 0) gives, without its sin and cos).
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.translation() = fcl::Vector3d(centre.x, centre.y, 0.0);
+    disc_object.setTransform(tf);
     disc_object.computeAABB();
   }
 
@@ -250,6 +253,13 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
   }
   std::vector<fcl::CollisionObjectd*> objects;
   for (auto& o : im.obstacles) objects.push_back(o.get());
+  // Build the tree by the split that balances the boxes' centres (FCL's
+  // topdown_1). The default (topdown_0) splits along the longest extent of
+  // the boxes, which for these tall prisms is z, where every centre is 0: the
+  // tree's halves would then be arbitrary, and a query visits nearly every
+  // obstacle (measured: 40 us per disc at 10000 obstacles, 1.5 us after).
+  im.manager.tree_init_level = 1;
+  im.manager.tree_topdown_level = 1;
   im.manager.registerObjects(objects);
   im.manager.setup();
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace lcform::collision {
@@ -28,12 +29,124 @@ SafetyMonitor::SafetyMonitor(const CollisionWorld& world, const Scenario& scenar
   previous_centre_.assign(n, Vec2{});
   previous_speed_.assign(n, 0.0);
   previous_touching_.assign(n, 0);
+  for (double r : radius_) max_radius_ = std::max(max_radius_, r);
+  if (n >= kGridMinRobots) {
+    cell_first_.reserve(4 * n + 2);
+    cell_fill_.reserve(4 * n + 2);
+    cell_items_.reserve(n);
+  }
+}
+
+void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) {
+  const std::size_t n = frame.robots.size();
+  Vec2 lo{frame.robots[0].pose.x, frame.robots[0].pose.y}, hi = lo;
+  max_motion_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p{frame.robots[i].pose.x, frame.robots[i].pose.y};
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    if (has_previous) max_motion_ = std::max(max_motion_, norm(p - previous_centre_[i]));
+  }
+  // Cells twice as wide as the robots' mean spacing at the previous frame (at
+  // the first, the bounding box's area per robot), never below a footprint.
+  // Cells are hashed into 2n..4n buckets, so a long thin or diagonal
+  // formation costs no more than a compact one.
+  const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  const double area = std::max((hi.x - lo.x) * (hi.y - lo.y), 1e-12);
+  const double spacing = mean_spacing_ > 0.0 ? mean_spacing_ : std::sqrt(area / static_cast<double>(n));
+  grid_cell_ = std::max({2.0 * spacing, 2.0 * max_radius_, extent * 1e-7, 1e-6});
+  grid_origin_ = lo;
+  grid_nx_ = static_cast<int>((hi.x - lo.x) / grid_cell_) + 1;
+  grid_ny_ = static_cast<int>((hi.y - lo.y) / grid_cell_) + 1;
+  std::size_t buckets = 1;
+  while (buckets < 2 * n) buckets *= 2;
+  bucket_mask_ = buckets - 1;
+  cell_first_.assign(buckets + 1, 0);  // within the reserved capacity (4 n + 2): no allocation
+  for (const RobotFrame& rf : frame.robots) ++cell_first_[bucket_of(rf.pose) + 1];
+  for (std::size_t c = 1; c <= buckets; ++c) cell_first_[c] += cell_first_[c - 1];
+  cell_fill_.assign(cell_first_.begin(), cell_first_.end() - 1);
+  cell_items_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_items_[static_cast<std::size_t>(cell_fill_[bucket_of(frame.robots[i].pose)]++)] = static_cast<int>(i);
+}
+
+std::size_t SafetyMonitor::bucket(int ix, int iy) const {
+  const std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) * 0x9E3779B97F4A7C15ull ^
+                          static_cast<std::uint64_t>(static_cast<std::uint32_t>(iy)) * 0xC2B2AE3D27D4EB4Full;
+  return static_cast<std::size_t>(h ^ (h >> 31)) & bucket_mask_;
+}
+
+std::size_t SafetyMonitor::bucket_of(const Pose& p) const {
+  return bucket(std::clamp(static_cast<int>((p.x - grid_origin_.x) / grid_cell_), 0, grid_nx_ - 1),
+                std::clamp(static_cast<int>((p.y - grid_origin_.y) / grid_cell_), 0, grid_ny_ - 1));
+}
+
+void SafetyMonitor::consider(const StepFrame& frame, std::size_t i, std::size_t j, bool has_previous,
+                             RobotMeasure& m) const {
+  const Vec2 p{frame.robots[i].pose.x, frame.robots[i].pose.y};
+  const Pose& q = frame.robots[j].pose;
+  const double reach = radius_[i] + radius_[j];
+  const double c = std::hypot(p.x - q.x, p.y - q.y) - reach;
+  if (c < m.clearance || (c == m.clearance && m.nearest >= 0 && static_cast<int>(j) < m.nearest)) {
+    m.clearance = c;
+    m.nearest = static_cast<int>(j);
+  }
+  if (has_previous && c > 0.0 && !m.swept) {
+    const Vec2 before = previous_centre_[i] - previous_centre_[j];
+    const Vec2 after = p - Vec2{q.x, q.y};
+    // The closest approach is at least |after| - |after - before| = c + reach - |after - before|:
+    // only a pair that moved by more than its clearance (relative to each other) can have touched.
+    const Vec2 moved = after - before;
+    if (dot(moved, moved) * (1.0 + 1e-9) >= c * c) m.swept = closest_approach(before, after) <= reach;
+  }
+}
+
+SafetyMonitor::RobotMeasure SafetyMonitor::measure_robot(const StepFrame& frame, std::size_t i,
+                                                         bool has_previous) const {
+  RobotMeasure m{std::numeric_limits<double>::infinity(), -1, false};
+  const std::size_t n = frame.robots.size();
+  if (n < kGridMinRobots) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i) consider(frame, i, j, has_previous, m);
+    return m;
+  }
+  // Rings of cells about robot i's cell, nearest first. A robot not in rings
+  // 0 .. r-1 is at least (r - 1) cells from p: its clearance is at least that minus r_i + r_max,
+  // and a straight-line contact needs |p_i - p_j| <= r_i + r_j + the two
+  // displacements. Stop once neither can happen farther out.
+  const Vec2 p{frame.robots[i].pose.x, frame.robots[i].pose.y};
+  const int cx = std::clamp(static_cast<int>((p.x - grid_origin_.x) / grid_cell_), 0, grid_nx_ - 1);
+  const int cy = std::clamp(static_cast<int>((p.y - grid_origin_.y) / grid_cell_), 0, grid_ny_ - 1);
+  const double own_motion = has_previous ? norm(p - previous_centre_[i]) : 0.0;
+  const double swept_reach = radius_[i] + max_radius_ + own_motion + max_motion_;
+  const int rings = std::max({cx, cy, grid_nx_ - 1 - cx, grid_ny_ - 1 - cy});
+  for (int r = 0; r <= rings; ++r) {
+    const double outside = static_cast<double>(r - 1) * grid_cell_;  // every robot not yet seen is this far or farther
+    const bool nearest_settled = m.nearest >= 0 && outside - radius_[i] - max_radius_ > m.clearance + 1e-9;
+    const bool swept_settled = !has_previous || m.swept || outside > swept_reach + 1e-9;
+    if (nearest_settled && swept_settled) break;
+    for (int iy = cy - r; iy <= cy + r; ++iy) {
+      if (iy < 0 || iy >= grid_ny_) continue;
+      const bool edge_row = iy == cy - r || iy == cy + r;
+      for (int ix = cx - r; ix <= cx + r; ix += (edge_row || r == 0) ? 1 : 2 * r) {
+        if (ix < 0 || ix >= grid_nx_) continue;
+        // A bucket may also hold robots of other cells: extra candidates, harmless.
+        const std::size_t c = bucket(ix, iy);
+        for (int k = cell_first_[c]; k < cell_first_[c + 1]; ++k) {
+          const auto j = static_cast<std::size_t>(cell_items_[static_cast<std::size_t>(k)]);
+          if (j != i) consider(frame, i, j, has_previous, m);
+        }
+      }
+    }
+  }
+  return m;
 }
 
 bool SafetyMonitor::measure(StepFrame& frame) {
   const std::size_t n = frame.robots.size();
   const bool has_previous = previous_step_ >= 0 && frame.step > previous_step_;
   bool any = false;
+  if (n >= kGridMinRobots) build_robot_grid(frame, has_previous);
   for (std::size_t i = 0; i < n; ++i) {
     RobotFrame& rf = frame.robots[i];
     SafetySample& s = rf.safety;
@@ -56,22 +169,10 @@ bool SafetyMonitor::measure(StepFrame& frame) {
     }
 
     // Other robots: analytic, at the frame and along straight lines since the previous one.
-    bool swept_robot = false;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const Pose& q = frame.robots[j].pose;
-      const double reach = radius_[i] + radius_[j];
-      const double c = std::hypot(p.x - q.x, p.y - q.y) - reach;
-      if (c < s.robot_clearance) {
-        s.robot_clearance = c;
-        s.robot = static_cast<int>(j);
-      }
-      if (has_previous && c > 0.0) {
-        const Vec2 before = previous_centre_[i] - previous_centre_[j];
-        const Vec2 after = p - Vec2{q.x, q.y};
-        swept_robot = swept_robot || closest_approach(before, after) <= reach;
-      }
-    }
+    const RobotMeasure robots = measure_robot(frame, i, has_previous);
+    s.robot_clearance = robots.clearance;
+    s.robot = robots.nearest;
+    const bool swept_robot = robots.swept;
 
     const bool touching = s.obstacle_clearance <= 0.0 || s.robot_clearance <= 0.0;
     s.in_collision = touching || swept || swept_robot;
@@ -86,6 +187,14 @@ bool SafetyMonitor::measure(StepFrame& frame) {
     previous_touching_[i] = (rf.safety.obstacle_clearance <= 0.0 || rf.safety.robot_clearance <= 0.0) ? 1 : 0;
   }
   previous_step_ = frame.step;
+  if (n >= kGridMinRobots) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const SafetySample& s = frame.robots[i].safety;
+      if (s.robot >= 0) sum += s.robot_clearance + radius_[i] + radius_[static_cast<std::size_t>(s.robot)];
+    }
+    mean_spacing_ = std::isfinite(sum) ? sum / static_cast<double>(n) : 0.0;  // centre to nearest centre [m]
+  }
   return any;
 }
 

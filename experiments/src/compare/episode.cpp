@@ -121,6 +121,7 @@ EpisodeResult run_episode(const Suite& suite, int method, int family, int seed_i
   e.mean_step_time = s.mean_step_time;
   e.max_step_time = s.max_step_time;
   e.wall_time = s.wall_time;
+  e.trajectory_hash = run.trajectory_hash;
   if (seed_index < suite.plot_seeds) e.path = sample_path(*run.recorder, suite.path_every);
   return e;
 }

@@ -31,7 +31,7 @@ std::string results_csv(const Suite& suite, const SuiteResults& results) {
   out << "method,family,seed_index,seed,status,reached,time_to_target_s,end_time_s,path_length_m,"
          "min_obstacle_clearance_m,min_robot_clearance_m,collision_steps,rms_formation_error_m,"
          "max_formation_error_m,max_bearing_error_deg,rms_tracking_error_m,obstacles,steps,"
-         "planning_time_s,mean_step_time_s,max_step_time_s,wall_time_s,reason\n";
+         "planning_time_s,mean_step_time_s,max_step_time_s,wall_time_s,trajectory_hash,reason\n";
   for (const EpisodeResult& e : results.episodes) {
     out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
         << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ',' << e.seed << ','
@@ -40,7 +40,8 @@ std::string results_csv(const Suite& suite, const SuiteResults& results) {
         << num(e.min_robot_clearance) << ',' << e.collision_steps << ',' << num(e.rms_formation_error) << ','
         << num(e.max_formation_error) << ',' << num(e.max_bearing_error) << ',' << num(e.rms_tracking_error) << ','
         << e.obstacles << ',' << e.steps << ',' << num(e.planning_time) << ',' << num(e.mean_step_time) << ','
-        << num(e.max_step_time) << ',' << num(e.wall_time) << ',' << csv_text(e.reason) << '\n';
+        << num(e.max_step_time) << ',' << num(e.wall_time) << ',' << e.trajectory_hash << ',' << csv_text(e.reason)
+        << '\n';
   }
   return out.str();
 }

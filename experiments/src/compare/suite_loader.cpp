@@ -47,7 +47,11 @@ class SuiteReader {
       return false;
     }
     for (const auto& kv : node) {
-      const std::string name = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {
+        error(key, ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &kv.first);
+        continue;
+      }
+      const std::string name = kv.first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
         error(sub(key, name), ErrorKind::unknown_key, "not a key here; known: " + join(allowed), &kv.first);
     }
@@ -155,7 +159,11 @@ void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key,
       r.error(key + ".reference.type", ErrorKind::unknown_strategy,
               "no reference generator '" + *type + "'; known: " + join(registry.references.names()), &type_node);
     for (const auto& kv : ref) {
-      const std::string name = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {
+        r.error(key + ".reference", ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &kv.first);
+        continue;
+      }
+      const std::string name = kv.first.Scalar();
       if (name != "type") m.reference_options.emplace_back(name, flow_yaml(kv.second));
     }
   }
@@ -282,8 +290,10 @@ void check_episodes(SuiteReader& r, const Suite& suite, const StrategyRegistry& 
 
 }  // namespace
 
-Suite load_suite_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
-                      const StrategyRegistry& registry, const SuiteLoadOptions& options) {
+namespace {
+
+Suite read_suite(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                 const StrategyRegistry& registry, const SuiteLoadOptions& options) {
   SuiteReader r(file_name);
   YAML::Node root;
   try {
@@ -346,6 +356,23 @@ Suite load_suite_text(const std::string& text, const std::string& file_name, con
   if (r.issues().empty()) check_episodes(r, suite, registry);
   if (!r.issues().empty()) throw ScenarioError(r.issues());
   return suite;
+}
+
+}  // namespace
+
+Suite load_suite_text(const std::string& text, const std::string& file_name, const std::string& base_dir,
+                      const StrategyRegistry& registry, const SuiteLoadOptions& options) {
+  try {
+    return read_suite(text, file_name, base_dir, registry, options);
+  } catch (const YAML::Exception& e) {
+    // A subscript or conversion on a tree of an unforeseen shape: still a problem of the file.
+    ScenarioIssue issue{file_name, "", ErrorKind::wrong_type, "unexpected YAML structure: " + e.msg, -1, -1};
+    if (!e.mark.is_null()) {
+      issue.line = e.mark.line + 1;
+      issue.column = e.mark.column + 1;
+    }
+    throw ScenarioError({issue});
+  }
 }
 
 Suite load_suite_file(const std::string& path, const StrategyRegistry& registry, const SuiteLoadOptions& options) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/faults.hpp"
 #include "lcform/core/simulator.hpp"
 
 namespace lcform {
@@ -23,6 +24,26 @@ struct ConstraintMetrics {
   double rms_error = 0.0;    // after settling [m] or [rad]; psi errors are wrapped differences
   double max_error = 0.0;    // after settling, absolute
   double final_error = 0.0;  // signed, at the end
+  /// When the constraint left the metrics: its follower dropped out or fell
+  /// back after losing a leader (rms and max cover the time before).
+  std::optional<double> ended;
+};
+
+/// A follower that lost a leader (faults.dropouts) and the fallback law's figures since.
+struct FallbackMetrics {
+  FallbackEvent event;
+  double rms_l_error = 0.0;    // [m] from the fallback time (and after settling)
+  double max_l_error = 0.0;
+  double rms_psi_error = 0.0;  // [rad]
+  double max_psi_error = 0.0;
+};
+
+/// What the faults did (all zero / empty without faults).
+struct FaultMetrics {
+  bool active = false;                     // the scenario has faults
+  std::vector<std::int64_t> fault_steps;   // per robot: frames in which any fault acted on it
+  std::vector<DropoutEvent> dropouts;
+  std::vector<FallbackMetrics> fallbacks;
 };
 
 struct RobotMetrics {
@@ -83,6 +104,7 @@ struct RunSummary {
   double wall_time = 0.0;                // [s] of the whole run loop, observers included
   double mean_step_time = 0.0;           // [s] phase 1 + phase 2 per step (the method's own cost)
   double max_step_time = 0.0;            // [s] the slowest step
+  FaultMetrics faults;
 
   /// A few lines for the terminal.
   std::string brief_report(const Scenario& scenario) const;
@@ -117,6 +139,9 @@ class MetricsObserver : public StepObserver {
   std::vector<double> setpoint_;
   TrackingError final_tracking_;
   SafetyMetrics safety_;
+  std::vector<std::optional<double>> constraint_ended_;
+  std::vector<std::int64_t> fault_steps_;
+  std::vector<Accumulator> fallback_l_, fallback_psi_;  // per fallback event
 };
 
 }  // namespace lcform

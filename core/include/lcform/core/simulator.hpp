@@ -37,8 +37,11 @@ struct SafetySample {
 struct RobotFrame {
   Pose pose;                  // at the frame's time
   Twist command;              // the law's output, before limits
-  Twist applied;              // after limits; held over [t, t + dt)
+  Twist applied;              // what the robot does over [t, t + dt): the limited command, after actuation faults
   WheelSpeeds wheels;         // of the applied command
+  Twist limited;              // after the drive limits: what the robot sent (= applied without actuation faults)
+  Pose sensed;                // the robot's pose as the laws saw it (= pose without sensing faults)
+  unsigned fault_flags = 0;   // FaultFlags (faults.hpp) of what a fault did this step
   unsigned limit_flags = 0;   // LimitFlags that changed the command
   bool singular = false;      // the formation law used damped least squares
   SafetySample safety;        // filled by the safety probe, if any
@@ -66,6 +69,7 @@ struct ConstraintLabel {
 };
 
 class Simulator;
+class FaultModel;
 
 /// Measures every robot's clearances at a frame (and the motion since the
 /// previous frame) and says whether any robot is in collision. Called inside
@@ -127,6 +131,8 @@ class Simulator {
   const SetupResult& setup_result() const { return setup_; }
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
   std::span<const Pose> poses() const { return poses_; }
+  /// The faults in the loop (faults.hpp); nullptr when the scenario has none.
+  const FaultModel* faults() const { return faults_.get(); }
   /// When the leader first came within the arrival radius [s], also when a
   /// collision earlier in the run makes the status `collision`.
   std::optional<double> time_to_target() const { return time_to_target_; }
@@ -157,6 +163,7 @@ class Simulator {
   double best_target_distance_ = std::numeric_limits<double>::infinity();
   double best_target_time_ = 0.0;
 
+  std::unique_ptr<FaultModel> faults_;  // only when scenario_.faults.any()
   std::unique_ptr<ReferenceGenerator> reference_;
   std::unique_ptr<TrackingController> tracking_;
   std::vector<std::unique_ptr<FormationController>> laws_;  // one per follower, in robot order

@@ -46,6 +46,7 @@ inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
 
 /// Wraps an angle to (-pi, pi]. Written with atan2 so that its derivative is
 /// exactly 1 for automatic differentiation; the branch only moves -pi to +pi.
+/// (Used for ceres::Jet; double has the overload below.)
 template <class T>
 T wrap_angle(const T& angle) {
   using std::atan2;
@@ -53,6 +54,22 @@ T wrap_angle(const T& angle) {
   using std::sin;
   T wrapped = atan2(sin(angle), cos(angle));
   if (wrapped <= -kPi) wrapped += 2.0 * kPi;
+  return wrapped;
+}
+
+/// The same for double, without trigonometry and exact: an angle already in
+/// (-pi, pi] (most calls of the control loop) is returned as it is; one
+/// within a turn of it is moved by one 2 pi, which is exact there (Sterbenz);
+/// any other goes through the exact remainder of its division by 2 pi. Equal
+/// to the template's result to within an ulp or two, and several times
+/// faster (benchmarks/README.md). Non-template, so double arguments pick it.
+inline double wrap_angle(double angle) {
+  constexpr double kTwoPi = 2.0 * kPi;
+  if (angle > -kPi && angle <= kPi) return angle;
+  if (angle > kPi && angle <= 3.0 * kPi) return angle - kTwoPi;
+  if (angle <= -kPi && angle > -3.0 * kPi) return angle + kTwoPi;
+  double wrapped = std::remainder(angle, kTwoPi);  // in [-pi, pi], exact
+  if (wrapped <= -kPi) wrapped += kTwoPi;
   return wrapped;
 }
 

@@ -53,6 +53,7 @@ struct EpisodeResult {
   double max_step_time = 0.0;        // [s]
   double wall_time = 0.0;            // [s]
   std::vector<PathSample> path;      // saved for the first plot_seeds seeds only
+  std::string trajectory_hash;       // RunResult::trajectory_hash: bit-identical runs have equal hashes
 
   bool reached() const { return status == RunStatus::reached; }
 };

@@ -20,7 +20,14 @@ struct RunResult {
   RunSummary summary;
   std::string resolved_yaml;             // scenario.resolved.yaml
   std::string scenario_hash;             // FNV-1a of resolved_yaml
+  std::string trajectory_hash;           // trajectory_hash(*recorder)
 };
+
+/// FNV-1a 64 (16 hex digits) over the IEEE-754 bit patterns, as little-endian
+/// bytes, of every recorded robot row in order (step by step, robots in
+/// order): t, x, y, theta (the true pose) and v, omega (the applied command).
+/// Equal hashes mean bit-identical trajectories; timing plays no part.
+std::string trajectory_hash(const Recorder& recorder);
 
 /// Runs the scenario to its end, recording every step in memory.
 RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry);

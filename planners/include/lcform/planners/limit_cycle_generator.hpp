@@ -41,6 +41,7 @@
 //   it; afterwards mode `arrived`, v = omega = 0.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "lcform/core/params.hpp"
@@ -60,6 +61,10 @@ class LimitCycleGenerator final : public ReferenceGenerator {
     double release_angle = deg_to_rad(2.0);  // [rad]; written `release_angle_deg` in degrees
     double cover_aspect = 1.0;   // slice length / width of the covering discs of boxes and polygons
     int cover_max_discs = 16;    // at most this many covering discs per obstacle
+    // Not a scenario key: from this many covering discs on, the obstacle
+    // search goes through a uniform grid (below, a plain scan). The result is
+    // the same either way; tests compare the two.
+    std::size_t grid_min_discs = 32;
   };
 
   static const ParamTable<Options>& param_table();
@@ -93,6 +98,8 @@ class LimitCycleGenerator final : public ReferenceGenerator {
   bool disturbs(int i) const;
   double surface_distance_to(int i) const;
   int nearest_disturbing() const;
+  int nearest_disturbing_in_grid() const;
+  void build_grid();
   bool release_due(int i);
   Vec2 radial_hint(int i) const;
   void activate(int i);
@@ -104,6 +111,26 @@ class LimitCycleGenerator final : public ReferenceGenerator {
   std::vector<Vec2> obstacle_centres_;    // per obstacle: bounding_circle centre (direction rule)
   std::vector<AvoidanceCircle> circles_;  // per covering disc: centre, radius, r_v, obstacle
   std::vector<char> released_;            // per disc: released, P still on the target's side
+  std::vector<int> released_list_;        // the discs whose flag is set (capacity: every disc)
+
+  // Obstacle search with many discs: a uniform grid over the discs' centres,
+  // built in setup (below Options::grid_min_discs discs a plain scan serves). The search
+  // walks sample points along the segment P -> target, nearest first, and
+  // visits the cells within max r_v + cell / 2 of each: every disc whose r_v
+  // disc the segment enters is seen, and the walk stops once no disc farther
+  // along can be nearer than the best found. Same result as the plain scan.
+  struct DiscGrid {
+    Vec2 origin;             // lower-left corner [m]
+    double cell = 0.0;       // side of a cell [m]; 0: no grid
+    int nx = 0, ny = 0;
+    std::vector<int> first;  // per cell, into items; nx * ny + 1 entries
+    std::vector<int> items;  // disc indices, ascending within a cell
+  };
+  DiscGrid grid_;
+  double max_r_v_ = 0.0;                       // largest cycle radius of any disc [m]
+  double max_disc_radius_ = 0.0;               // largest covering-disc radius [m]
+  mutable std::vector<std::uint32_t> seen_;    // per disc: the search that last tested it
+  mutable std::uint32_t search_ = 0;
   Vec2 target_;
   Vec2 point_;                      // reference point P [m]
   double heading_ = 0.0;            // theta_r [rad]

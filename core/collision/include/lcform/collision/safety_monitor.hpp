@@ -36,6 +36,21 @@ class SafetyMonitor : public SafetyProbe {
   bool measure(StepFrame& frame) override;
 
  private:
+  struct RobotMeasure {
+    double clearance;  // to the nearest other footprint [m]
+    int nearest;       // its index, -1 if none
+    bool swept;        // the straight-line check found a contact since the previous frame
+  };
+  /// Robot i against every other robot: a plain scan for a few robots, the
+  /// grid of the frame's centres (built per frame into reserved storage) for
+  /// many. Both give the same result (ties: the lower index).
+  RobotMeasure measure_robot(const StepFrame& frame, std::size_t i, bool has_previous) const;
+  void consider(const StepFrame& frame, std::size_t i, std::size_t j, bool has_previous, RobotMeasure& m) const;
+  void build_robot_grid(const StepFrame& frame, bool has_previous);
+  std::size_t bucket(int ix, int iy) const;
+  std::size_t bucket_of(const Pose& p) const;
+  static constexpr std::size_t kGridMinRobots = 16;
+
   const CollisionWorld& world_;
   double dt_ = 0.0;
   std::vector<double> radius_;
@@ -45,6 +60,18 @@ class SafetyMonitor : public SafetyProbe {
   std::vector<double> previous_speed_;
   std::vector<char> previous_touching_;
   std::int64_t previous_step_ = -1;
+  // The grid of robot centres of the current frame (many robots only),
+  // its cells hashed into buckets.
+  double max_radius_ = 0.0;
+  double max_motion_ = 0.0;        // largest centre displacement since the previous frame [m]
+  Vec2 grid_origin_;
+  double grid_cell_ = 0.0;
+  int grid_nx_ = 0, grid_ny_ = 0;
+  double mean_spacing_ = 0.0;      // mean centre distance to the nearest robot at the previous frame [m]
+  std::size_t bucket_mask_ = 0;    // buckets - 1 (a power of two, 2n..4n buckets)
+  std::vector<int> cell_first_;    // per bucket, into cell_items_ (capacity reserved for 4n + 1)
+  std::vector<int> cell_items_;    // robot indices, ascending within a cell
+  std::vector<int> cell_fill_;
 };
 
 }  // namespace lcform::collision

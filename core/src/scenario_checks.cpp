@@ -1,0 +1,252 @@
+// Physical checks of a scenario (scenario_checks.hpp). Every check is
+// generic: the set-points are read through FormationController (its
+// constraints and their set-points), the gains through their declared units,
+// and the reference through its own set-up, so core names no strategy.
+#include "scenario_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+namespace lcform::detail {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string robot_key(int i) { return index_key("robots", static_cast<std::size_t>(i)) + ".pose"; }
+
+/// One distance or bearing constraint of a follower, with its set-point.
+struct Constraint {
+  ConstraintKind kind = ConstraintKind::distance;
+  int leader = -1;         // robot index
+  double setpoint = 0.0;   // l [m] or psi [rad]
+};
+
+/// The constraints of follower entry `f`, read from its law: a command at the
+/// robots' current poses reports every set-point (no allocation in the law,
+/// never NaN, no exception).
+std::vector<Constraint> constraints_of(const FollowerConfig& f, const Scenario& sc, const StrategyRegistry& registry) {
+  const auto* entry = registry.formations.find(f.law.type);
+  if (entry == nullptr) return {};
+  auto law = entry->create(f.law.params);
+  if (static_cast<int>(f.leaders.size()) != law->num_leaders()) return {};
+  law->setup(FollowerGeometry{sc.robots[static_cast<std::size_t>(f.robot)].head_offset});
+  std::vector<LeaderState> leaders;
+  for (int l : f.leaders) leaders.push_back({sc.robots[static_cast<std::size_t>(l)].initial_pose, Twist{}});
+  std::vector<ConstraintSample> samples(static_cast<std::size_t>(law->num_constraints()));
+  law->command(sc.robots[static_cast<std::size_t>(f.robot)].initial_pose, leaders, samples);
+  std::vector<Constraint> out;
+  for (int c = 0; c < law->num_constraints(); ++c) {
+    const ConstraintInfo info = law->constraint(c);
+    if (info.leader_slot < 0 || info.leader_slot >= static_cast<int>(f.leaders.size())) continue;
+    out.push_back({info.kind, f.leaders[static_cast<std::size_t>(info.leader_slot)],
+                   samples[static_cast<std::size_t>(c)].setpoint});
+  }
+  return out;
+}
+
+/// The key that holds follower entry `e`'s set-point towards robot `leader`:
+/// the law (`formation.followers[i].law`), or for a preset its l<leader><robot>
+/// parameter where it has one (`formation.l23`), else `formation.preset`.
+std::string setpoint_key(const Scenario& sc, const CheckContext& ctx, std::size_t e, int leader) {
+  if (!ctx.preset) return ctx.law_key[e];
+  const std::string name = "l" + std::to_string(leader + 1) + std::to_string(sc.followers[e].robot + 1);
+  for (const ParamInfo& p : ctx.preset_params)
+    if (p.name == name) return "formation." + name;
+  return "formation.preset";
+}
+
+const std::string& robot_name(const Scenario& sc, int i) { return sc.robots[static_cast<std::size_t>(i)].name; }
+
+/// The entry of robot `robot` in Scenario::followers (robot order: robot - 1).
+std::optional<std::size_t> entry_of(const Scenario& sc, int robot) {
+  for (std::size_t e = 0; e < sc.followers.size(); ++e)
+    if (sc.followers[e].robot == robot) return e;
+  return std::nullopt;
+}
+
+/// The interval that |p_a p_b| is held in by a distance set-point between a
+/// and b (either one following the other): l runs from the leader's centre to
+/// the follower's head, which lies d ahead of the follower's centre, so for a
+/// free heading the centres are anywhere in [|l - d|, l + d] apart.
+std::optional<std::pair<double, double>> held_distance(const Scenario& sc, const std::vector<std::vector<Constraint>>& cs,
+                                                       int a, int b, std::string* why) {
+  for (const auto& [follower, leader] : {std::pair{a, b}, std::pair{b, a}}) {
+    const auto e = entry_of(sc, follower);
+    if (!e) continue;
+    for (const Constraint& c : cs[*e]) {
+      if (c.kind != ConstraintKind::distance || c.leader != leader) continue;
+      const double d = sc.robots[static_cast<std::size_t>(follower)].head_offset;
+      *why = "robot '" + robot_name(sc, follower) + "' keeps l = " + num(c.setpoint) + " m from '" +
+             robot_name(sc, leader) + "'s centre to its head (d = " + num(d) + " m), so their centres are " +
+             num(std::abs(c.setpoint - d)) + " to " + num(c.setpoint + d) + " m apart";
+      return std::pair{std::abs(c.setpoint - d), c.setpoint + d};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+double formation_radius(const Scenario& sc) {
+  const Pose& p0 = sc.robots[0].initial_pose;
+  double radius = sc.robots[0].radius;
+  for (std::size_t i = 1; i < sc.robots.size(); ++i) {
+    const Pose& p = sc.robots[i].initial_pose;
+    radius = std::max(radius, std::hypot(p.x - p0.x, p.y - p0.y) + sc.robots[i].radius);
+  }
+  return radius;
+}
+
+void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+  std::vector<std::vector<Constraint>> cs;
+  for (const FollowerConfig& f : sc.followers) cs.push_back(constraints_of(f, sc, *ctx.registry));
+  for (std::size_t e = 0; e < sc.followers.size(); ++e) {
+    const FollowerConfig& f = sc.followers[e];
+    const RobotSpec& self = sc.robots[static_cast<std::size_t>(f.robot)];
+    const double d = self.head_offset;
+    std::vector<const Constraint*> distances;
+    for (const Constraint& c : cs[e]) {
+      if (c.kind != ConstraintKind::distance) continue;
+      distances.push_back(&c);
+      // Footprints on top of each other for every heading: the centre is at
+      // most l + d from the leader's centre.
+      const RobotSpec& leader = sc.robots[static_cast<std::size_t>(c.leader)];
+      if (c.setpoint + d <= self.radius + leader.radius)
+        r.error(setpoint_key(sc, ctx, e, c.leader), ErrorKind::infeasible,
+                "the set-point l = " + num(c.setpoint) + " m puts robot '" + self.name + "'s footprint on robot '" +
+                    leader.name + "'s for every heading: its centre is at most l + d = " + num(c.setpoint + d) +
+                    " m from '" + leader.name + "'s centre, within the sum of their radii " +
+                    num(self.radius + leader.radius) + " m");
+    }
+    // Two distance set-points (l-l): the head lies on both circles, so the
+    // leaders' centres must be |l_a - l_b| to l_a + l_b apart.
+    if (distances.size() != 2 || distances[0]->leader == distances[1]->leader) continue;
+    const Constraint& ca = *distances[0];
+    const Constraint& cb = *distances[1];
+    std::string why;
+    const auto held = held_distance(sc, cs, ca.leader, cb.leader, &why);
+    if (!held) continue;
+    const double lo = std::abs(ca.setpoint - cb.setpoint);
+    const double hi = ca.setpoint + cb.setpoint;
+    if (held->first > hi || held->second < lo)
+      r.error(setpoint_key(sc, ctx, e, cb.leader), ErrorKind::infeasible,
+              "no placement of the head points meets the set-points of robot '" + self.name + "': its head must be " +
+                  num(ca.setpoint) + " m from '" + robot_name(sc, ca.leader) + "'s centre and " + num(cb.setpoint) +
+                  " m from '" + robot_name(sc, cb.leader) + "'s, so those centres must be " + num(lo) + " to " +
+                  num(hi) + " m apart; but " + why);
+  }
+}
+
+void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+  const int n = static_cast<int>(sc.robots.size());
+  for (int i = 0; i < n; ++i) {
+    const RobotSpec& a = sc.robots[static_cast<std::size_t>(i)];
+    const Vec2 pa{a.initial_pose.x, a.initial_pose.y};
+    for (const Obstacle& o : sc.world.obstacles) {
+      if (surface_distance(o, pa) <= a.radius)
+        r.error(robot_key(i), ErrorKind::infeasible,
+                "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'" +
+                    (ctx.on_setpoints[static_cast<std::size_t>(i)] ? " (placed on its set-points)" : ""));
+    }
+    for (int j = 0; j < i; ++j) {
+      const RobotSpec& b = sc.robots[static_cast<std::size_t>(j)];
+      const double gap = norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y});
+      if (gap > a.radius + b.radius) continue;
+      const auto e = entry_of(sc, i);
+      if (ctx.on_setpoints[static_cast<std::size_t>(i)] && e) {
+        // Placed by its set-points: they are what to change.
+        const std::vector<int>& leaders = sc.followers[*e].leaders;
+        const int towards = std::find(leaders.begin(), leaders.end(), j) != leaders.end() ? j : leaders.front();
+        r.error(setpoint_key(sc, ctx, *e, towards), ErrorKind::infeasible,
+                "the set-points put robot '" + a.name + "'s footprint on robot '" + b.name + "'s: placed on them, its centre is " +
+                    num(gap) + " m from '" + b.name + "'s, within the sum of their radii " + num(a.radius + b.radius) + " m");
+      } else {
+        r.error(robot_key(i), ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
+      }
+    }
+  }
+  if (sc.world.target) {
+    for (const Obstacle& o : sc.world.obstacles) {
+      if (surface_distance(o, *sc.world.target) <= 0.0)
+        r.error("world.target", ErrorKind::infeasible, "the target lies inside obstacle '" + o.name + "'");
+    }
+  }
+}
+
+namespace {
+
+constexpr const char* kSampledLoop =
+    "with the command held over a step the error obeys e_{k+1} = (1 - k dt) e_k, which decays without overshoot "
+    "up to k dt = 1 (dead-beat), oscillates for k dt > 1 and diverges for k dt > 2: lower the gain or simulation.dt";
+
+void check_rate(YamlReader& r, const std::string& key, const std::string& what, double rate, double dt) {
+  if (rate * dt <= 1.0) return;
+  r.error(key, ErrorKind::out_of_range,
+          what + " times dt = " + num(rate) + " 1/s * " + num(dt) + " s = " + num(rate * dt) + " must be <= 1: " + kSampledLoop);
+}
+
+/// Every rate gain [1/s] among `params` (values `values`) against dt.
+void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamInfo>& params, const ParamValues& values,
+                 double dt) {
+  for (const ParamInfo& p : params) {
+    if (p.kind != ParamKind::real || p.unit != "1/s") continue;
+    const auto it = values.find(p.name);
+    if (it == values.end() || !std::holds_alternative<double>(it->second)) continue;
+    const double k = std::get<double>(it->second);
+    check_rate(r, child_key(key, p.name), p.name, k, dt);
+  }
+}
+
+}  // namespace
+
+void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+  const double dt = sc.simulation.dt;
+  const StrategyRegistry& reg = *ctx.registry;
+  // The leader's tracking law: its rates [1/s] (Kanayama's k1: e1' = -k1 e1).
+  // Gains per metre (Kanayama's k2, k3) act through v_r, which changes over
+  // a run and is zero where the lateral error has no dynamics; they are not
+  // bounded here.
+  if (const auto* tracker = reg.trackers.find(sc.tracking.type))
+    check_rates(r, "leader.tracking", tracker->params, sc.tracking.params, dt);
+  // The formation laws: a preset's own gains, or each follower's law.
+  if (ctx.preset) {
+    check_rates(r, "formation", ctx.preset_params, ctx.preset_values, dt);
+    return;
+  }
+  for (std::size_t e = 0; e < sc.followers.size(); ++e) {
+    const FollowerConfig& f = sc.followers[e];
+    if (const auto* law = reg.formations.find(f.law.type)) check_rates(r, ctx.law_key[e], law->params, f.law.params, dt);
+  }
+}
+
+void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+  // Only a reactive generator's failed set-up is a property of the scenario's
+  // geometry (the limit cycle: the target inside an r_v circle). A planner's
+  // (or a trajectory's) failure is a run outcome, no_path, and its set-up may
+  // be a search under a time budget: it is not run here.
+  const auto* entry = ctx.registry->references.find(sc.reference.type);
+  if (entry == nullptr) return;
+  auto generator = entry->create(sc.reference.params);
+  const GeneratorSpecs specs = generator->specs();
+  if (!specs.reactive || !specs.can_fail || specs.plans_ahead) return;
+  if (specs.needs_target && !sc.world.target) return;
+  PlanningProblem problem;
+  problem.world = &sc.world;
+  problem.leader_start = sc.robots[0].initial_pose;
+  problem.formation_radius = formation_radius(sc);
+  problem.dt = sc.simulation.dt;
+  problem.seed = sc.seed;
+  const SetupResult setup = generator->setup(problem);
+  if (!setup.ok)
+    r.error("leader.reference", ErrorKind::infeasible,
+            setup.message + " (formation radius r_r = " + num(problem.formation_radius) + " m at the start)");
+}
+
+}  // namespace lcform::detail

@@ -1,0 +1,55 @@
+// Physical checks of a scenario whose keys, types and ranges are sound: the
+// geometry of the formation's set-points, the start (footprints, obstacles,
+// target), the gains against the time step of the sampled loop, and the
+// reference generator's own set-up. Private to lcform_core; called by the
+// scenario loader, which records every problem in its YamlReader.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "lcform/core/registry.hpp"
+#include "lcform/core/scenario.hpp"
+#include "yaml_reader.hpp"
+
+namespace lcform::detail {
+
+/// What the checks need beyond the Scenario: where each follower's law was
+/// written (so that a message names the key to change) and which robots are
+/// placed on their set-points.
+struct CheckContext {
+  const StrategyRegistry* registry = nullptr;
+  /// Per entry of Scenario::followers (robot order): the key of its law,
+  /// e.g. `formation.followers[2].law`; for a preset `formation`.
+  std::vector<std::string> law_key;
+  bool preset = false;
+  std::vector<ParamInfo> preset_params;  // the preset's declared parameters (empty without a preset)
+  ParamValues preset_values;             // and their values
+  std::vector<bool> on_setpoints;        // per robot: `pose: setpoints`
+};
+
+/// Set-points no geometry can meet, whatever the start: l-l distances that
+/// no placement of the head points meets given the leaders' own set-points
+/// and d, and distance set-points that put two footprints on top of each
+/// other for every heading. Run before the followers are placed.
+void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+
+/// The start, after placement: robots overlapping obstacles or each other,
+/// the target inside an obstacle.
+void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+
+/// Gains against the time step: every rate gain k [1/s] (declared with unit
+/// "1/s": the formation laws' k_l, k_psi, k_a, k_b, a preset's k_l, k_psi,
+/// Kanayama's k1) needs k dt <= 1, the sampled loop's dead-beat limit.
+void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+
+/// Calls the set-up of a reactive generator that can fail (the limit cycle:
+/// target inside an r_v circle) on the run's PlanningProblem and turns a
+/// failure into an infeasible issue at `leader.reference`.
+void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+
+/// r_r of seed eq. 15: the radius of a disc about the leader's centre that
+/// covers every robot's footprint at the start (as the simulator computes it).
+double formation_radius(const Scenario& sc);
+
+}  // namespace lcform::detail

@@ -1,0 +1,16 @@
+# r2's leader r3 comes after it in robots (no cycle)
+name: scn_graph_leader_after
+simulation: {dt: 0.01, duration: 30}
+world:
+  target: [4.0, 0.0]
+robots:
+  - {name: r1, pose: [0, 0, 0]}
+  - {name: r2, pose: setpoints}
+  - {name: r3, pose: setpoints}
+leader:
+  reference: {type: limit_cycle}
+  tracking: {type: kanayama}
+formation:
+  followers:
+    - {robot: r2, leaders: [r3], law: {type: separation_bearing, l: 0.2, psi_deg: 240}}
+    - {robot: r3, leaders: [r1], law: {type: separation_bearing, l: 0.2, psi_deg: 120}}

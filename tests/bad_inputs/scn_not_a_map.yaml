@@ -1,0 +1,3 @@
+# a list, not a scenario map
+- name: a
+- name: b

@@ -1,0 +1,12 @@
+# malformed YAML: a bad indentation
+name: bad_suite
+seed: 7
+  - x: [
+base_scenario: ../../experiments/scenarios/paper.yaml
+set:
+  - simulation.duration=60
+methods:
+  - name: limit_cycle
+    reference: {type: limit_cycle, r_v: 0}
+families:
+  - {type: single_obstacle, seeds: 1}

@@ -1,0 +1,12 @@
+# a list as a map key
+name: bad_suite
+seed: 7
+[1, 2]: 3
+base_scenario: ../../experiments/scenarios/paper.yaml
+set:
+  - simulation.duration=60
+methods:
+  - name: limit_cycle
+    reference: {type: limit_cycle, r_v: 0}
+families:
+  - {type: single_obstacle, seeds: 1}

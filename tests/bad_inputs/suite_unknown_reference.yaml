@@ -1,0 +1,11 @@
+# a reference generator no registry knows
+name: bad_suite
+seed: 7
+base_scenario: ../../experiments/scenarios/paper.yaml
+set:
+  - simulation.duration=60
+methods:
+  - name: limit_cycle
+    reference: {type: limit_cycles, r_v: 0}
+families:
+  - {type: single_obstacle, seeds: 1}

@@ -1,0 +1,292 @@
+// The catalogue of bad inputs (tests/bad_inputs/): one small scenario, suite
+// or tuning file per case, each with the key and the kind of the first error
+// it gets. The wording of a message is free to change; the file, the key and
+// the kind are not. Every file is also given to `lcform validate` and to the
+// command that would run it: each exits non-zero and writes nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/commands.hpp"
+#include "lcform/experiments/compare_suite.hpp"
+#include "lcform/experiments/strategies.hpp"
+#include "lcform/tuning/tuning_problem.hpp"
+#include "lcform/tuning/tuning_spec.hpp"
+
+namespace lcform {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Loader { scenario, suite, tuning };
+
+struct BadInput {
+  const char* file;  // in tests/bad_inputs/
+  Loader loader;
+  const char* key;   // of the first issue
+  ErrorKind kind;
+};
+
+using K = ErrorKind;
+constexpr Loader S = Loader::scenario;
+constexpr Loader U = Loader::suite;
+constexpr Loader T = Loader::tuning;
+
+const std::vector<BadInput> kCatalogue = {
+    // Form: YAML, keys, types.
+    {"scn_malformed.yaml", S, "", K::syntax},
+    {"scn_not_a_map.yaml", S, "", K::wrong_type},
+    {"scn_empty.yaml", S, "", K::wrong_type},
+    {"scn_unknown_key.yaml", S, "simulaton", K::unknown_key},
+    {"scn_unknown_option.yaml", S, "leader.tracking.k4", K::unknown_key},
+    {"scn_unknown_strategy.yaml", S, "leader.reference.type", K::unknown_strategy},
+    {"scn_wrong_type_dt.yaml", S, "simulation.dt", K::wrong_type},
+    {"scn_wrong_type_target.yaml", S, "world.target", K::wrong_type},
+    {"scn_wrong_type_map_key.yaml", S, "simulation", K::wrong_type},
+    {"scn_wrong_type_robots.yaml", S, "robots", K::wrong_type},
+    {"scn_missing_world.yaml", S, "world", K::missing_key},
+    {"scn_missing_pose.yaml", S, "robots[0].pose", K::missing_key},
+    {"scn_missing_radius.yaml", S, "world.obstacles[0].radius", K::missing_key},
+    {"scn_missing_tracking.yaml", S, "leader.tracking", K::missing_key},
+    {"scn_missing_law_type.yaml", S, "formation.followers[0].law.type", K::missing_key},
+    // Numbers: NaN, infinite, non-positive.
+    {"scn_nan_dt.yaml", S, "simulation.dt", K::out_of_range},
+    {"scn_inf_target.yaml", S, "world.target[0]", K::out_of_range},
+    {"scn_nan_gain.yaml", S, "leader.tracking.k1", K::out_of_range},
+    {"scn_zero_dt.yaml", S, "simulation.dt", K::out_of_range},
+    {"scn_negative_duration.yaml", S, "simulation.duration", K::out_of_range},
+    {"scn_negative_obstacle_radius.yaml", S, "world.obstacles[0].radius", K::out_of_range},
+    {"scn_zero_robot_radius.yaml", S, "robots[0].radius", K::out_of_range},
+    {"scn_negative_head_offset.yaml", S, "robot_defaults.head_offset", K::out_of_range},
+    {"scn_zero_box_side.yaml", S, "world.obstacles[0].size", K::out_of_range},
+    // The start and the target.
+    {"scn_robot_in_obstacle.yaml", S, "robots[0].pose", K::infeasible},
+    {"scn_robots_overlap.yaml", S, "robots[1].pose", K::infeasible},
+    {"scn_target_in_obstacle.yaml", S, "world.target", K::infeasible},
+    {"scn_target_in_rv.yaml", S, "leader.reference", K::infeasible},
+    {"scn_target_in_rv_auto.yaml", S, "leader.reference", K::infeasible},
+    {"scn_target_in_rv_box.yaml", S, "leader.reference", K::infeasible},
+    // The formation graph.
+    {"scn_graph_self_loop.yaml", S, "formation.followers[0].leaders", K::infeasible},
+    {"scn_graph_two_cycle.yaml", S, "formation.followers[0].leaders", K::infeasible},
+    {"scn_graph_leader_after.yaml", S, "formation.followers[0].leaders", K::infeasible},
+    {"scn_graph_unknown_leader.yaml", S, "formation.followers[0].leaders[0]", K::infeasible},
+    {"scn_graph_wrong_arity.yaml", S, "formation.followers[0].leaders", K::infeasible},
+    // Set-points no geometry can meet; footprints on top of each other.
+    {"scn_ll_unreachable.yaml", S, "formation.followers[1].law", K::infeasible},
+    {"scn_ll_unreachable_preset.yaml", S, "formation.l23", K::infeasible},
+    {"scn_ll_placement_impossible.yaml", S, "robots[2].pose", K::infeasible},
+    {"scn_footprints_always_overlap.yaml", S, "formation.followers[0].law", K::infeasible},
+    {"scn_footprints_overlap_placed.yaml", S, "formation.followers[1].law", K::infeasible},
+    // Gains: sign, and k dt of the sampled loop.
+    {"scn_gain_negative.yaml", S, "leader.tracking.k2", K::out_of_range},
+    {"scn_gain_zero.yaml", S, "formation.followers[0].law.k_psi", K::out_of_range},
+    {"scn_gain_kdt_law.yaml", S, "formation.followers[0].law.k_l", K::out_of_range},
+    {"scn_gain_kdt_preset.yaml", S, "formation.k_psi", K::out_of_range},
+    {"scn_gain_kanayama_k1.yaml", S, "leader.tracking.k1", K::out_of_range},
+    // Suite files.
+    {"suite_malformed.yaml", U, "", K::syntax},
+    {"suite_unknown_key.yaml", U, "familes", K::unknown_key},
+    {"suite_missing_methods.yaml", U, "methods", K::missing_key},
+    {"suite_wrong_type_seeds.yaml", U, "families[0].seeds", K::wrong_type},
+    {"suite_zero_seeds.yaml", U, "families[0].seeds", K::out_of_range},
+    {"suite_nan_path_every.yaml", U, "path_every", K::out_of_range},
+    {"suite_unknown_reference.yaml", U, "methods[0].reference.type", K::unknown_strategy},
+    {"suite_unknown_family.yaml", U, "families[0].type", K::out_of_range},
+    {"suite_bad_method_option.yaml", U, "methods[0].reference.r_v", K::out_of_range},
+    {"suite_bad_scenario_set.yaml", U, "simulation.dt", K::out_of_range},
+    {"suite_map_key_list.yaml", U, "", K::wrong_type},
+    {"suite_missing_base.yaml", U, "base_scenario", K::io},
+    // Tuning files.
+    {"tune_malformed.yaml", T, "", K::syntax},
+    {"tune_unknown_key.yaml", T, "paramters", K::unknown_key},
+    {"tune_missing_cost.yaml", T, "cost", K::missing_key},
+    {"tune_min_not_below_max.yaml", T, "parameters[0]", K::out_of_range},
+    {"tune_nan_bound.yaml", T, "parameters[0].min", K::out_of_range},
+    {"tune_wrong_type_seed.yaml", T, "seed", K::wrong_type},
+    {"tune_bad_backend.yaml", T, "backend", K::out_of_range},
+    {"tune_negative_weight.yaml", T, "cost", K::out_of_range},
+    {"tune_map_key_list.yaml", T, "", K::wrong_type},
+    {"tune_initial_outside.yaml", T, "parameters[0].initial", K::out_of_range},
+};
+
+fs::path bad_dir() { return fs::path(LCFORM_SOURCE_DIR) / "tests/bad_inputs"; }
+
+/// Loads the file with its loader (a tuning file also resolves its
+/// scenarios, as `lcform tune` does) and returns every issue.
+std::vector<ScenarioIssue> issues_of(const BadInput& c) {
+  const std::string path = (bad_dir() / c.file).string();
+  try {
+    switch (c.loader) {
+      case Loader::scenario:
+        load_scenario_file(path, experiments::strategies());
+        break;
+      case Loader::suite:
+        experiments::load_suite_file(path, experiments::strategies());
+        break;
+      case Loader::tuning:
+        tuning::build_problem(tuning::load_tuning_file(path), experiments::strategies());
+        break;
+    }
+  } catch (const ScenarioError& e) {
+    return e.issues();
+  }
+  return {};
+}
+
+TEST(BadInputs, EveryFileGetsItsErrorWithFileKeyAndKind) {
+  for (const BadInput& c : kCatalogue) {
+    SCOPED_TRACE(c.file);
+    const std::vector<ScenarioIssue> issues = issues_of(c);
+    ASSERT_FALSE(issues.empty()) << c.file << " was accepted";
+    const ScenarioIssue& first = issues.front();
+    EXPECT_EQ(first.key, c.key) << first.message();
+    EXPECT_EQ(first.kind, c.kind) << first.message();
+    for (const ScenarioIssue& i : issues) {
+      EXPECT_NE(i.file.find(c.file), std::string::npos) << i.message();
+      EXPECT_FALSE(i.reason.empty()) << i.message();
+      const std::string m = i.message();
+      EXPECT_NE(m.find(c.file), std::string::npos) << m;
+      if (!i.key.empty()) {
+        EXPECT_NE(m.find(i.key), std::string::npos) << m;
+      }
+    }
+  }
+}
+
+TEST(BadInputs, EveryFileOfTheFolderIsInTheCatalogue) {
+  std::set<std::string> listed;
+  for (const BadInput& c : kCatalogue) listed.insert(c.file);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(bad_dir())) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    EXPECT_TRUE(listed.count(entry.path().filename().string())) << entry.path() << " has no row in kCatalogue";
+  }
+  EXPECT_EQ(files, static_cast<int>(kCatalogue.size()));
+}
+
+TEST(BadInputs, MessagesSayWhy) {
+  const auto reason = [](const char* file) {
+    for (const BadInput& c : kCatalogue)
+      if (std::string(c.file) == file) return issues_of(c).front().reason;
+    return std::string();
+  };
+  EXPECT_NE(reason("scn_unknown_key.yaml").find("did you mean 'simulation'"), std::string::npos);
+  EXPECT_NE(reason("scn_graph_self_loop.yaml").find("follows itself"), std::string::npos);
+  EXPECT_NE(reason("scn_graph_two_cycle.yaml").find("cycle"), std::string::npos);
+  EXPECT_NE(reason("scn_target_in_rv.yaml").find("r_v"), std::string::npos);
+  EXPECT_NE(reason("scn_gain_kdt_law.yaml").find("k dt"), std::string::npos);
+  EXPECT_NE(reason("scn_ll_unreachable.yaml").find("d = 0.05"), std::string::npos);
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path parent = fs::path(LCFORM_BINARY_DIR) / "test-output" / "bad-inputs" / name;
+  fs::remove_all(parent);
+  fs::create_directories(parent);
+  return parent;
+}
+
+TEST(BadInputs, ValidateAndRunExitNonZeroAndWriteNothing) {
+  const fs::path parent = fresh_dir("run");
+  for (const BadInput& c : kCatalogue) {
+    SCOPED_TRACE(c.file);
+    const std::string path = (bad_dir() / c.file).string();
+    std::ostringstream vout, verr;
+    EXPECT_EQ(experiments::validate_command(path, {}, vout, verr), 2) << vout.str();
+    EXPECT_NE(verr.str().find(c.file), std::string::npos) << verr.str();
+    const fs::path out = parent / fs::path(c.file).stem();
+    if (c.loader == Loader::scenario) {
+      experiments::RunArgs args;
+      args.scenario = path;
+      args.out = out.string();
+      args.figures = false;
+      std::ostringstream rout, rerr;
+      EXPECT_EQ(experiments::run_command(args, rout, rerr), 2) << rerr.str();
+      EXPECT_TRUE(rout.str().empty()) << rout.str();
+    }
+    EXPECT_FALSE(fs::exists(out)) << out;
+  }
+  EXPECT_TRUE(fs::is_empty(parent));
+}
+
+TEST(BadInputs, CompareAndTuneOnBadFilesExitNonZeroAndWriteNothing) {
+  const fs::path lcform = fs::path(LCFORM_BINARY_DIR) / "lcform";
+  if (!fs::exists(lcform)) GTEST_SKIP() << "lcform program not built";
+  const fs::path parent = fresh_dir("commands");
+  for (const BadInput& c : kCatalogue) {
+    if (c.loader == Loader::scenario) continue;
+    SCOPED_TRACE(c.file);
+    const fs::path out = parent / fs::path(c.file).stem();
+    const std::string command = lcform.string() + (c.loader == Loader::suite ? " compare " : " tune ") + "'" +
+                                (bad_dir() / c.file).string() + "' --out '" + out.string() + "' --quiet >/dev/null 2>&1";
+    const int status = std::system(command.c_str());
+    EXPECT_NE(status, 0);
+    EXPECT_FALSE(fs::exists(out)) << out;
+  }
+  EXPECT_TRUE(fs::is_empty(parent));
+}
+
+TEST(BadInputs, ShippedFilesValidate) {
+  const fs::path root(LCFORM_SOURCE_DIR);
+  for (const char* dir : {"experiments/scenarios", "experiments/suites", "experiments/tuning"}) {
+    for (const auto& entry : fs::directory_iterator(root / dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      SCOPED_TRACE(entry.path().string());
+      std::ostringstream out, err;
+      EXPECT_EQ(experiments::validate_command(entry.path().string(), {}, out, err), 0) << err.str();
+      EXPECT_NE(out.str().find("valid"), std::string::npos) << out.str();
+    }
+  }
+}
+
+// Set-points that only look impossible when d is forgotten: l runs from a
+// leader's centre to a follower's head, so with l12 = 0.2 m and d = 0.05 m
+// |p1 p2| may be anywhere in [0.15, 0.25] m, and r3's head 0.1 m from both
+// r1 and r2 (|p1 p2| <= 0.2 m) is reachable.
+TEST(BadInputs, SetPointsThatNeedTheHeadOffsetAreAccepted) {
+  const std::string text = R"(name: uses_d
+world: {target: [4.0, 0.0]}
+robots:
+  - {name: r1, pose: [0, 0, 0]}
+  - {name: r2, pose: [-0.15, 0.0, 0]}
+  - {name: r3, pose: [-0.2, 0.3, 0]}
+leader:
+  reference: {type: limit_cycle}
+  tracking: {type: kanayama}
+formation:
+  followers:
+    - {robot: r2, leaders: [r1], law: {type: separation_bearing, l: 0.2, psi_deg: 180}}
+    - {robot: r3, leaders: [r1, r2], law: {type: separation_separation, l_a: 0.1, l_b: 0.1}}
+)";
+  EXPECT_NO_THROW(load_scenario_text(text, "uses_d.yaml", experiments::strategies()));
+}
+
+// k dt: the bound is on the product, so the same gain is fine at a smaller step.
+TEST(BadInputs, GainBoundFollowsTheTimeStep) {
+  const std::string path = (bad_dir() / "scn_gain_kdt_law.yaml").string();
+  LoadOptions options;
+  options.overrides.push_back(parse_override("simulation.dt=0.005"));  // 150 * 0.005 = 0.75
+  EXPECT_NO_THROW(load_scenario_file(path, experiments::strategies(), options));
+  // and the error names dt when --set made the step coarse.
+  LoadOptions coarse;
+  coarse.overrides.push_back(parse_override("simulation.dt=0.6"));  // Kanayama k1 = 2: 1.2 > 1
+  try {
+    load_scenario_file((bad_dir() / "scn_target_in_obstacle.yaml").string(), experiments::strategies(), coarse);
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& e) {
+    bool named = false;
+    for (const ScenarioIssue& i : e.issues()) named = named || (i.key == "leader.tracking.k1" && i.kind == ErrorKind::out_of_range);
+    EXPECT_TRUE(named) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace lcform
