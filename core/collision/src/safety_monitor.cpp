@@ -159,9 +159,13 @@ bool SafetyMonitor::measure(StepFrame& frame) {
       const DistanceResult nearest = world_.disc_distance(p, radius_[i]);
       s.obstacle_clearance = nearest.distance;
       s.obstacle = nearest.obstacle;
-      if (has_previous && !(s.obstacle_clearance <= 0.0)) {
+      const double path =
+          has_previous ? std::abs(previous_speed_[i]) * dt_ * static_cast<double>(frame.step - previous_step_) : 0.0;
+      // Every point of the step's path lies within `path` of p (triangle
+      // inequality), so a clearance above it rules out a contact on the way:
+      // the swept query is needed only closer than that.
+      if (has_previous && !(s.obstacle_clearance <= 0.0) && !(s.obstacle_clearance > path)) {
         const Vec2 p0 = previous_centre_[i];
-        const double path = std::abs(previous_speed_[i]) * dt_ * static_cast<double>(frame.step - previous_step_);
         const double chord = norm(p - p0);
         const double bulge = 0.5 * std::sqrt(std::max(0.0, path * path - chord * chord));
         swept = world_.swept_disc_collides(p0, p, radius_[i] + bulge);
