@@ -11,6 +11,7 @@ add_library(lcform_experiments
   src/csv_writers.cpp
   src/summary_json.cpp
   src/provenance.cpp
+  src/output_folder.cpp
   src/write_run.cpp
   src/commands.cpp
 )

@@ -1,21 +1,14 @@
-// Writing the outputs of `lcform tune`, all or nothing: a staging folder
-// beside the destination, moved into place only when complete (as
-// experiments/src/write_run.cpp does for runs).
+// Writing the outputs of `lcform tune`, all or nothing (output_folder.hpp):
+// tuned.yaml, report.json, history.csv and cost.png.
 #include "tune_output.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
-extern char** environ;
+#include "lcform/experiments/output_folder.hpp"
 
 namespace lcform::experiments {
 
@@ -60,33 +53,6 @@ nlohmann::json set_json(const TuningProblem& problem, const SetSummary& s, const
   }
   j["scenarios"] = scenarios;
   return j;
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
-
-void draw_cost_figure(const fs::path& dir) {
-  const std::string python = std::getenv("LCFORM_PYTHON") ? std::getenv("LCFORM_PYTHON")
-                             : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string script = std::string(LCFORM_SOURCE_DIR) + "/experiments/plot/plot_tuning.py";
-  const std::string d = dir.string();
-  std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
-                             const_cast<char*>(d.c_str()), nullptr};
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + python + " to draw cost.png (use --no-plots)");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("drawing cost.png failed (" + python + " " + script + "; needs matplotlib, or use --no-plots)");
 }
 
 }  // namespace
@@ -169,32 +135,12 @@ std::string tuning_brief_report(const TuningProblem& problem, const TuningResult
 }
 
 void write_tuning_outputs(const fs::path& dir, const TuningProblem& problem, const TuningResult& result, bool figures) {
-  const fs::path target = fs::absolute(dir).lexically_normal();
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent);
-  const fs::path staging = parent / (target.filename().string() + ".partial-" + std::to_string(::getpid()));
-  fs::remove_all(staging);
-  fs::create_directories(staging);
-  try {
-    write_text(staging / "tuned.yaml", tuned_yaml(problem, result));
-    write_text(staging / "report.json", tuning_report_json(problem, result));
-    write_text(staging / "history.csv", tuning_history_csv(result));
-    if (figures) draw_cost_figure(staging);
-    const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(::getpid()));
-    const bool had_old = fs::exists(target);
-    if (had_old) fs::rename(target, old);
-    try {
-      fs::rename(staging, target);
-    } catch (...) {
-      if (had_old) fs::rename(old, target);
-      throw;
-    }
-    if (had_old) fs::remove_all(old);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove_all(staging, ignored);
-    throw;
-  }
+  write_folder_atomically(dir, [&](const fs::path& staging) {
+    write_text_file(staging / "tuned.yaml", tuned_yaml(problem, result));
+    write_text_file(staging / "report.json", tuning_report_json(problem, result));
+    write_text_file(staging / "history.csv", tuning_history_csv(result));
+    if (figures) run_figure_script("plot_tuning.py", "LCFORM_TUNING_PLOT_SCRIPT", staging);
+  });
 }
 
 }  // namespace lcform::experiments
