@@ -325,21 +325,7 @@ SetupResult OmplPathGenerator::setup(const PlanningProblem& problem) {
 }
 
 Reference OmplPathGenerator::reference(double t, const Pose& /*leader*/) {
-  Reference r;
-  if (path_.pieces.empty()) return r;  // setup failed or not called
-  const double s = options_.speed * t;
-  const PathSample p = sample_rounded_path(path_, s);
-  r.pose = p.pose;
-  if (s >= path_.length) {
-    r.mode = ReferenceMode::arrived;
-    r.v = 0.0;
-    r.omega = 0.0;
-  } else {
-    r.mode = ReferenceMode::trajectory;
-    r.v = options_.speed;
-    r.omega = options_.speed * p.curvature;
-  }
-  return r;
+  return reference_along_path(path_, options_.speed, t);
 }
 
 }  // namespace lcform::planners

@@ -110,4 +110,22 @@ PathSample sample_rounded_path(const RoundedPath& path, double s) {
   return sample_piece(piece, std::min(clamped - piece.s0, piece.length));
 }
 
+Reference reference_along_path(const RoundedPath& path, double speed, double t) {
+  Reference r;
+  if (path.pieces.empty()) return r;  // setup failed or not called
+  const double s = speed * t;
+  const PathSample p = sample_rounded_path(path, s);
+  r.pose = p.pose;
+  if (s >= path.length) {
+    r.mode = ReferenceMode::arrived;  // held at the last point
+    r.v = 0.0;
+    r.omega = 0.0;
+  } else {
+    r.mode = ReferenceMode::trajectory;
+    r.v = speed;
+    r.omega = speed * p.curvature;
+  }
+  return r;
+}
+
 }  // namespace lcform::planners

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/reference_generator.hpp"
 #include "lcform/core/types.hpp"
 
 namespace lcform::planners {
@@ -50,5 +51,11 @@ PathSample sample_rounded_path(const RoundedPath& path, double s);
 
 /// Pose at a distance u [m] along a piece (line or arc), exact.
 PathSample sample_piece(const PathPiece& piece, double u);
+
+/// The reference of a point moving along `path` at constant `speed` [m/s],
+/// `t` [s] after its start: mode trajectory with omega = speed * curvature,
+/// then arrived (held at the end, v = omega = 0). An empty path gives a
+/// default Reference. Shared by the waypoint and OMPL-path generators.
+Reference reference_along_path(const RoundedPath& path, double speed, double t);
 
 }  // namespace lcform::planners
