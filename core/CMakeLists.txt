@@ -12,8 +12,9 @@ add_library(lcform_core
   src/scenario_checks.cpp
   src/scenario_writer.cpp
   src/simulator.cpp
-  src/faults.cpp
+  src/fault_model.cpp
   src/recorder.cpp
+  src/trajectory_hash.cpp
   src/run_summary.cpp
 )
 target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -25,7 +25,8 @@ struct PresetOptions {
   double k_psi = 2.0;                 // [1/s] decay rate of every bearing error
 };
 
-ParamInfo real(const char* name, const char* unit, const char* description, Range range, double value) {
+ParamInfo real(const char* name, const char* unit, const char* description, Range range, double value,
+               unsigned roles = kRoleNone) {
   ParamInfo p;
   p.name = name;
   p.kind = ParamKind::real;
@@ -34,13 +35,14 @@ ParamInfo real(const char* name, const char* unit, const char* description, Rang
   p.range = range;
   p.default_value = value;
   p.tunable = true;
+  p.roles = roles;
   return p;
 }
 
 double get(const ParamValues& v, const char* name) { return std::get<double>(v.at(name)); }
 
 FollowerConfig bearing_follower(int robot, int leader, double l, double psi_deg, const ParamValues& preset,
-                                const Registry<FormationController>& laws) {
+                                const FormationRegistry& laws) {
   FollowerConfig f;
   f.robot = robot;
   f.leaders = {leader};
@@ -54,7 +56,7 @@ FollowerConfig bearing_follower(int robot, int leader, double l, double psi_deg,
 }
 
 FollowerConfig distance_follower(int robot, int a, int b, double l_a, double l_b, const ParamValues& preset,
-                                 const Registry<FormationController>& laws) {
+                                 const FormationRegistry& laws) {
   FollowerConfig f;
   f.robot = robot;
   f.leaders = {a, b};
@@ -77,8 +79,10 @@ std::vector<ParamInfo> preset_params(bool psi13, bool l13, bool l23, bool psi23)
   if (psi13) p.push_back(real("psi13_deg", "deg", "bearing set-point of robot 3 seen from robot 1", angle, d.psi13_deg));
   if (l23) p.push_back(real("l23", "m", "distance set-point, robot 2's centre to robot 3's head", Range::positive(), d.l23));
   if (psi23) p.push_back(real("psi23_deg", "deg", "bearing set-point of robot 3 seen from robot 2", angle, d.psi23_deg));
-  p.push_back(real("k_l", "1/s", "decay rate of every distance error", Range::positive(), d.k_l));
-  p.push_back(real("k_psi", "1/s", "decay rate of every bearing error", Range::positive(), d.k_psi));
+  p.push_back(real("k_l", "1/s", "decay rate of every distance error", Range::positive(), d.k_l,
+                   kRoleDecayRate | kRoleDistanceGain));
+  p.push_back(real("k_psi", "1/s", "decay rate of every bearing error", Range::positive(), d.k_psi,
+                   kRoleDecayRate | kRoleBearingGain));
   return p;
 }
 
@@ -89,7 +93,7 @@ void register_formation_presets(StrategyRegistry& registry) {
   a.name = "SB12C_SB13C";
   a.description = "seed Fig. 3a: robots 2 and 3 each keep (l, psi) to robot 1";
   a.params = preset_params(true, true, false, false);
-  a.expand = [](const ParamValues& v, const Registry<FormationController>& laws) {
+  a.expand = [](const ParamValues& v, const FormationRegistry& laws) {
     return std::vector<FollowerConfig>{bearing_follower(1, 0, get(v, "l12"), get(v, "psi12_deg"), v, laws),
                                        bearing_follower(2, 0, get(v, "l13"), get(v, "psi13_deg"), v, laws)};
   };
@@ -99,7 +103,7 @@ void register_formation_presets(StrategyRegistry& registry) {
   b.name = "SB12C_SB23C";
   b.description = "seed Fig. 3b: robot 2 keeps (l, psi) to robot 1, robot 3 keeps (l, psi) to robot 2";
   b.params = preset_params(false, false, true, true);
-  b.expand = [](const ParamValues& v, const Registry<FormationController>& laws) {
+  b.expand = [](const ParamValues& v, const FormationRegistry& laws) {
     return std::vector<FollowerConfig>{bearing_follower(1, 0, get(v, "l12"), get(v, "psi12_deg"), v, laws),
                                        bearing_follower(2, 1, get(v, "l23"), get(v, "psi23_deg"), v, laws)};
   };
@@ -109,7 +113,7 @@ void register_formation_presets(StrategyRegistry& registry) {
   c.name = "SB12C_SB13SB23C";
   c.description = "seed Fig. 3c (the paper's): robot 2 keeps (l, psi) to robot 1, robot 3 keeps (l, l) to robots 1 and 2";
   c.params = preset_params(false, true, true, false);
-  c.expand = [](const ParamValues& v, const Registry<FormationController>& laws) {
+  c.expand = [](const ParamValues& v, const FormationRegistry& laws) {
     return std::vector<FollowerConfig>{bearing_follower(1, 0, get(v, "l12"), get(v, "psi12_deg"), v, laws),
                                        distance_follower(2, 0, 1, get(v, "l13"), get(v, "l23"), v, laws)};
   };

@@ -1,6 +1,7 @@
 // Registers the controllers of this library by name (see register.hpp).
 #include "lcform/controllers/register.hpp"
 
+#include "lcform/controllers/faults.hpp"
 #include "lcform/controllers/kanayama_controller.hpp"
 #include "lcform/controllers/separation_bearing_controller.hpp"
 #include "lcform/controllers/separation_separation_controller.hpp"
@@ -8,15 +9,18 @@
 namespace lcform::controllers {
 
 void register_strategies(StrategyRegistry& registry) {
-  registry.trackers.add<KanayamaController>(
+  registry.trackers.add_templated<KanayamaController_>(
       "kanayama", "Kanayama's tracking law: v = v_r cos e3 + k1 e1, "
                   "omega = omega_r + k2 v_r e2 + k3 v_r sin e3 (seed eq. 2-4)");
-  registry.formations.add<SeparationBearingController>(
+  registry.formations.add_templated<SeparationBearingController_>(
       "separation_bearing",
       "l-psi law: keeps distance l and bearing psi to one leader (seed eq. 7-11)");
-  registry.formations.add<SeparationSeparationController>(
+  registry.formations.add_templated<SeparationSeparationController_>(
       "separation_separation",
       "l-l law: keeps distances l_a, l_b to two leaders (seed eq. 7-11)");
+  // A follower that loses a leader keeps (l, psi) to the nearest one left.
+  registry.dropout_fallback = "separation_bearing";
+  register_faults(registry);
 }
 
 }  // namespace lcform::controllers

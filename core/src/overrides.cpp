@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
+#include <sstream>
 
 #include "lcform/core/scenario_io.hpp"
 
@@ -12,9 +14,12 @@ namespace lcform {
 namespace {
 
 struct PathStep {
-  std::string key;     // map key, or empty for a list index
-  long index = -1;     // list index, when key is empty
+  std::string key;     // map key, or empty for a list item
+  long index = -1;     // list index, when key is empty and name is
+  std::string name;    // list item by name (its `name:` or `robot:`), when key is empty
 };
+
+bool is_name_char(unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; }
 
 ScenarioError set_error(const std::string& key, ErrorKind kind, const std::string& reason) {
   ScenarioIssue issue;
@@ -40,10 +45,15 @@ std::vector<PathStep> parse_path(const std::string& path) {
     while (i < path.size() && path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos) throw fail("unclosed '['");
-      const std::string digits = path.substr(i + 1, close - i - 1);
-      if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
-        throw fail("list index must be a whole number, got '" + digits + "'");
-      steps.push_back({"", std::stol(digits)});
+      const std::string inside = path.substr(i + 1, close - i - 1);
+      if (!inside.empty() && std::all_of(inside.begin(), inside.end(), [](unsigned char c) { return std::isdigit(c); })) {
+        if (inside.size() > 9) throw fail("list index " + inside + " is too large");
+        steps.push_back({"", std::stol(inside), ""});
+      } else if (!inside.empty() && std::all_of(inside.begin(), inside.end(), is_name_char)) {
+        steps.push_back({"", -1, inside});  // the item whose name (or robot) is `inside`
+      } else {
+        throw fail("a list item is [index] or [name] (letters, digits, _ and -), got '" + inside + "'");
+      }
       i = close + 1;
     }
     if (i < path.size()) {
@@ -91,9 +101,41 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, c
           cur.reset(next);
         }
       } else {
-        walked += "[" + std::to_string(step.index) + "]";
+        walked += "[" + (step.name.empty() ? std::to_string(step.index) : step.name) + "]";
         if (!cur.IsSequence())
           throw set_error(o.path, ErrorKind::wrong_type, "'" + walked + "' indexes a key of " + file + " that is not a list");
+        if (!step.name.empty()) {
+          // An item by name: the one map item whose `name:` (robots, obstacles) or
+          // `robot:` (formation followers) is the name; so a key survives reordering.
+          long found = -1;
+          std::string names;
+          for (std::size_t k = 0; k < cur.size(); ++k) {
+            const YAML::Node item = cur[k];
+            if (!item.IsMap()) continue;
+            for (const char* field : {"name", "robot"}) {
+              const YAML::Node f = item[field];
+              if (!f || !f.IsScalar()) continue;
+              names += (names.empty() ? "" : ", ") + f.Scalar();
+              if (f.Scalar() == step.name) {
+                if (found >= 0 && found != static_cast<long>(k))
+                  throw set_error(o.path, ErrorKind::infeasible, "two items of " + walked + " are named '" + step.name + "'");
+                found = static_cast<long>(k);
+              }
+              break;
+            }
+          }
+          if (found < 0)
+            throw set_error(o.path, ErrorKind::infeasible,
+                            "no item named '" + step.name + "' in the list at " + walked + " of " + file +
+                                (names.empty() ? std::string(" (its items have no name)") : " (names: " + names + ")"));
+          if (last) {
+            cur[found] = value;
+          } else {
+            YAML::Node next = cur[found];
+            cur.reset(next);
+          }
+          continue;
+        }
         if (step.index >= static_cast<long>(cur.size()))
           throw set_error(o.path, ErrorKind::out_of_range,
                           "index " + std::to_string(step.index) + " is past the end of a list of " +
@@ -107,6 +149,40 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, c
       }
     }
   }
+}
+
+std::vector<Override> load_params_file(const std::string& path) {
+  auto fail = [&](const std::string& key, ErrorKind kind, const std::string& reason, int line = -1, int column = -1) {
+    return ScenarioError({ScenarioIssue{path, key, kind, reason, line, column}});
+  };
+  std::ifstream in(path);
+  if (!in) throw fail("", ErrorKind::io, "cannot open the parameter file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::ParserException& e) {
+    throw fail("", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1);
+  }
+  if (root.IsNull()) return {};
+  if (!root.IsMap())
+    throw fail("", ErrorKind::wrong_type, "a parameter file is a map of scenario keys to values (key.path: value), as tuned.yaml");
+  std::vector<Override> out;
+  for (const auto& item : root) {
+    if (!item.first.IsScalar()) throw fail("", ErrorKind::wrong_type, "a key of the map is not a key path", item.first.Mark().line + 1);
+    const std::string key = item.first.Scalar();
+    YAML::Emitter value;
+    value << YAML::Flow << item.second;
+    try {
+      out.push_back(parse_override(key + "=" + value.c_str()));
+    } catch (const ScenarioError& e) {
+      throw fail(key, e.issues().front().kind, e.issues().front().reason, item.first.Mark().line + 1,
+                 item.first.Mark().column + 1);
+    }
+    out.back().source = path;
+  }
+  return out;
 }
 
 std::string fnv1a_hex(const std::string& text) {

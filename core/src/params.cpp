@@ -38,6 +38,9 @@ std::string to_string(ParamKind kind) {
     case ParamKind::boolean: return "bool";
     case ParamKind::point: return "point [x, y]";
     case ParamKind::point_list: return "list of points [[x, y], ...]";
+    case ParamKind::text: return "text";
+    case ParamKind::real_list: return "list of numbers";
+    case ParamKind::records: return "list of records";
   }
   return "?";
 }
@@ -58,8 +61,50 @@ std::string format_value(const ParamValue& value) {
       s << "]";
       return s.str();
     }
+    std::string operator()(const std::string& t) const { return t; }
+    std::string operator()(const std::vector<double>& xs) const {
+      std::ostringstream s;
+      s << "[";
+      for (std::size_t i = 0; i < xs.size(); ++i) s << (i ? ", " : "") << number(xs[i]);
+      s << "]";
+      return s.str();
+    }
+    std::string operator()(const ParamRecords& r) const {
+      // {a: 1, b: x} per record, fields in name order: deterministic text for comparisons and `lcform list`.
+      std::ostringstream s;
+      s << "[";
+      const std::vector<ParamValues>& items = record_items(r);
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        s << (i ? ", " : "") << "{";
+        bool first = true;
+        for (const auto& [name, v] : items[i]) {
+          s << (first ? "" : ", ") << name << ": " << std::visit(*this, v);
+          first = false;
+        }
+        s << "}";
+      }
+      s << "]";
+      return s.str();
+    }
   };
   return std::visit(Visitor{}, value);
+}
+
+ParamRecords make_records(std::vector<ParamValues> items) {
+  auto list = std::make_shared<RecordItems>();
+  list->list = std::move(items);
+  return ParamRecords{std::move(list)};
+}
+
+const std::vector<ParamValues>& record_items(const ParamRecords& records) {
+  static const std::vector<ParamValues> none;
+  return records.items ? records.items->list : none;
+}
+
+ParamValues default_values(const std::vector<ParamInfo>& params) {
+  ParamValues values;
+  for (const ParamInfo& p : params) values[p.name] = p.default_value;
+  return values;
 }
 
 }  // namespace lcform

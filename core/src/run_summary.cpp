@@ -16,9 +16,8 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       constraint_ended_(simulator.constraint_labels().size()),
       fault_steps_(simulator.scenario().robots.size(), 0) {
   // Room for every fallback event, so that the run does not allocate.
-  const std::size_t events = simulator.scenario().robots.size() * (simulator.scenario().faults.dropouts.size() + 1);
-  fallback_l_.reserve(events);
-  fallback_psi_.reserve(events);
+  fallback_l_.reserve(simulator.max_fallback_events());
+  fallback_psi_.reserve(simulator.max_fallback_events());
 }
 
 void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame) {
@@ -94,17 +93,17 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     }
     if (settled) constraint_acc_[c].add(err);
   }
-  if (const FaultModel* faults = simulator.faults()) {
-    const auto& events = faults->fallback_events();
+  if (simulator.has_faults()) {
+    const auto& events = simulator.fallback_events();
     while (fallback_l_.size() < events.size()) {
       fallback_l_.emplace_back();
       fallback_psi_.emplace_back();
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const int e = faults->active_fallback(i);
+      const int e = simulator.active_fallback(i);
       if (e < 0 || !settled || !(frame.robots[i].fault_flags & kFaultFallback)) continue;
       const FallbackEvent& ev = events[static_cast<std::size_t>(e)];
-      const ConstraintSample* fs = faults->fallback_samples(i);
+      const ConstraintSample* fs = simulator.fallback_samples(i);
       fallback_l_[static_cast<std::size_t>(e)].add(fs[0].value - ev.l);
       fallback_psi_[static_cast<std::size_t>(e)].add(wrap_angle(fs[1].value - ev.psi));
     }
@@ -136,6 +135,9 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     s.reason = simulator.end_reason();
   }
   s.safety = safety_;
+  s.wall_time = 0.0;
+  s.mean_step_time = simulator.timing().mean();
+  s.max_step_time = simulator.timing().max;
   s.safety.measured = simulator.safety_probe() != nullptr;
   s.tracking.rms_position_error = position_.rms();
   s.tracking.max_position_error = position_.max_abs;
@@ -157,11 +159,12 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     m.ended = constraint_ended_[c];
     s.constraints.push_back(m);
   }
-  if (const FaultModel* faults = simulator.faults()) {
+  if (simulator.has_faults()) {
     s.faults.active = true;
     s.faults.fault_steps = fault_steps_;
-    s.faults.dropouts = faults->dropout_events();
-    const auto& events = faults->fallback_events();
+    s.faults.dropouts = simulator.dropout_events();
+    s.faults.fallback_law = simulator.registry().dropout_fallback;
+    const auto& events = simulator.fallback_events();
     for (std::size_t e = 0; e < events.size(); ++e) {
       FallbackMetrics f;
       f.event = events[e];
@@ -234,7 +237,7 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
   for (const DropoutEvent& d : faults.dropouts) {
     std::snprintf(line, sizeof line, "  dropout: '%s' %s at t = %.3f s\n",
                   scenario.robots[static_cast<std::size_t>(d.robot)].name.c_str(),
-                  d.mode == DropoutMode::leave ? "left" : "stopped", d.time);
+                  d.mode == Availability::left ? "left" : "stopped", d.time);
     o << line;
   }
   for (const FallbackMetrics& f : faults.fallbacks) {

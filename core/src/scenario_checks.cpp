@@ -1,6 +1,6 @@
 // Physical checks of a scenario (scenario_checks.hpp). Every check is
 // generic: the set-points are read through FormationController (its
-// constraints and their set-points), the gains through their declared units,
+// constraints and their set-points), the gains through their declared roles,
 // and the reference through its own set-up, so core names no strategy.
 #include "scenario_checks.hpp"
 
@@ -94,16 +94,6 @@ std::optional<std::pair<double, double>> held_distance(const Scenario& sc, const
 
 }  // namespace
 
-double formation_radius(const Scenario& sc) {
-  const Pose& p0 = sc.robots[0].initial_pose;
-  double radius = sc.robots[0].radius;
-  for (std::size_t i = 1; i < sc.robots.size(); ++i) {
-    const Pose& p = sc.robots[i].initial_pose;
-    radius = std::max(radius, std::hypot(p.x - p0.x, p.y - p0.y) + sc.robots[i].radius);
-  }
-  return radius;
-}
-
 void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   std::vector<std::vector<Constraint>> cs;
   for (const FollowerConfig& f : sc.followers) cs.push_back(constraints_of(f, sc, *ctx.registry));
@@ -192,11 +182,11 @@ void check_rate(YamlReader& r, const std::string& key, const std::string& what, 
           what + " times dt = " + num(rate) + " 1/s * " + num(dt) + " s = " + num(rate * dt) + " must be <= 1: " + kSampledLoop);
 }
 
-/// Every rate gain [1/s] among `params` (values `values`) against dt.
+/// Every decay rate [1/s] among `params` (declared with kRoleDecayRate; values `values`) against dt.
 void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamInfo>& params, const ParamValues& values,
                  double dt) {
   for (const ParamInfo& p : params) {
-    if (p.kind != ParamKind::real || p.unit != "1/s") continue;
+    if (p.kind != ParamKind::real || (p.roles & kRoleDecayRate) == 0) continue;
     const auto it = values.find(p.name);
     if (it == values.end() || !std::holds_alternative<double>(it->second)) continue;
     const double k = std::get<double>(it->second);
@@ -237,12 +227,8 @@ void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext
   const GeneratorSpecs specs = generator->specs();
   if (!specs.reactive || !specs.can_fail || specs.plans_ahead) return;
   if (specs.needs_target && !sc.world.target) return;
-  PlanningProblem problem;
+  PlanningProblem problem = planning_problem(sc);
   problem.world = &sc.world;
-  problem.leader_start = sc.robots[0].initial_pose;
-  problem.formation_radius = formation_radius(sc);
-  problem.dt = sc.simulation.dt;
-  problem.seed = sc.seed;
   const SetupResult setup = generator->setup(problem);
   if (!setup.ok)
     r.error("leader.reference", ErrorKind::infeasible,

@@ -10,6 +10,7 @@
 
 #include "lcform/core/registry.hpp"
 #include "lcform/core/scenario.hpp"
+#include "lcform/core/simulator.hpp"
 #include "yaml_reader.hpp"
 
 namespace lcform::detail {
@@ -38,18 +39,14 @@ void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckConte
 /// the target inside an obstacle.
 void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 
-/// Gains against the time step: every rate gain k [1/s] (declared with unit
-/// "1/s": the formation laws' k_l, k_psi, k_a, k_b, a preset's k_l, k_psi,
-/// Kanayama's k1) needs k dt <= 1, the sampled loop's dead-beat limit.
+/// Gains against the time step: every decay rate k [1/s] (declared with the
+/// role kRoleDecayRate: the formation laws' k_l, k_psi, k_a, k_b, a preset's
+/// k_l, k_psi, Kanayama's k1) needs k dt <= 1, the sampled loop's dead-beat limit.
 void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 
 /// Calls the set-up of a reactive generator that can fail (the limit cycle:
 /// target inside an r_v circle) on the run's PlanningProblem and turns a
 /// failure into an infeasible issue at `leader.reference`.
 void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
-
-/// r_r of seed eq. 15: the radius of a disc about the leader's centre that
-/// covers every robot's footprint at the start (as the simulator computes it).
-double formation_radius(const Scenario& sc);
 
 }  // namespace lcform::detail

@@ -30,9 +30,37 @@ const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel
 const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
                                              "wheel_speed_max"};
 
-template <class Interface>
+/// The declared parameters of a strategy from the map `node` (its `type:`
+/// excepted); absent ones take their defaults.
+ParamValues read_params(YamlReader& r, const YAML::Node& node, const std::string& key,
+                        const std::vector<ParamInfo>& params, std::vector<std::string> allowed) {
+  for (const ParamInfo& p : params) allowed.push_back(p.name);
+  r.check_map(node, key, allowed);
+  ParamValues values;
+  for (const ParamInfo& p : params) {
+    const YAML::Node value = node[p.name];
+    if (!value) {
+      values[p.name] = p.default_value;
+    } else if (const auto v = r.param(value, child_key(key, p.name), p)) {
+      values[p.name] = *v;
+    }
+  }
+  return values;
+}
+
+/// Runs a strategy's own checks (Registry::Entry::check) and records its problems under `key`.
+template <class Entry>
+void check_strategy(YamlReader& r, const Entry& entry, const ParamValues& values, const std::string& key,
+                    const StrategyCheckContext& context, const YAML::Node& node) {
+  if (!entry.check || values.size() != entry.params.size()) return;  // incomplete values: already reported
+  for (const StrategyProblem& p : entry.check(values, context))
+    r.error(p.key.empty() ? key : key + (p.key.front() == '[' ? "" : ".") + p.key, ErrorKind::infeasible, p.reason,
+            &node);
+}
+
+template <class Registry>
 std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& node, const std::string& key,
-                                            const Registry<Interface>& registry, const char* what) {
+                                            const Registry& registry, const char* what) {
   if (!node) {
     r.error(key, ErrorKind::missing_key, std::string("required: a map with the ") + what + "'s `type:`");
     return std::nullopt;
@@ -58,19 +86,9 @@ std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& nod
     r.error(child_key(key, "type"), ErrorKind::unknown_strategy, reason + "; known: " + known, &type_node);
     return std::nullopt;
   }
-  std::vector<std::string> allowed = {"type"};
-  for (const ParamInfo& p : entry->params) allowed.push_back(p.name);
-  r.check_map(node, key, allowed);
   StrategyConfig cfg;
   cfg.type = *type;
-  for (const ParamInfo& p : entry->params) {
-    const YAML::Node value = node[p.name];
-    if (!value) {
-      cfg.params[p.name] = p.default_value;
-    } else if (const auto v = r.param(value, child_key(key, p.name), p)) {
-      cfg.params[p.name] = *v;
-    }
-  }
+  cfg.params = read_params(r, node, key, entry->params, {"type"});
   return cfg;
 }
 
@@ -132,7 +150,7 @@ void Loader::read_simulation(const YAML::Node& node) {
   if (!node) return;
   if (!r_.check_map(node, "simulation",
                     {"dt", "duration", "integrator", "record_every", "settling_time", "stop_on_collision",
-                     "stuck_window", "stuck_progress"}))
+                     "stop_at_target", "stuck_window", "stuck_progress"}))
     return;
   r_.optional_number(node, "simulation", "dt", Range::positive(), &sim.dt);
   r_.optional_number(node, "simulation", "duration", Range::positive(), &sim.duration);
@@ -142,6 +160,9 @@ void Loader::read_simulation(const YAML::Node& node) {
   r_.optional_number(node, "simulation", "stuck_progress", Range::non_negative(), &sim.stuck_progress);
   if (const YAML::Node n = node["stop_on_collision"]) {
     if (const auto v = r_.boolean(n, "simulation.stop_on_collision")) sim.stop_on_collision = *v;
+  }
+  if (const YAML::Node n = node["stop_at_target"]) {
+    if (const auto v = r_.boolean(n, "simulation.stop_at_target")) sim.stop_at_target = *v;
   }
   if (const YAML::Node n = node["record_every"]) {
     if (const auto v = r_.number(n, "simulation.record_every", Range::closed(1, 1e9))) {
@@ -575,124 +596,49 @@ void Loader::place_and_check() {
   detail::check_start(r_, sc_, checks_);
 }
 
-/// The `faults:` section (README "Faults"): every fault off unless set here.
-void read_faults(YamlReader& r, const YAML::Node& node, const std::vector<std::string>& robots, Scenario* sc) {
+/// The `faults:` section (README "Faults in the loop"): a map from a
+/// registered fault's name to its options, in the file's order; none by
+/// default. `name: [...]` is short for `name: {name: [...]}` (a fault whose
+/// one list option is named as the fault itself, as `dropouts`).
+void read_faults(YamlReader& r, const YAML::Node& node, const StrategyRegistry& registry, Scenario* sc) {
   if (!node || node.IsNull()) return;
-  if (!r.check_map(node, "faults", {"sensing", "actuation", "communication", "dropouts"})) return;
-  FaultConfig& f = sc->faults;
-  const double dt = sc->simulation.dt;
-  // A delay is held in a ring buffer of delay / dt steps.
-  auto check_delay = [&](const YAML::Node& map, const std::string& key, const char* name, double value) {
-    if (dt > 0.0 && value / dt > 1e6)
-      r.error(child_key(key, name), ErrorKind::out_of_range, "more than 1e6 time steps: shorten it or raise dt", &map);
-  };
-  if (const YAML::Node s = node["sensing"]) {
-    const std::string key = "faults.sensing";
-    if (r.check_map(s, key, {"pose_noise_std", "rate", "latency", "drop_probability"})) {
-      SensingFaults& c = f.sensing;
-      if (const YAML::Node n = s["pose_noise_std"]) {
-        const std::string nkey = child_key(key, "pose_noise_std");
-        if (n.IsSequence()) {
-          if (const auto v = r.numbers(n, nkey, 3)) {
-            for (std::size_t i = 0; i < 3; ++i) {
-              if ((*v)[i] < 0.0)
-                r.error(index_key(nkey, i), ErrorKind::out_of_range, "a standard deviation must be >= 0", &n);
-              else
-                c.pose_noise_std[i] = (*v)[i];
-            }
-          }
-        } else if (n.IsMap()) {
-          r.check_map(n, nkey, {"position", "heading", "heading_deg"});
-          double position = 0.0, heading = 0.0, heading_deg = 0.0;
-          r.optional_number(n, nkey, "position", Range::non_negative(), &position);
-          if (n["heading"] && n["heading_deg"]) {
-            r.error(child_key(nkey, "heading_deg"), ErrorKind::infeasible, "give either heading (radians) or heading_deg", &n);
-          } else if (n["heading_deg"]) {
-            r.optional_number(n, nkey, "heading_deg", Range::closed(0.0, 180.0), &heading_deg);
-            heading = deg_to_rad(heading_deg);
-          } else {
-            r.optional_number(n, nkey, "heading", Range::closed(0.0, kPi), &heading);
-          }
-          c.pose_noise_std = {position, position, heading};
-        } else {
-          r.error(nkey, ErrorKind::wrong_type,
-                  "expected [x_m, y_m, theta_rad] or {position: m, heading_deg: deg}", &n);
-        }
-      }
-      r.optional_number(s, key, "rate", Range::non_negative(), &c.rate);
-      if (c.rate > 0.0 && dt > 0.0 && c.rate * dt > 1.0 + 1e-9)
-        r.error(child_key(key, "rate"), ErrorKind::out_of_range,
-                "faster than the control rate 1/dt = " + std::to_string(1.0 / dt) +
-                    " Hz: give at most that, or 0 for a frame every step",
-                &s);
-      r.optional_number(s, key, "latency", Range::non_negative(), &c.latency);
-      check_delay(s, key, "latency", c.latency);
-      r.optional_number(s, key, "drop_probability", Range::closed(0.0, 1.0), &c.drop_probability);
-    }
+  if (!node.IsMap()) {
+    r.error("faults", ErrorKind::wrong_type, "expected a map from fault names to their options", &node);
+    return;
   }
-  if (const YAML::Node a = node["actuation"]) {
-    const std::string key = "faults.actuation";
-    if (r.check_map(a, key, {"wheel_speed_max", "dead_band", "delay"})) {
-      ActuationFaults& c = f.actuation;
-      r.optional_number(a, key, "wheel_speed_max", Range::positive(), &c.wheel_speed_max);
-      r.optional_number(a, key, "dead_band", Range::non_negative(), &c.dead_band);
-      if (c.dead_band > 0.0 && !(c.dead_band < c.wheel_speed_max))
-        r.error(child_key(key, "dead_band"), ErrorKind::out_of_range, "must be below wheel_speed_max", &a);
-      r.optional_number(a, key, "delay", Range::non_negative(), &c.delay);
-      check_delay(a, key, "delay", c.delay);
+  const std::vector<std::string> names = registry.faults.names();
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) {
+      r.error("faults", ErrorKind::wrong_type, "a key of this map is not a fault's name", &item.first);
+      continue;
     }
-  }
-  if (const YAML::Node m = node["communication"]) {
-    const std::string key = "faults.communication";
-    if (r.check_map(m, key, {"latency", "drop_probability", "on_loss"})) {
-      CommunicationFaults& c = f.communication;
-      r.optional_number(m, key, "latency", Range::non_negative(), &c.latency);
-      check_delay(m, key, "latency", c.latency);
-      r.optional_number(m, key, "drop_probability", Range::closed(0.0, 1.0), &c.drop_probability);
-      if (const YAML::Node n = m["on_loss"]) {
-        if (const auto v = r.text(n, child_key(key, "on_loss"))) {
-          if (*v == "hold") c.on_loss = CommandLoss::hold;
-          else if (*v == "estimate") c.on_loss = CommandLoss::estimate;
-          else r.error(child_key(key, "on_loss"), ErrorKind::out_of_range, "must be hold or estimate, got '" + *v + "'", &n);
-        }
-      }
+    const std::string type = item.first.Scalar();
+    const std::string key = child_key("faults", type);
+    const auto* entry = registry.faults.find(type);
+    if (entry == nullptr) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      std::string reason = "no fault named '" + type + "'";
+      if (const auto guess = detail::closest_match(type, names)) reason += " (did you mean '" + *guess + "'?)";
+      r.error(key, ErrorKind::unknown_key, reason + "; known: " + known, &item.first);
+      continue;
     }
-  }
-  const YAML::Node drops = node["dropouts"];
-  if (!drops || drops.IsNull() || !r.check_sequence(drops, "faults.dropouts")) return;
-  for (std::size_t i = 0; i < drops.size(); ++i) {
-    const YAML::Node d = drops[i];
-    const std::string key = index_key("faults.dropouts", i);
-    if (!r.check_map(d, key, {"robot", "time", "mode"})) continue;
-    Dropout out;
-    if (const YAML::Node n = d["robot"]) {
-      if (const auto name = r.text(n, child_key(key, "robot"))) {
-        const auto it = std::find(robots.begin(), robots.end(), *name);
-        if (it == robots.end()) {
-          std::string reason = "no robot named '" + *name + "'";
-          if (const auto guess = detail::closest_match(*name, robots)) reason += " (did you mean '" + *guess + "'?)";
-          r.error(child_key(key, "robot"), ErrorKind::infeasible, reason, &n);
-        } else if (it == robots.begin()) {
-          r.error(child_key(key, "robot"), ErrorKind::infeasible, "the leader (robots[0]) cannot drop out; only followers", &n);
-        } else {
-          out.robot = static_cast<int>(it - robots.begin());
-          for (const Dropout& e : f.dropouts)
-            if (e.robot == out.robot)
-              r.error(child_key(key, "robot"), ErrorKind::infeasible, "robot '" + *name + "' already drops out", &n);
-        }
-      }
-    } else {
-      r.error(child_key(key, "robot"), ErrorKind::missing_key, "required: the follower's name", &d);
+    YAML::Node options = item.second;
+    if (options.IsSequence()) {
+      YAML::Node wrapped(YAML::NodeType::Map);
+      wrapped[type] = options;
+      options = wrapped;
+    } else if (options.IsNull()) {
+      options = YAML::Node(YAML::NodeType::Map);
     }
-    if (const auto t = r.required_number(d, key, "time", Range::non_negative())) out.time = *t;
-    if (const YAML::Node n = d["mode"]) {
-      if (const auto v = r.text(n, child_key(key, "mode"))) {
-        if (*v == "stop") out.mode = DropoutMode::stop;
-        else if (*v == "leave") out.mode = DropoutMode::leave;
-        else r.error(child_key(key, "mode"), ErrorKind::out_of_range, "must be stop or leave, got '" + *v + "'", &n);
-      }
+    if (!options.IsMap()) {
+      r.error(key, ErrorKind::wrong_type, "expected a map of the fault's options", &item.second);
+      continue;
     }
-    if (out.robot > 0) f.dropouts.push_back(out);
+    StrategyConfig cfg;
+    cfg.type = type;
+    cfg.params = read_params(r, options, key, entry->params, {});
+    sc->faults.push_back(cfg);
   }
 }
 
@@ -720,6 +666,11 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
   read_simulation(root["simulation"]);
   read_world(root["world"]);
   read_robots(root["robots"], root["robot_defaults"]);
+  {
+    std::vector<std::string> names;
+    for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+    r_.set_robot_names(std::move(names));  // for options that name a robot
+  }
   const YAML::Node leader = root["leader"];
   if (!leader) {
     r_.error("leader", ErrorKind::missing_key, "required: the leader's reference and tracking strategies");
@@ -730,10 +681,22 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
       sc_.tracking = *s;
   }
   read_formation(root["formation"]);
+  read_faults(r_, root["faults"], registry_, &sc_);
+  if (!r_.ok()) return sc_;
+  // The strategies' own checks, which see the scenario (dt, robot names).
   {
-    std::vector<std::string> names;
-    for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
-    read_faults(r_, root["faults"], names, &sc_);
+    StrategyCheckContext context;
+    context.dt = sc_.simulation.dt;
+    for (const RobotDraft& d : drafts_) context.robot_names.push_back(d.spec.name);
+    if (const auto* e = registry_.trackers.find(sc_.tracking.type))
+      check_strategy(r_, *e, sc_.tracking.params, "leader.tracking", context, root["leader"]);
+    if (const auto* e = registry_.references.find(sc_.reference.type))
+      check_strategy(r_, *e, sc_.reference.params, "leader.reference", context, root["leader"]);
+    for (std::size_t i = 0; i < sc_.followers.size(); ++i)
+      if (const auto* e = registry_.formations.find(sc_.followers[i].law.type))
+        check_strategy(r_, *e, sc_.followers[i].law.params, checks_.law_key[i], context, root["formation"]);
+    for (const StrategyConfig& f : sc_.faults)
+      check_strategy(r_, *registry_.faults.find(f.type), f.params, child_key("faults", f.type), context, root["faults"]);
   }
   if (!r_.ok()) return sc_;
   place_and_check();

@@ -5,7 +5,6 @@
 
 #include <limits>
 
-#include "lcform/core/faults.hpp"
 #include "lcform/core/scenario_io.hpp"
 
 namespace lcform {
@@ -23,16 +22,38 @@ void emit_value(YAML::Emitter& out, const ParamValue& value) {
       for (const Vec2& p : ps) out << YAML::Flow << YAML::BeginSeq << p.x << p.y << YAML::EndSeq;
       out << YAML::EndSeq;
     }
+    void operator()(const std::string& t) const { out << YAML::DoubleQuoted << t; }
+    void operator()(const std::vector<double>& xs) const {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (double x : xs) out << x;
+      out << YAML::EndSeq;
+    }
+    void operator()(const ParamRecords& records) const {
+      out << YAML::BeginSeq;
+      for (const ParamValues& item : record_items(records)) {
+        out << YAML::Flow << YAML::BeginMap;
+        for (const auto& [name, v] : item) {
+          out << YAML::Key << name << YAML::Value;
+          std::visit(*this, v);
+        }
+        out << YAML::EndMap;
+      }
+      out << YAML::EndSeq;
+    }
   };
   std::visit(Visitor{out}, value);
 }
 
-void emit_strategy(YAML::Emitter& out, const StrategyConfig& s) {
-  out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << s.type;
-  for (const auto& [name, value] : s.params) {
+void emit_params(YAML::Emitter& out, const ParamValues& params) {
+  for (const auto& [name, value] : params) {
     out << YAML::Key << name << YAML::Value;
     emit_value(out, value);
   }
+}
+
+void emit_strategy(YAML::Emitter& out, const StrategyConfig& s) {
+  out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << s.type;
+  emit_params(out, s.params);
   out << YAML::EndMap;
 }
 
@@ -58,6 +79,7 @@ std::string write_scenario_yaml(const Scenario& sc) {
   out << YAML::Key << "record_every" << YAML::Value << sc.simulation.record_every;
   out << YAML::Key << "settling_time" << YAML::Value << sc.simulation.settling_time;
   out << YAML::Key << "stop_on_collision" << YAML::Value << sc.simulation.stop_on_collision;
+  out << YAML::Key << "stop_at_target" << YAML::Value << sc.simulation.stop_at_target;
   out << YAML::Key << "stuck_window" << YAML::Value << sc.simulation.stuck_window;
   out << YAML::Key << "stuck_progress" << YAML::Value << sc.simulation.stuck_progress;
   out << YAML::EndMap;
@@ -130,33 +152,15 @@ std::string write_scenario_yaml(const Scenario& sc) {
     }
     out << YAML::EndSeq << YAML::EndMap;
   }
-  // Faults: written only when one is on, so a file without faults resolves as before.
-  if (sc.faults.any()) {
-    const FaultConfig& f = sc.faults;
+  // Faults: written only when the scenario has any, so a file without faults resolves as before.
+  if (!sc.faults.empty()) {
     out << YAML::Key << "faults" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "pose_noise_std" << YAML::Value << YAML::Flow << YAML::BeginSeq << f.sensing.pose_noise_std[0]
-        << f.sensing.pose_noise_std[1] << f.sensing.pose_noise_std[2] << YAML::EndSeq;
-    out << YAML::Key << "rate" << YAML::Value << f.sensing.rate;
-    out << YAML::Key << "latency" << YAML::Value << f.sensing.latency;
-    out << YAML::Key << "drop_probability" << YAML::Value << f.sensing.drop_probability;
+    for (const StrategyConfig& f : sc.faults) {
+      out << YAML::Key << f.type << YAML::Value << YAML::BeginMap;
+      emit_params(out, f.params);
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
-    out << YAML::Key << "actuation" << YAML::Value << YAML::BeginMap;
-    emit_limit(out, "wheel_speed_max", f.actuation.wheel_speed_max);  // absent: no saturation
-    out << YAML::Key << "dead_band" << YAML::Value << f.actuation.dead_band;
-    out << YAML::Key << "delay" << YAML::Value << f.actuation.delay;
-    out << YAML::EndMap;
-    out << YAML::Key << "communication" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "latency" << YAML::Value << f.communication.latency;
-    out << YAML::Key << "drop_probability" << YAML::Value << f.communication.drop_probability;
-    out << YAML::Key << "on_loss" << YAML::Value << std::string(to_string(f.communication.on_loss));
-    out << YAML::EndMap;
-    out << YAML::Key << "dropouts" << YAML::Value << YAML::BeginSeq;
-    for (const Dropout& d : f.dropouts)
-      out << YAML::Flow << YAML::BeginMap << YAML::Key << "robot" << YAML::Value
-          << sc.robots[static_cast<std::size_t>(d.robot)].name << YAML::Key << "time" << YAML::Value << d.time
-          << YAML::Key << "mode" << YAML::Value << std::string(to_string(d.mode)) << YAML::EndMap;
-    out << YAML::EndSeq << YAML::EndMap;
   }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -1,26 +1,150 @@
+// The two-phase step, written once on the scalar T (simulator.hpp), and the
+// faults' stages around it (fault_model.hpp), instantiated for double and Jet.
 #include "lcform/core/simulator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-
-#include "lcform/core/faults.hpp"
+#include <stdexcept>
 
 namespace lcform {
 
-Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
-    : scenario_(scenario), dt_(scenario.simulation.dt) {
+// ---------------------------------------------------------------------------
+// Set-up shared by every caller.
+
+double formation_radius(const Scenario& scenario) {
+  const Pose& p0 = scenario.robots[0].initial_pose;
+  double radius = scenario.robots[0].radius;
+  for (std::size_t i = 1; i < scenario.robots.size(); ++i) {
+    const Pose& p = scenario.robots[i].initial_pose;
+    radius = std::max(radius, std::hypot(p.x - p0.x, p.y - p0.y) + scenario.robots[i].radius);
+  }
+  return radius;
+}
+
+PlanningProblem planning_problem(const Scenario& scenario) {
+  PlanningProblem problem;
+  problem.leader_start = scenario.robots[0].initial_pose;
+  problem.formation_radius = formation_radius(scenario);
+  problem.dt = scenario.simulation.dt;
+  problem.seed = scenario.seed;
+  return problem;  // world: the caller's copy of the scenario's (it must outlive the generator)
+}
+
+namespace {
+
+bool any_dropouts(const Scenario& scenario, const StrategyRegistry& registry) {
+  for (const StrategyConfig& f : scenario.faults) {
+    const auto* entry = registry.faults.find(f.type);
+    if (entry != nullptr && entry->create(f.params)->has_dropouts()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string jet_blocker(const Scenario& scenario, const StrategyRegistry& registry) {
+  const auto* reference = registry.references.find(scenario.reference.type);
+  if (reference == nullptr) return "no reference generator '" + scenario.reference.type + "'";
+  if (reference->create(scenario.reference.params)->specs().uses_leader_pose)
+    return "reference generator '" + scenario.reference.type +
+           "' uses the leader's measured pose (its reference depends on the gains)";
+  const auto* tracker = registry.trackers.find(scenario.tracking.type);
+  if (tracker == nullptr || !tracker->templated())
+    return "tracking controller '" + scenario.tracking.type + "' is not written on the scalar template";
+  for (const FollowerConfig& f : scenario.followers) {
+    const auto* law = registry.formations.find(f.law.type);
+    if (law == nullptr || !law->templated())
+      return "formation law '" + f.law.type + "' of robot '" + scenario.robots[static_cast<std::size_t>(f.robot)].name +
+             "' is not written on the scalar template";
+  }
+  for (const StrategyConfig& f : scenario.faults) {
+    const auto* fault = registry.faults.find(f.type);
+    if (fault == nullptr || !fault->templated()) return "fault '" + f.type + "' is not written on the scalar template";
+  }
+  if (!registry.dropout_fallback.empty() && any_dropouts(scenario, registry)) {
+    const auto* fallback = registry.formations.find(registry.dropout_fallback);
+    if (fallback == nullptr || !fallback->templated())
+      return "the dropout fallback law '" + registry.dropout_fallback + "' is not written on the scalar template";
+  }
+  return {};
+}
+
+void StepTiming::add(double seconds) {
+  sum += seconds;
+  max = std::max(max, seconds);
+  ++count;
+  // Quarter octaves from 1 ns: bin b holds (2^((b-1)/4), 2^(b/4)] ns.
+  const double ns = seconds * 1e9;
+  int b = ns <= 1.0 ? 0 : static_cast<int>(std::ceil(4.0 * std::log2(ns)));
+  ++bins[std::clamp(b, 0, kBins - 1)];
+}
+
+double StepTiming::quantile(double q) const {
+  if (count == 0) return 0.0;
+  const auto rank = static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count)));
+  std::int64_t seen = 0;
+  for (int b = 0; b < kBins; ++b) {
+    seen += bins[b];
+    if (seen >= rank) return std::min(max, std::exp2(b / 4.0) * 1e-9);
+  }
+  return max;
+}
+
+// ---------------------------------------------------------------------------
+// The simulator.
+
+namespace {
+
+/// Strategy instances on T: the double entry's create, or its Jet create with the slot's seeds.
+template <class T, class Entry>
+auto create_on(const Entry& entry, const ParamValues& values, const ScalarSeeds& seeds, StrategySlot slot) {
+  if constexpr (std::is_same_v<T, double>) {
+    return entry.create(values);
+  } else {
+    if (!entry.create_jet) throw std::invalid_argument("'" + entry.name + "' is not written on the scalar template");
+    const auto it = seeds.find(slot);
+    return entry.create_jet(values, it == seeds.end() ? JetSeeds{} : it->second);
+  }
+}
+
+template <class T>
+Pose value_pose(const Pose_<T>& p) {
+  return Pose{value_of(p.x), value_of(p.y), value_of(p.theta)};
+}
+
+/// The first parameter of `params` with `role`, skipping `skip` of them.
+const ParamInfo* with_role(const std::vector<ParamInfo>& params, unsigned role, int skip = 0) {
+  for (const ParamInfo& p : params)
+    if ((p.roles & role) != 0 && skip-- == 0) return &p;
+  return nullptr;
+}
+
+/// A value measured in SI units [m, rad] in the file unit of `p`.
+double in_file_units(const ParamInfo& p, double si) { return p.unit == "deg" ? rad_to_deg(si) : si; }
+
+}  // namespace
+
+template <class T>
+BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegistry& registry, const ScalarSeeds& seeds)
+    : scenario_(scenario), registry_(registry), dt_(scenario.simulation.dt) {
   max_steps_ = static_cast<std::int64_t>(std::llround(scenario_.simulation.duration / dt_));
   const std::size_t n = scenario_.robots.size();
   poses_.resize(n);
-  previous_applied_.assign(n, Twist{});
+  previous_applied_.assign(n, Twist_<T>{});
   frame_.robots.resize(n);
-  for (std::size_t i = 0; i < n; ++i) poses_[i] = scenario_.robots[i].initial_pose;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Pose& p = scenario_.robots[i].initial_pose;
+    poses_[i] = Pose_<T>{T(p.x), T(p.y), T(p.theta)};
+  }
 
   reference_ = registry.references.find(scenario_.reference.type)->create(scenario_.reference.params);
-  tracking_ = registry.trackers.find(scenario_.tracking.type)->create(scenario_.tracking.params);
-  std::size_t max_leaders = 0;
+  tracking_ = create_on<T>(*registry.trackers.find(scenario_.tracking.type), scenario_.tracking.params, seeds,
+                           StrategySlot{StrategySlot::Kind::tracking, 0});
+  std::size_t max_leaders = 1;
   for (const FollowerConfig& f : scenario_.followers) {
-    auto law = registry.formations.find(f.law.type)->create(f.law.params);
+    auto law = create_on<T>(*registry.formations.find(f.law.type), f.law.params, seeds,
+                            StrategySlot{StrategySlot::Kind::follower_law, f.robot});
     law->setup(FollowerGeometry{scenario_.robots[static_cast<std::size_t>(f.robot)].head_offset});
     constraint_offset_.push_back(static_cast<int>(labels_.size()));
     for (int c = 0; c < law->num_constraints(); ++c) {
@@ -32,43 +156,267 @@ Simulator::Simulator(const Scenario& scenario, const StrategyRegistry& registry)
   }
   leader_buffer_.resize(max_leaders);
   frame_.constraints.resize(labels_.size());
-  // Faults in the loop: only when the scenario has any (else the step is unchanged, bit for bit).
-  if (scenario_.faults.any()) faults_ = std::make_unique<FaultModel>(scenario_, registry);
 
-  // r_r of seed eq. 15 for the whole formation: a disc about the leader's
-  // centre covering every robot's footprint at the start.
-  const Pose& p0 = poses_[0];
-  double formation_radius = scenario_.robots[0].radius;
-  for (std::size_t i = 1; i < n; ++i) {
-    const double reach = std::hypot(poses_[i].x - p0.x, poses_[i].y - p0.y) + scenario_.robots[i].radius;
-    formation_radius = std::max(formation_radius, reach);
+  // Faults in the loop, in the file's order.
+  availability_.assign(n, Availability::active);
+  active_fallback_.assign(n, -1);
+  fallback_samples_.assign(2 * n, ConstraintSample_<T>{});
+  if (!scenario_.faults.empty()) {
+    std::vector<std::string> names;
+    for (const RobotSpec& r : scenario_.robots) names.push_back(r.name);
+    FaultContext context;
+    context.seed = scenario_.seed;
+    context.dt = dt_;
+    context.robots = scenario_.robots;
+    context.robot_names = names;
+    bool dropouts = false;
+    for (std::size_t i = 0; i < scenario_.faults.size(); ++i) {
+      const StrategyConfig& f = scenario_.faults[i];
+      auto fault = create_on<T>(*registry.faults.find(f.type), f.params, seeds,
+                                StrategySlot{StrategySlot::Kind::fault, static_cast<int>(i)});
+      fault->setup(context);
+      dropouts = dropouts || fault->has_dropouts();
+      faults_.push_back(std::move(fault));
+    }
+    sensed_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sensed_[i] = poses_[i];
+    last_frame_ = sensed_;
+    previous_frame_ = sensed_;
+    last_frame_step_.assign(n, -1);
+    previous_frame_step_.assign(n, -1);
+    sent_.assign(n, Twist_<T>{});
+    fault_flags_.assign(n, 0u);
+    dropout_events_.reserve(n);
+    // Each dropout can make each follower fall back once.
+    fallback_events_.reserve(n * (n + 1));
+    if (dropouts) make_fallback_laws(seeds);
   }
-  PlanningProblem problem;
+
+  PlanningProblem problem = planning_problem(scenario_);
   problem.world = &scenario_.world;
-  problem.leader_start = p0;
-  problem.formation_radius = formation_radius;
-  problem.dt = dt_;
-  problem.seed = scenario_.seed;
   setup_ = reference_->setup(problem);
   if (!setup_.ok) status_ = reference_->specs().can_fail ? RunStatus::no_path : RunStatus::invalid;
 }
 
-Simulator::~Simulator() = default;
+template <class T>
+BasicSimulator<T>::~BasicSimulator() = default;
 
-void Simulator::compute_controls() {
+// Fallback laws: the registry's dropout_fallback law from every follower to
+// every robot before it, with the start geometry as set-points (measured with
+// the law's own definitions of its constraints) and the follower's own gains
+// (read through the roles its law declares).
+template <class T>
+void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
+  const auto* fb = registry_.formations.find(registry_.dropout_fallback);
+  if (fb == nullptr) return;  // without a fallback law a follower that loses a leader stops
+  const std::size_t n = scenario_.robots.size();
+  fallback_law_.resize(n * n);
+  fallback_l_.assign(n * n, 0.0);
+  fallback_psi_.assign(n * n, 0.0);
+  const ParamInfo* fb_l = with_role(fb->params, kRoleDistanceSetpoint);
+  const ParamInfo* fb_psi = with_role(fb->params, kRoleBearingSetpoint);
+  const ParamInfo* fb_kl = with_role(fb->params, kRoleDistanceGain);
+  const ParamInfo* fb_kpsi = with_role(fb->params, kRoleBearingGain);
+  for (const FollowerConfig& f : scenario_.followers) {
+    const std::size_t j = static_cast<std::size_t>(f.robot);
+    const RobotSpec& spec = scenario_.robots[j];
+    const auto* own = registry_.formations.find(f.law.type);
+    // The follower's gains: its first distance gain; its first bearing gain, else its second distance gain.
+    const ParamInfo* own_kl = with_role(own->params, kRoleDistanceGain);
+    const ParamInfo* own_kpsi = with_role(own->params, kRoleBearingGain);
+    if (own_kpsi == nullptr) own_kpsi = with_role(own->params, kRoleDistanceGain, 1);
+    ParamValues values = default_values(fb->params);
+    JetSeeds fb_seeds;
+    const auto own_seeds = seeds.find(StrategySlot{StrategySlot::Kind::follower_law, f.robot});
+    auto take_gain = [&](const ParamInfo* from, const ParamInfo* to) {
+      if (from == nullptr || to == nullptr) return;
+      values[to->name] = f.law.params.at(from->name);
+      if (own_seeds == seeds.end()) return;
+      for (const JetSeed& s : own_seeds->second)
+        if (s.name == from->name) fb_seeds.push_back({to->name, s.value});
+    };
+    take_gain(own_kl, fb_kl);
+    take_gain(own_kpsi, fb_kpsi);
+    for (std::size_t x = 0; x < j; ++x) {
+      auto probe = fb->create(values);
+      probe->setup(FollowerGeometry{spec.head_offset});
+      std::vector<ConstraintSample> samples(static_cast<std::size_t>(probe->num_constraints()));
+      const LeaderState leader{scenario_.robots[x].initial_pose, Twist{}};
+      probe->command(spec.initial_pose, std::span<const LeaderState>(&leader, 1), samples);
+      double l = 0.0, psi = 0.0;
+      for (int c = 0; c < probe->num_constraints(); ++c)
+        (probe->constraint(c).kind == ConstraintKind::distance ? l : psi) = samples[static_cast<std::size_t>(c)].value;
+      l = std::max(l, 1e-6);
+      ParamValues at = values;
+      if (fb_l != nullptr) at[fb_l->name] = in_file_units(*fb_l, l);
+      if (fb_psi != nullptr) at[fb_psi->name] = in_file_units(*fb_psi, psi);
+      std::unique_ptr<FormationController_<T>> law;
+      if constexpr (std::is_same_v<T, double>) {
+        law = fb->create(at);
+      } else {
+        if (!fb->create_jet) throw std::invalid_argument("the dropout fallback law is not written on the scalar template");
+        law = fb->create_jet(at, fb_seeds);
+      }
+      law->setup(FollowerGeometry{spec.head_offset});
+      fallback_law_[j * n + x] = std::move(law);
+      fallback_l_[j * n + x] = l;
+      fallback_psi_[j * n + x] = psi;
+    }
+  }
+}
+
+template <class T>
+void BasicSimulator<T>::begin_faults() {
+  const double t = time();
+  std::fill(fault_flags_.begin(), fault_flags_.end(), 0u);
+  for (auto& f : faults_) f->begin_step(step_);
+  update_availability(t);
+  // Sensing: each fault in turn changes what the laws see of each robot.
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    Pose_<T> seen = poses_[i];
+    SenseResult result{kFaultNone, step_};
+    for (auto& f : faults_) f->sense(i, step_, poses_[i], seen, result);
+    sensed_[i] = seen;
+    fault_flags_[i] |= result.flags;
+    if (result.captured >= 0) {
+      previous_frame_[i] = last_frame_[i];
+      previous_frame_step_[i] = last_frame_step_[i];
+      last_frame_[i] = seen;
+      last_frame_step_[i] = result.captured;
+    }
+  }
+}
+
+template <class T>
+void BasicSimulator<T>::update_availability(double t) {
+  bool new_dropout = false;
+  for (std::size_t i = 0; i < availability_.size(); ++i) {
+    if (availability_[i] != Availability::active) continue;
+    for (const auto& f : faults_) {
+      const Availability a = f->availability(i, step_);
+      if (a == Availability::active) continue;
+      availability_[i] = a;
+      any_left_ = any_left_ || a == Availability::left;
+      dropout_events_.push_back(DropoutEvent{static_cast<int>(i), t, a});
+      new_dropout = true;
+      break;
+    }
+  }
+  if (new_dropout) update_fallbacks(t);
+}
+
+template <class T>
+void BasicSimulator<T>::update_fallbacks(double t) {
+  if (fallback_law_.empty()) return;
+  const std::size_t n = scenario_.robots.size();
+  for (const FollowerConfig& f : scenario_.followers) {
+    const std::size_t j = static_cast<std::size_t>(f.robot);
+    if (dropped(j)) continue;
+    const int current = active_fallback_[j];
+    int lost = -1;
+    if (current >= 0) {
+      const FallbackEvent& e = fallback_events_[static_cast<std::size_t>(current)];
+      if (!dropped(static_cast<std::size_t>(e.leader))) continue;  // its fallback leader is still there
+      lost = e.leader;
+    } else {
+      for (int l : f.leaders)
+        if (dropped(static_cast<std::size_t>(l))) {
+          lost = l;
+          break;
+        }
+      if (lost < 0) continue;  // every leader is still there
+    }
+    // The new leader: the first of its own leaders still there, else the
+    // nearest ancestor along first leaders (robots[0] never drops out).
+    int leader = -1;
+    for (int l : f.leaders)
+      if (!dropped(static_cast<std::size_t>(l))) {
+        leader = l;
+        break;
+      }
+    if (leader < 0) {
+      leader = f.leaders.front();
+      while (dropped(static_cast<std::size_t>(leader))) {
+        const FollowerConfig* up = nullptr;
+        for (const FollowerConfig& g : scenario_.followers)
+          if (g.robot == leader) up = &g;
+        leader = up != nullptr ? up->leaders.front() : 0;
+      }
+    }
+    const std::size_t link = j * n + static_cast<std::size_t>(leader);
+    if (fallback_events_.size() == fallback_events_.capacity()) continue;  // never: sized for every case
+    fallback_events_.push_back(FallbackEvent{f.robot, lost, leader, t, fallback_l_[link], fallback_psi_[link]});
+    active_fallback_[j] = static_cast<int>(fallback_events_.size()) - 1;
+  }
+}
+
+template <class T>
+LeaderState_<T> BasicSimulator<T>::leader_state(std::size_t follower, std::size_t leader) {
+  if (faults_.empty()) return LeaderState_<T>{poses_[leader], frame_.robots[leader].applied};
+  Twist_<T> heard = sent_[leader];
+  const SensedHistory_<T> history{last_frame_, previous_frame_, last_frame_step_, previous_frame_step_};
+  for (auto& f : faults_) fault_flags_[follower] |= f->hear(follower, leader, step_, history, heard);
+  return LeaderState_<T>{sensed_[leader], heard};
+}
+
+template <class T>
+FormationOutput_<T> BasicSimulator<T>::follower_command(std::size_t /*k*/, std::size_t j, const FormationOutput_<T>& own) {
+  if (dropped(j)) {
+    fault_flags_[j] |= kFaultDropped;
+    return FormationOutput_<T>{};
+  }
+  const int fb = active_fallback_[j];
+  if (fb < 0) return own;
+  fault_flags_[j] |= kFaultFallback;
+  const FallbackEvent& e = fallback_events_[static_cast<std::size_t>(fb)];
+  const std::size_t leader = static_cast<std::size_t>(e.leader);
+  FormationController_<T>& law = *fallback_law_[j * scenario_.robots.size() + leader];
+  const LeaderState_<T> state = leader_state(j, leader);
+  return law.command(sensed_[j], std::span<const LeaderState_<T>>(&state, 1),
+                     std::span<ConstraintSample_<T>>(fallback_samples_.data() + 2 * j, 2));
+}
+
+template <class T>
+void BasicSimulator<T>::actuate(std::size_t robot, RobotFrame_<T>& rf) {
+  const double r = scenario_.robots[robot].half_wheel_separation();
+  if (dropped(robot)) {
+    // Stopped where it is: no command, no motion.
+    rf.command = rf.limited = rf.applied = Twist_<T>{};
+    rf.wheels = WheelSpeeds_<T>{};
+    fault_flags_[robot] |= kFaultDropped;
+    rf.fault_flags = fault_flags_[robot];
+    return;
+  }
+  WheelSpeeds_<T> w = to_wheels(rf.limited, r);
+  unsigned acted = kFaultNone;
+  for (auto& f : faults_) acted |= f->actuate(robot, step_, w);
+  if (acted != kFaultNone) {
+    // Only a fault that acted replaces the command by what the wheels do
+    // (from_wheels(to_wheels(u)) need not equal u to the last bit).
+    rf.wheels = w;
+    rf.applied = from_wheels(w, r);
+    const bool changed = value_of(rf.applied.v) != value_of(rf.limited.v) || value_of(rf.applied.omega) != value_of(rf.limited.omega);
+    if (changed) fault_flags_[robot] |= kFaultActuation;
+  }
+  rf.fault_flags = fault_flags_[robot];
+}
+
+template <class T>
+void BasicSimulator<T>::compute_controls() {
   const double t = time();
   frame_.step = step_;
   frame_.t = t;
+  const bool faulty = !faults_.empty();
+  if (faulty) begin_faults();  // dropouts, and every robot's sensed pose
 
-  // Leader: reference, tracking law, limits.
+  // Leader: reference (on values), tracking law, limits.
   const RobotSpec& leader_spec = scenario_.robots[0];
-  if (faults_) faults_->begin_step(step_, poses_);  // dropouts, and every robot's sensed pose
-  const Pose& leader_seen = faults_ ? faults_->sensed(0) : poses_[0];
-  const Reference ref = reference_->reference(t, leader_seen);
-  const TrackingOutput tracked = tracking_->command(leader_seen, ref);
+  const Pose_<T>& leader_seen = faulty ? sensed_[0] : poses_[0];
+  const Reference ref = reference_->reference(t, value_pose(leader_seen));
+  const TrackingOutput_<T> tracked = tracking_->command(leader_seen, lift_reference<T>(ref));
   {
-    RobotFrame& rf = frame_.robots[0];
-    const LimitedTwist_<double> limited =
+    RobotFrame_<T>& rf = frame_.robots[0];
+    const LimitedTwist_<T> limited =
         apply_limits(tracked.command, previous_applied_[0], dt_, leader_spec.limits, leader_spec.half_wheel_separation());
     rf.pose = poses_[0];
     rf.command = tracked.command;
@@ -79,7 +427,10 @@ void Simulator::compute_controls() {
     rf.limited = limited.applied;
     rf.sensed = leader_seen;
     rf.fault_flags = 0;
-    if (faults_) faults_->command_sent(0, limited.applied);
+    if (faulty) {
+      sent_[0] = limited.applied;
+      for (auto& f : faults_) f->sent(0, step_, limited.applied);
+    }
   }
   frame_.leader.reference = ref;
   frame_.leader.error = tracked.error;
@@ -89,20 +440,18 @@ void Simulator::compute_controls() {
   for (std::size_t k = 0; k < laws_.size(); ++k) {
     const FollowerConfig& f = scenario_.followers[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
-    for (std::size_t s = 0; s < f.leaders.size(); ++s) {
-      const std::size_t i = static_cast<std::size_t>(f.leaders[s]);
-      leader_buffer_[s] = faults_ ? faults_->leader_state(j, i) : LeaderState{poses_[i], frame_.robots[i].applied};
-    }
-    const std::span<const LeaderState> leaders(leader_buffer_.data(), f.leaders.size());
-    const std::span<ConstraintSample> samples(frame_.constraints.data() + constraint_offset_[k],
-                                              static_cast<std::size_t>(laws_[k]->num_constraints()));
-    const Pose& self_seen = faults_ ? faults_->sensed(j) : poses_[j];
-    FormationOutput out = laws_[k]->command(self_seen, leaders, samples);
-    if (faults_) out = faults_->follower_command(k, out);  // dropped: zero; lost a leader: the fallback law
+    for (std::size_t s = 0; s < f.leaders.size(); ++s)
+      leader_buffer_[s] = leader_state(j, static_cast<std::size_t>(f.leaders[s]));
+    const std::span<const LeaderState_<T>> leaders(leader_buffer_.data(), f.leaders.size());
+    const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[k],
+                                                  static_cast<std::size_t>(laws_[k]->num_constraints()));
+    const Pose_<T>& self_seen = faulty ? sensed_[j] : poses_[j];
+    FormationOutput_<T> out = laws_[k]->command(self_seen, leaders, samples);
+    if (faulty) out = follower_command(k, j, out);  // dropped: zero; lost a leader: the fallback law
     const RobotSpec& spec = scenario_.robots[j];
-    const LimitedTwist_<double> limited =
+    const LimitedTwist_<T> limited =
         apply_limits(out.command, previous_applied_[j], dt_, spec.limits, spec.half_wheel_separation());
-    RobotFrame& rf = frame_.robots[j];
+    RobotFrame_<T>& rf = frame_.robots[j];
     rf.pose = poses_[j];
     rf.command = out.command;
     rf.applied = limited.applied;
@@ -112,11 +461,47 @@ void Simulator::compute_controls() {
     rf.limited = limited.applied;
     rf.sensed = self_seen;
     rf.fault_flags = 0;
-    if (faults_) faults_->command_sent(j, limited.applied);
+    if (faulty) {
+      sent_[j] = limited.applied;
+      for (auto& fm : faults_) fm->sent(j, step_, limited.applied);
+    }
   }
   // Actuation faults: what the wheels do with each limited command (sets applied).
-  if (faults_)
-    for (std::size_t i = 0; i < frame_.robots.size(); ++i) faults_->actuate(i, frame_.robots[i]);
+  if (faulty)
+    for (std::size_t i = 0; i < frame_.robots.size(); ++i) actuate(i, frame_.robots[i]);
+}
+
+template <class T>
+bool BasicSimulator<T>::remove_left_robots(bool any_collision) {
+  if (!any_left_) return any_collision;
+  bool any = false;
+  const std::size_t n = frame_.robots.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    SafetySample& s = frame_.robots[i].safety;
+    if (left(i)) {
+      s = SafetySample{};
+      continue;
+    }
+    if (s.robot >= 0 && left(static_cast<std::size_t>(s.robot))) {
+      // The nearest robot left: the nearest of those still there (discs, as the monitor).
+      const bool touched_it = s.robot_clearance <= 0.0;
+      s.robot_clearance = std::numeric_limits<double>::infinity();
+      s.robot = -1;
+      const Pose p = value_pose(frame_.robots[i].pose);
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == i || left(j)) continue;
+        const Pose q = value_pose(frame_.robots[j].pose);
+        const double c = std::hypot(p.x - q.x, p.y - q.y) - scenario_.robots[i].radius - scenario_.robots[j].radius;
+        if (c < s.robot_clearance) {
+          s.robot_clearance = c;
+          s.robot = static_cast<int>(j);
+        }
+      }
+      if (touched_it && !(s.obstacle_clearance <= 0.0) && !(s.robot_clearance <= 0.0)) s.in_collision = false;
+    }
+    any = any || s.in_collision;
+  }
+  return any;
 }
 
 // Status precedence, from the first that applies:
@@ -125,22 +510,28 @@ void Simulator::compute_controls() {
 // 3. collision with stop_on_collision: the run ends at its first collision;
 // 4. whatever ends the run (reached, stuck, timeout, completed) is kept in
 //    end_without_collision(), and the status is collision if any robot
-//    collided during the run (time_to_target is still reported).
-void Simulator::conclude_step() {
+//    collided during the run (time_to_target is still reported). With
+//    stop_at_target false a run that reached its target goes on to its
+//    duration and ends `reached` (time_to_target: the first arrival).
+template <class T>
+void BasicSimulator<T>::conclude_step() {
   const double t = time();
-  for (const RobotFrame& rf : frame_.robots) {
-    const bool finite = std::isfinite(rf.pose.x) && std::isfinite(rf.pose.y) && std::isfinite(rf.pose.theta) &&
-                        std::isfinite(rf.applied.v) && std::isfinite(rf.applied.omega);
+  for (const RobotFrame_<T>& rf : frame_.robots) {
+    const bool finite = std::isfinite(value_of(rf.pose.x)) && std::isfinite(value_of(rf.pose.y)) &&
+                        std::isfinite(value_of(rf.pose.theta)) && std::isfinite(value_of(rf.applied.v)) &&
+                        std::isfinite(value_of(rf.applied.omega));
     if (!finite && status_ == RunStatus::running) {
       status_ = RunStatus::invalid;
       end_reason_ = "a robot's pose or command became non-finite";
       return;  // nothing to measure
     }
   }
-  if (probe_ != nullptr) {
-    bool collided = probe_->measure(frame_);
-    if (faults_) collided = faults_->remove_left_robots(frame_, collided);  // robots that left are not obstacles
-    if (collided && !first_collision_time_) first_collision_time_ = t;
+  if constexpr (std::is_same_v<T, double>) {
+    if (probe_ != nullptr) {
+      bool collided = probe_->measure(frame_);
+      collided = remove_left_robots(collided);  // robots that left are not obstacles
+      if (collided && !first_collision_time_) first_collision_time_ = t;
+    }
   }
   if (status_ != RunStatus::running) return;
   if (first_collision_time_ && scenario_.simulation.stop_on_collision) {
@@ -149,15 +540,17 @@ void Simulator::conclude_step() {
   }
 
   RunStatus end = RunStatus::running;
-  if (scenario_.world.target) {
+  const double lx = value_of(poses_[0].x), ly = value_of(poses_[0].y);
+  if (scenario_.world.target && !time_to_target_) {
     const Vec2 target = *scenario_.world.target;
-    if (std::hypot(poses_[0].x - target.x, poses_[0].y - target.y) <= scenario_.world.arrival_radius) {
-      end = RunStatus::reached;
-      time_to_target_ = t;
-    }
+    if (std::hypot(lx - target.x, ly - target.y) <= scenario_.world.arrival_radius) time_to_target_ = t;
   }
+  if (time_to_target_ && scenario_.simulation.stop_at_target) end = RunStatus::reached;
   if (end == RunStatus::running) {
-    if (last_reference_.mode == ReferenceMode::stuck) {
+    if (time_to_target_) {
+      // Reached, running on to the horizon: only the duration ends it.
+      if (step_ >= max_steps_) end = RunStatus::reached;
+    } else if (last_reference_.mode == ReferenceMode::stuck) {
       end = RunStatus::stuck;
       end_reason_ = "the reference generator reports that it cannot make progress";
     } else if (stuck_without_progress(t)) {
@@ -172,11 +565,12 @@ void Simulator::conclude_step() {
   status_ = first_collision_time_ ? RunStatus::collision : end;
 }
 
-bool Simulator::stuck_without_progress(double t) {
+template <class T>
+bool BasicSimulator<T>::stuck_without_progress(double t) {
   const SimulationConfig& sim = scenario_.simulation;
   if (!scenario_.world.target || !(sim.stuck_window > 0.0) || !(sim.stuck_progress > 0.0)) return false;
   const Vec2 target = *scenario_.world.target;
-  const double d = std::hypot(poses_[0].x - target.x, poses_[0].y - target.y);
+  const double d = std::hypot(value_of(poses_[0].x) - target.x, value_of(poses_[0].y) - target.y);
   if (d <= best_target_distance_ - sim.stuck_progress || !std::isfinite(best_target_distance_)) {
     best_target_distance_ = d;
     best_target_time_ = t;
@@ -186,7 +580,8 @@ bool Simulator::stuck_without_progress(double t) {
   return t - best_target_time_ >= sim.stuck_window;
 }
 
-void Simulator::integrate() {
+template <class T>
+void BasicSimulator<T>::integrate() {
   const Integrator method = scenario_.simulation.integrator;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     poses_[i] = lcform::integrate(method, poses_[i], frame_.robots[i].applied, dt_);
@@ -196,14 +591,27 @@ void Simulator::integrate() {
   ++step_;
 }
 
-RunStatus Simulator::run(std::span<StepObserver* const> observers) {
+template <class T>
+RunStatus BasicSimulator<T>::run(std::span<BasicStepObserver<T>* const> observers) {
+  using Clock = std::chrono::steady_clock;
   while (status_ == RunStatus::running) {
-    compute_commands();
-    for (StepObserver* o : observers) o->on_step(*this, frame_);
-    if (status_ != RunStatus::running) break;
-    integrate();
+    const auto t0 = Clock::now();
+    compute_controls();
+    const auto t1 = Clock::now();
+    conclude_step();
+    for (BasicStepObserver<T>* o : observers) o->on_step(*this, frame_);
+    double seconds = std::chrono::duration<double>(t1 - t0).count();
+    if (status_ == RunStatus::running) {
+      const auto t2 = Clock::now();
+      integrate();
+      seconds += std::chrono::duration<double>(Clock::now() - t2).count();
+    }
+    timing_.add(seconds);
   }
   return status_;
 }
+
+template class BasicSimulator<double>;
+template class BasicSimulator<Jet>;
 
 }  // namespace lcform

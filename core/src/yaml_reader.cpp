@@ -223,6 +223,106 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
       if (v) return ParamValue{*v};
       return std::nullopt;
     }
+    case ParamKind::text: {
+      const auto v = text(node, key);
+      if (!v) return std::nullopt;
+      if (v->find_first_not_of(" \t") == std::string::npos) {
+        error(key, ErrorKind::out_of_range, "must not be empty", &node);
+        return std::nullopt;
+      }
+      if (!info.choices.empty() && std::find(info.choices.begin(), info.choices.end(), *v) == info.choices.end()) {
+        std::string known;
+        for (const std::string& c : info.choices) known += (known.empty() ? "" : ", ") + c;
+        std::string reason = "must be one of " + known + ", got '" + *v + "'";
+        if (const auto guess = closest_match(*v, info.choices)) reason += " (did you mean '" + *guess + "'?)";
+        error(key, ErrorKind::out_of_range, reason, &node);
+        return std::nullopt;
+      }
+      if (info.robot_name && std::find(robot_names_.begin(), robot_names_.end(), *v) == robot_names_.end()) {
+        std::string reason = "no robot named '" + *v + "'";
+        if (const auto guess = closest_match(*v, robot_names_)) reason += " (did you mean '" + *guess + "'?)";
+        error(key, ErrorKind::infeasible, reason, &node);
+        return std::nullopt;
+      }
+      return ParamValue{*v};
+    }
+    case ParamKind::real_list: {
+      std::vector<double> out;
+      if (node.IsMap() && !info.map_form.empty()) {
+        // The map form: each key fills its elements, times its factor.
+        std::vector<std::string> keys;
+        for (const MapFormKey& k : info.map_form) keys.push_back(k.key);
+        if (!check_map(node, key, keys)) return std::nullopt;
+        out.assign(info.list_size, 0.0);
+        std::vector<int> filled(info.list_size, -1);
+        bool ok = true;
+        for (std::size_t m = 0; m < info.map_form.size(); ++m) {
+          const MapFormKey& k = info.map_form[m];
+          const YAML::Node v = node[k.key];
+          if (!v) continue;
+          const auto x = number(v, child_key(key, k.key), info.range);
+          if (!x) { ok = false; continue; }
+          for (std::size_t e : k.elements) {
+            if (filled[e] >= 0) {
+              error(child_key(key, k.key), ErrorKind::infeasible,
+                    "give either " + info.map_form[static_cast<std::size_t>(filled[e])].key + " or " + k.key, &node);
+              ok = false;
+            }
+            filled[e] = static_cast<int>(m);
+            out[e] = *x * k.factor;
+          }
+        }
+        if (!ok) return std::nullopt;
+        return ParamValue{out};
+      }
+      if (!node.IsSequence() || node.size() == 0 || (info.list_size > 0 && node.size() != info.list_size)) {
+        error(key, ErrorKind::wrong_type,
+              (info.list_size > 0 ? "expected a list of " + std::to_string(info.list_size) + " numbers"
+                                  : std::string("expected a non-empty list of numbers")) +
+                  (info.map_form.empty() ? std::string() : " or a map") + ", got " + type_name(node) +
+                  (node.IsSequence() ? " of " + std::to_string(node.size()) : std::string()),
+              &node);
+        return std::nullopt;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        const auto x = number(node[i], index_key(key, i), info.range);
+        if (x) out.push_back(*x);
+        else ok = false;
+      }
+      if (!ok) return std::nullopt;
+      return ParamValue{out};
+    }
+    case ParamKind::records: {
+      if (node.IsNull()) return ParamValue{make_records({})};
+      if (!check_sequence(node, key)) return std::nullopt;
+      std::vector<std::string> allowed;
+      for (const ParamInfo& f : info.fields) allowed.push_back(f.name);
+      std::vector<ParamValues> items;
+      bool ok = true;
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        const std::string ikey = index_key(key, i);
+        const YAML::Node item = node[i];
+        if (!check_map(item, ikey, allowed)) { ok = false; continue; }
+        ParamValues values = default_values(info.fields);
+        for (const ParamInfo& f : info.fields) {
+          const YAML::Node v = item[f.name];
+          if (!v) {
+            // A field without a usable default (a robot's name) is required.
+            if (f.robot_name || (f.kind == ParamKind::text && f.choices.empty())) {
+              error(child_key(ikey, f.name), ErrorKind::missing_key, "required: " + f.description, &item);
+              ok = false;
+            }
+            continue;
+          }
+          if (const auto x = param(v, child_key(ikey, f.name), f)) values[f.name] = *x;
+          else ok = false;
+        }
+        items.push_back(std::move(values));
+      }
+      if (!ok) return std::nullopt;
+      return ParamValue{make_records(std::move(items))};
+    }
   }
   return std::nullopt;
 }

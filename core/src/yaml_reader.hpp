@@ -52,12 +52,15 @@ class YamlReader {
 
   /// A declared parameter of a strategy.
   std::optional<ParamValue> param(const YAML::Node& node, const std::string& key, const ParamInfo& info);
+  /// The robots' names, for parameters that name a robot (ParamInfo::robot_name).
+  void set_robot_names(std::vector<std::string> names) { robot_names_ = std::move(names); }
 
  private:
   std::string file_for(const std::string& key) const;
   std::string file_;
   std::set<std::string> overridden_;
   std::vector<ScenarioIssue> issues_;
+  std::vector<std::string> robot_names_;
 };
 
 }  // namespace lcform::detail

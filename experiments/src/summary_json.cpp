@@ -162,14 +162,14 @@ std::string summary_json(const RunResult& run) {
     faults["fault_steps"][sc.robots[i].name] = s.faults.fault_steps[i];
   faults["dropouts"] = nlohmann::json::array();
   for (const DropoutEvent& d : s.faults.dropouts)
-    faults["dropouts"].push_back({{"robot", robot_name(d.robot)}, {"time", d.time}, {"mode", std::string(to_string(d.mode))}});
+    faults["dropouts"].push_back({{"robot", robot_name(d.robot)}, {"time", d.time}, {"mode", d.mode == Availability::left ? "leave" : "stop"}});
   faults["fallbacks"] = nlohmann::json::array();
   for (const FallbackMetrics& f : s.faults.fallbacks)
     faults["fallbacks"].push_back({{"robot", robot_name(f.event.follower)},
                                    {"lost", robot_name(f.event.lost)},
                                    {"leader", robot_name(f.event.leader)},
                                    {"time", f.event.time},
-                                   {"law", "separation_bearing"},
+                                   {"law", s.faults.fallback_law},
                                    {"l", f.event.l},
                                    {"psi_deg", rad_to_deg(f.event.psi)},
                                    {"rms_l_error", number(f.rms_l_error)},

@@ -33,7 +33,7 @@ SetupResult failed(std::string why) {
 const ParamTable<LineReference::Options>& LineReference::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("speed", &Options::speed, "m/s", "speed along the line", Range::positive());
+    t.tunable("speed", &Options::speed, "m/s", "speed along the line", Range::positive());
     t.degrees("heading_deg", &Options::heading, "direction of the line", Range::closed(-360.0, 360.0));
     t.flag("relative", &Options::relative,
            "true: heading_deg is relative to the leader's start heading; false: world frame");
@@ -58,8 +58,8 @@ Reference LineReference::reference(double t, const Pose& /*leader*/) {
 const ParamTable<CircleReference::Options>& CircleReference::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("speed", &Options::speed, "m/s", "speed along the circle", Range::positive());
-    t.real("radius", &Options::radius, "m", "radius of the circle", Range::positive());
+    t.tunable("speed", &Options::speed, "m/s", "speed along the circle", Range::positive());
+    t.tunable("radius", &Options::radius, "m", "radius of the circle", Range::positive());
     t.flag("clockwise", &Options::clockwise, "true: turn right (centre on the start's right)");
     return t;
   }();
@@ -80,9 +80,9 @@ Reference CircleReference::reference(double t, const Pose& /*leader*/) {
 const ParamTable<FigureEightReference::Options>& FigureEightReference::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("half_width", &Options::half_width, "m", "half the length of the eight (a)", Range::positive());
-    t.real("half_height", &Options::half_height, "m", "half the width of each loop (b)", Range::positive());
-    t.real("period", &Options::period, "s", "time of one full eight", Range::positive());
+    t.tunable("half_width", &Options::half_width, "m", "half the length of the eight (a)", Range::positive());
+    t.tunable("half_height", &Options::half_height, "m", "half the width of each loop (b)", Range::positive());
+    t.tunable("period", &Options::period, "s", "time of one full eight", Range::positive());
     return t;
   }();
   return table;
@@ -104,8 +104,8 @@ const ParamTable<WaypointsReference::Options>& WaypointsReference::param_table()
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
     t.points("points", &Options::points, "m", "points to pass, after the leader's start position");
-    t.real("speed", &Options::speed, "m/s", "constant speed along the path", Range::positive());
-    t.real("turn_radius", &Options::turn_radius, "m", "radius of the arcs that round the corners",
+    t.tunable("speed", &Options::speed, "m/s", "constant speed along the path", Range::positive());
+    t.tunable("turn_radius", &Options::turn_radius, "m", "radius of the arcs that round the corners",
            Range::positive());
     t.flag("relative", &Options::relative,
            "true: points in the leader's start frame (x ahead, y left); false: world frame");
@@ -116,6 +116,7 @@ const ParamTable<WaypointsReference::Options>& WaypointsReference::param_table()
 
 GeneratorSpecs WaypointsReference::specs() const {
   GeneratorSpecs s;
+  s.uses_leader_pose = false;  // the reference never looks at the leader's measured pose
   s.can_fail = true;  // corners too tight for turn_radius
   return s;
 }

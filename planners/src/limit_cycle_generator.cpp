@@ -12,11 +12,11 @@ namespace lcform::planners {
 const ParamTable<LimitCycleGenerator::Options>& LimitCycleGenerator::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("speed", &Options::speed, "m/s", "reference speed along the normalised field", Range::positive());
-    t.real("r_v", &Options::r_v, "m",
+    t.tunable("speed", &Options::speed, "m/s", "reference speed along the normalised field", Range::positive());
+    t.tunable("r_v", &Options::r_v, "m",
            "limit-cycle radius for every obstacle; 0: automatic, formation_radius + r_o + delta",
            Range::non_negative());
-    t.real("delta", &Options::delta, "m", "safety distance added to the automatic r_v",
+    t.tunable("delta", &Options::delta, "m", "safety distance added to the automatic r_v",
            Range::non_negative());
     t.real("sensing_range", &Options::sensing_range, "m",
            "obstacles whose surface is farther than this from the reference are ignored; 0: unlimited",
@@ -38,6 +38,7 @@ LimitCycleGenerator::LimitCycleGenerator(Options options) : options_(options) {}
 
 GeneratorSpecs LimitCycleGenerator::specs() const {
   GeneratorSpecs s;
+  s.uses_leader_pose = false;  // the reference never looks at the leader's measured pose
   s.reactive = true;
   s.needs_target = true;
   s.can_fail = true;  // setup refuses a target inside an r_v circle

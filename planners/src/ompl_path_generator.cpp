@@ -154,19 +154,19 @@ std::mutex& global_seed_mutex() {
 const ParamTable<OmplPathGenerator::Options>& OmplPathGenerator::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("speed", &Options::speed, "m/s", "constant reference speed along the planned path", Range::positive());
+    t.tunable("speed", &Options::speed, "m/s", "constant reference speed along the planned path", Range::positive());
     t.real("time_budget", &Options::time_budget, "s", "planning time (when not reproducible)", Range::positive());
     t.flag("reproducible", &Options::reproducible,
            "seeded planning with an iteration budget instead of the clock, so paths repeat");
     t.integer("iterations", &Options::iterations,
               "budget of reproducible mode: termination-condition evaluations on the planning thread",
               Range::closed(1, 1e8));
-    t.real("clearance", &Options::clearance, "m",
+    t.tunable("clearance", &Options::clearance, "m",
            "extra clearance of the formation disc while planning (also bounds the corner rounding)",
            Range::non_negative());
     t.real("bounds_margin", &Options::bounds_margin, "m",
            "margin of the planning box round the start, the target and the obstacles", Range::non_negative());
-    t.real("turn_radius", &Options::turn_radius, "m", "largest radius of the arcs that round the corners",
+    t.tunable("turn_radius", &Options::turn_radius, "m", "largest radius of the arcs that round the corners",
            Range::positive());
     t.flag("simplify", &Options::simplify, "simplify the planned path (reduceVertices, shortcutPath)");
     return t;
@@ -178,6 +178,7 @@ OmplPathGenerator::OmplPathGenerator(Options options) : options_(options) {}
 
 GeneratorSpecs OmplPathGenerator::specs() const {
   GeneratorSpecs s;
+  s.uses_leader_pose = false;  // the reference never looks at the leader's measured pose
   s.plans_ahead = true;
   s.can_fail = true;
   s.needs_target = true;

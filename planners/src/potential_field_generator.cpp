@@ -12,15 +12,15 @@ namespace lcform::planners {
 const ParamTable<PotentialFieldGenerator::Options>& PotentialFieldGenerator::param_table() {
   static const ParamTable<Options> table = [] {
     ParamTable<Options> t;
-    t.real("speed", &Options::speed, "m/s", "reference speed along the normalised negative gradient",
+    t.tunable("speed", &Options::speed, "m/s", "reference speed along the normalised negative gradient",
            Range::positive());
-    t.real("k_att", &Options::k_att, "", "attractive gain (U_att = k_att d^2 / 2 within conic_distance)",
+    t.tunable("k_att", &Options::k_att, "", "attractive gain (U_att = k_att d^2 / 2 within conic_distance)",
            Range::positive());
-    t.real("conic_distance", &Options::conic_distance, "m",
+    t.tunable("conic_distance", &Options::conic_distance, "m",
            "attraction is quadratic within this distance of the target and conic beyond", Range::positive());
-    t.real("k_rep", &Options::k_rep, "m^4", "repulsive gain (U_rep = k_rep (1/rho - 1/rho0)^2 / 2)",
+    t.tunable("k_rep", &Options::k_rep, "m^4", "repulsive gain (U_rep = k_rep (1/rho - 1/rho0)^2 / 2)",
            Range::non_negative());
-    t.real("rho0", &Options::rho0, "m",
+    t.tunable("rho0", &Options::rho0, "m",
            "influence distance: obstacles farther than this from the formation disc do not repel",
            Range::positive());
     t.real("rho_min", &Options::rho_min, "m", "floor of the distance rho, keeps the repulsion finite",
@@ -33,7 +33,7 @@ const ParamTable<PotentialFieldGenerator::Options>& PotentialFieldGenerator::par
            "stuck when the reference moves less than this (net) over stuck_window", Range::non_negative());
     t.real("min_gradient", &Options::min_gradient, "m",
            "stuck when |grad U| falls below this away from the target", Range::non_negative());
-    t.real("max_turn_rate", &Options::max_turn_rate, "rad/s", "largest turn rate of the reference",
+    t.tunable("max_turn_rate", &Options::max_turn_rate, "rad/s", "largest turn rate of the reference",
            Range::positive());
     return t;
   }();
@@ -44,6 +44,7 @@ PotentialFieldGenerator::PotentialFieldGenerator(Options options) : options_(opt
 
 GeneratorSpecs PotentialFieldGenerator::specs() const {
   GeneratorSpecs s;
+  s.uses_leader_pose = false;  // the reference never looks at the leader's measured pose
   s.reactive = true;
   s.needs_target = true;
   return s;

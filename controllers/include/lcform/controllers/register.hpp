@@ -5,8 +5,9 @@
 
 namespace lcform::controllers {
 
-/// Adds "kanayama" to registry.trackers and "separation_bearing",
-/// "separation_separation" to registry.formations.
+/// Adds "kanayama" to registry.trackers, "separation_bearing" and
+/// "separation_separation" to registry.formations (the first is the dropout
+/// fallback), and the built-in faults (faults.hpp) to registry.faults.
 void register_strategies(StrategyRegistry& registry);
 
 }  // namespace lcform::controllers

@@ -1,9 +1,10 @@
-// Strategy shell "separation_separation": a follower keeps its distances to
-// two leaders (the l-l law, equations.md sections 3-4, seed eq. 7-11).
+// Strategy shell "separation_separation": a follower keeps distances l_a, l_b
+// to two leaders (the l-l law, docs/equations.md sections 3-4, seed eq. 7-11).
 //
 // The law is the pure function separation_separation_command in
 // formation_laws.hpp; this class holds the options, binds the law to the
-// FormationController interface and reports the two constraints.
+// FormationController_<T> interface and reports the two constraints. Written
+// on the scalar T (double for runs, Jet for the tuner).
 #pragma once
 
 #include <optional>
@@ -15,13 +16,14 @@
 
 namespace lcform::controllers {
 
-class SeparationSeparationController final : public FormationController {
+template <class T>
+class SeparationSeparationController_ final : public FormationController_<T> {
  public:
   struct Options {
-    double l_a = 0.2;    // [m] distance set-point to the first leader of the follower's list
-    double l_b = 0.2;    // [m] distance set-point to the second leader
-    double k_a = 2.0;    // [1/s] decay rate of the error to the first leader
-    double k_b = 2.0;    // [1/s] decay rate of the error to the second leader
+    T l_a = T(0.2);    // [m] distance set-point to the first leader of the follower's list
+    T l_b = T(0.2);    // [m] distance set-point to the second leader
+    T k_a = T(2.0);    // [1/s] decay rate of the error to the first leader
+    T k_b = T(2.0);    // [1/s] decay rate of the error to the second leader
     // Singularity handling, see SingularityGuard.
     double l_min = 1e-3;       // [m]
     double d_min = 1e-3;       // [m]
@@ -33,28 +35,30 @@ class SeparationSeparationController final : public FormationController {
 
   static const ParamTable<Options>& param_table();
 
-  explicit SeparationSeparationController(Options options);
+  explicit SeparationSeparationController_(Options options);
 
   int num_leaders() const override { return 2; }
   int num_constraints() const override { return 2; }
   /// 0: distance to leader slot 0, 1: distance to leader slot 1.
-  ConstraintInfo constraint(int index) const override;
-  void setup(const FollowerGeometry& geometry) override;
-  FormationOutput command(const Pose& self, std::span<const LeaderState> leaders,
-                          std::span<ConstraintSample> constraints) override;
-  /// The head on the intersection of the two set-point circles about the
-  /// leaders' centres: mirror = false the one LEFT of the directed line from
-  /// leader 0 to leader 1, mirror = true the one to its right
-  /// (place_separation_separation). Empty when the circles do not meet.
-  std::optional<Pose> place_on_setpoints(std::span<const Pose> leaders, double theta,
-                                         bool mirror) const override;
+  ConstraintInfo constraint(int index) const override {
+    return ConstraintInfo{ConstraintKind::distance, index == 1 ? 1 : 0};
+  }
+  void setup(const FollowerGeometry& geometry) override { d_ = T(geometry.head_offset); }
+  FormationOutput_<T> command(const Pose_<T>& self, std::span<const LeaderState_<T>> leaders,
+                              std::span<ConstraintSample_<T>> constraints) override;
+  /// Two mirror-image solutions; `mirror` picks the second.
+  std::optional<Pose> place_on_setpoints(std::span<const Pose> leaders, double theta, bool mirror) const override;
 
-  const SeparationSeparationLaw& law() const { return law_; }
-  double head_offset() const { return d_; }
+  const SeparationSeparationLaw_<T>& law() const { return law_; }
+  double head_offset() const { return value_of(d_); }
 
  private:
-  SeparationSeparationLaw law_;
-  double d_ = FollowerGeometry{}.head_offset;  // [m], until setup gives the robot's own
+  SeparationSeparationLaw_<T> law_;
+  T d_ = T(FollowerGeometry{}.head_offset);  // [m], until setup gives the robot's own
 };
+using SeparationSeparationController = SeparationSeparationController_<double>;
+
+extern template class SeparationSeparationController_<double>;
+extern template class SeparationSeparationController_<Jet>;
 
 }  // namespace lcform::controllers

@@ -1,7 +1,9 @@
-// Interface of a follower's formation law (equations.md sections 3-4). A
-// formation is a graph: each follower keeps its own constraints to one or
-// more leaders that come before it in the robot list, so that in one step
-// every leader's applied command is known before its followers' laws run.
+// Interface of a follower's formation law (docs/equations.md sections 3-4), on
+// the scalar T (double for runs, Jet for the tuner's derivatives; see
+// tracking_controller.hpp). A formation is a graph: each follower keeps its
+// own constraints to one or more leaders that come before it in the robot
+// list, so that in one step every leader's applied command is known before
+// its followers' laws run.
 #pragma once
 
 #include <cstdint>
@@ -9,15 +11,18 @@
 #include <span>
 #include <string_view>
 
+#include "lcform/core/scalar.hpp"
 #include "lcform/core/types.hpp"
 
 namespace lcform {
 
 /// What a follower knows of one of its leaders in the current step.
-struct LeaderState {
-  Pose pose;      // at the step's snapshot time
-  Twist applied;  // the leader's applied (limited) command of this step
+template <class T>
+struct LeaderState_ {
+  Pose_<T> pose;      // at the step's snapshot time
+  Twist_<T> applied;  // the leader's applied (limited) command of this step
 };
+using LeaderState = LeaderState_<double>;
 
 enum class ConstraintKind : std::uint8_t { distance, bearing };  // "l" [m] and "psi" [rad]
 std::string_view to_string(ConstraintKind kind);
@@ -28,24 +33,29 @@ struct ConstraintInfo {
   int leader_slot = 0;  // index into the follower's leader list
 };
 
-struct ConstraintSample {
-  double value = 0.0;     // measured l [m] or psi [rad], psi wrapped to (-pi, pi]
-  double setpoint = 0.0;  // same units
+template <class T>
+struct ConstraintSample_ {
+  T value{};     // measured l [m] or psi [rad], psi wrapped to (-pi, pi]
+  T setpoint{};  // same units
 };
+using ConstraintSample = ConstraintSample_<double>;
 
 /// The follower's fixed geometry, given once before the run.
 struct FollowerGeometry {
   double head_offset = 0.05;  // d [m]
 };
 
-struct FormationOutput {
-  Twist command;
+template <class T>
+struct FormationOutput_ {
+  Twist_<T> command;
   bool singular = false;  // the step was solved by damped least squares
 };
+using FormationOutput = FormationOutput_<double>;
 
-class FormationController {
+template <class T>
+class FormationController_ {
  public:
-  virtual ~FormationController() = default;
+  virtual ~FormationController_() = default;
   virtual int num_leaders() const = 0;
   virtual int num_constraints() const = 0;
   virtual ConstraintInfo constraint(int index) const = 0;
@@ -53,13 +63,14 @@ class FormationController {
   /// Command of the follower at `self` given its leaders (in the order of its
   /// leader list). Writes num_constraints() samples into `constraints`.
   /// No allocation, no exceptions, never NaN.
-  virtual FormationOutput command(const Pose& self, std::span<const LeaderState> leaders,
-                                  std::span<ConstraintSample> constraints) = 0;
+  virtual FormationOutput_<T> command(const Pose_<T>& self, std::span<const LeaderState_<T>> leaders,
+                                      std::span<ConstraintSample_<T>> constraints) = 0;
   /// A pose that meets every set-point exactly, with the follower's heading
   /// `theta` [rad], given its leaders' poses; `mirror` picks the second of two
   /// mirror-image solutions where the set-points allow two. Empty when none exists.
   virtual std::optional<Pose> place_on_setpoints(std::span<const Pose> leaders, double theta,
                                                  bool mirror) const = 0;
 };
+using FormationController = FormationController_<double>;
 
 }  // namespace lcform

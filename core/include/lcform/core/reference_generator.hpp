@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "lcform/core/scalar.hpp"
 #include "lcform/core/types.hpp"
 #include "lcform/core/world.hpp"
 
@@ -31,13 +32,24 @@ enum class ReferenceMode : std::uint8_t {
 
 std::string_view to_string(ReferenceMode mode);
 
-struct Reference {
-  Pose pose;            // reference pose [m, m, rad]
-  double v = 0.0;       // reference speed v_r [m/s]
-  double omega = 0.0;   // reference turn rate omega_r [rad/s]
+/// The leader's reference at one time. Generators compute it on double
+/// (Reference); the tracking law of a Jet run receives it as Reference_<Jet>
+/// with zero derivatives (lift_reference), which is exact for generators
+/// whose reference does not depend on the leader's pose (GeneratorSpecs).
+template <class T>
+struct Reference_ {
+  Pose_<T> pose;        // reference pose [m, m, rad]
+  T v{};                // reference speed v_r [m/s]
+  T omega{};            // reference turn rate omega_r [rad/s]
   ReferenceMode mode = ReferenceMode::trajectory;
   int obstacle = -1;    // index of the active obstacle in World::obstacles, -1 if none
 };
+using Reference = Reference_<double>;
+
+template <class T>
+Reference_<T> lift_reference(const Reference& r) {
+  return Reference_<T>{Pose_<T>{T(r.pose.x), T(r.pose.y), T(r.pose.theta)}, T(r.v), T(r.omega), r.mode, r.obstacle};
+}
 
 /// What a generator needs to know before the run.
 struct PlanningProblem {
@@ -56,6 +68,11 @@ struct GeneratorSpecs {
   bool plans_ahead = false;  // computes a path in setup
   bool can_fail = false;     // setup may report no_path
   bool needs_target = false; // the scenario must give world.target
+  /// The reference depends on the leader's measured pose (a closed loop
+  /// through the generator). The tuner then cannot take the reference as a
+  /// constant of the gains and differentiates such a scenario numerically.
+  /// Conservative default: true; a generator that ignores `leader` says false.
+  bool uses_leader_pose = true;
 };
 
 struct SetupResult {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "lcform/core/faults.hpp"
+#include "lcform/core/fault_model.hpp"
 #include "lcform/core/simulator.hpp"
 
 namespace lcform {
@@ -29,7 +29,7 @@ struct ConstraintMetrics {
   std::optional<double> ended;
 };
 
-/// A follower that lost a leader (faults.dropouts) and the fallback law's figures since.
+/// A follower that lost a leader (a dropout) and the fallback law's figures since.
 struct FallbackMetrics {
   FallbackEvent event;
   double rms_l_error = 0.0;    // [m] from the fallback time (and after settling)
@@ -44,6 +44,7 @@ struct FaultMetrics {
   std::vector<std::int64_t> fault_steps;   // per robot: frames in which any fault acted on it
   std::vector<DropoutEvent> dropouts;
   std::vector<FallbackMetrics> fallbacks;
+  std::string fallback_law;                // the registry's dropout fallback law (the one the fallbacks ran)
 };
 
 struct RobotMetrics {

@@ -2,8 +2,10 @@
 // fully resolved. The format is documented in README.md ("Scenario format").
 //
 // `--set` path syntax, shared by every command that takes it: keys joined by
-// dots, list elements by [index], the value read as YAML:
+// dots, list elements by [index] or by [name] (the item whose `name:` or, for
+// formation followers, `robot:` is that name), the value read as YAML:
 //   simulation.dt=0.005   robots[2].pose=[0,0,1.57]   leader.tracking.k1=3
+//   formation.followers[r3].law.k_l=2.5   robots[r2].radius=0.06
 #pragma once
 
 #include <cstdint>
@@ -23,12 +25,18 @@ namespace lcform {
 
 /// One `--set key.path=value` override.
 struct Override {
-  std::string path;   // e.g. robots[2].pose
+  std::string path;   // e.g. robots[2].pose, or by name: formation.followers[r3].law.k_l
   std::string value;  // YAML text, e.g. [0,0,1.57]
+  std::string source; // where it came from, for messages: empty for --set, else the --params file
 };
 
 /// Parses "key.path=value"; throws ScenarioError (file "--set") when malformed.
 Override parse_override(const std::string& text);
+
+/// The overrides of a parameter file (`--params FILE`, a suite method's
+/// `params:`): a map of key paths to values, as `lcform tune` writes tuned.yaml.
+/// Applied before `--set`. Throws ScenarioError naming the file and the key.
+std::vector<Override> load_params_file(const std::string& path);
 
 /// Applies overrides to a parsed YAML tree. Missing map keys are created (the
 /// loader then rejects the ones the format does not know); a list index past

@@ -2,22 +2,35 @@
 // robot's command is computed from one snapshot of all states (the leader
 // first, then followers in graph order, each limited right after its own law,
 // each follower using its leaders' APPLIED commands of the same step); in
-// phase 2 all robots integrate. Observers (recorder, metrics) read the frame
-// between the phases, outside the step. Neither phase allocates, throws or
-// does I/O. An optional SafetyProbe (the FCL safety monitor of
-// lcform_collision) measures clearances after phase 1 so that the simulator
-// can end a run on a collision without core knowing FCL.
+// phase 2 all robots integrate. Observers (recorder, metrics, the tuner's
+// residuals) read the frame between the phases, outside the step. Neither
+// phase allocates, throws or does I/O. An optional SafetyProbe (the FCL safety
+// monitor of lcform_collision) measures clearances after phase 1 so that the
+// simulator can end a run on a collision without core knowing FCL.
+//
+// The simulator is written once on the scalar T: BasicSimulator<double>
+// (Simulator) is what `lcform run`, `compare` and the tuner's values use;
+// BasicSimulator<Jet> is the same step on dual numbers, with the tuned
+// options of the strategies seeded as Jets (ScalarSeeds), which gives the
+// tuner the exact derivative of a run with respect to the gains through the
+// laws, the faults, the limits and the integrator. Reference generators run
+// on values (their reference enters the Jet run as a constant; see
+// GeneratorSpecs::uses_leader_pose for when that is exact).
 #pragma once
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "lcform/core/drive.hpp"
+#include "lcform/core/fault_model.hpp"
 #include "lcform/core/registry.hpp"
+#include "lcform/core/scalar.hpp"
 #include "lcform/core/scenario.hpp"
 #include "lcform/core/status.hpp"
 
@@ -34,32 +47,38 @@ struct SafetySample {
   bool swept_only = false;    // the contact was seen only by the continuous check (tunnelling)
 };
 
-struct RobotFrame {
-  Pose pose;                  // at the frame's time
-  Twist command;              // the law's output, before limits
-  Twist applied;              // what the robot does over [t, t + dt): the limited command, after actuation faults
-  WheelSpeeds wheels;         // of the applied command
-  Twist limited;              // after the drive limits: what the robot sent (= applied without actuation faults)
-  Pose sensed;                // the robot's pose as the laws saw it (= pose without sensing faults)
-  unsigned fault_flags = 0;   // FaultFlags (faults.hpp) of what a fault did this step
+template <class T>
+struct RobotFrame_ {
+  Pose_<T> pose;              // at the frame's time
+  Twist_<T> command;          // the law's output, before limits
+  Twist_<T> applied;          // what the robot does over [t, t + dt): the limited command, after actuation faults
+  WheelSpeeds_<T> wheels;     // of the applied command
+  Twist_<T> limited;          // after the drive limits: what the robot sent (= applied without actuation faults)
+  Pose_<T> sensed;            // the robot's pose as the laws saw it (= pose without sensing faults)
+  unsigned fault_flags = 0;   // FaultFlags (fault_model.hpp) of what a fault did this step
   unsigned limit_flags = 0;   // LimitFlags that changed the command
   bool singular = false;      // the formation law used damped least squares
   SafetySample safety;        // filled by the safety probe, if any
 };
+using RobotFrame = RobotFrame_<double>;
 
-struct LeaderFrame {
-  Reference reference;
-  TrackingError error;
+template <class T>
+struct LeaderFrame_ {
+  Reference reference;        // as the generator computed it (on values)
+  TrackingError_<T> error;
 };
+using LeaderFrame = LeaderFrame_<double>;
 
 /// What one step computed at time t; sized once, refilled every step.
-struct StepFrame {
+template <class T>
+struct StepFrame_ {
   std::int64_t step = 0;
   double t = 0.0;
-  std::vector<RobotFrame> robots;
-  LeaderFrame leader;
-  std::vector<ConstraintSample> constraints;  // every follower's constraints, in follower order
+  std::vector<RobotFrame_<T>> robots;
+  LeaderFrame_<T> leader;
+  std::vector<ConstraintSample_<T>> constraints;  // every follower's constraints, in follower order
 };
+using StepFrame = StepFrame_<double>;
 
 /// Which robots and kind a StepFrame::constraints entry refers to.
 struct ConstraintLabel {
@@ -68,8 +87,63 @@ struct ConstraintLabel {
   ConstraintKind kind = ConstraintKind::distance;
 };
 
-class Simulator;
-class FaultModel;
+/// A robot that dropped out (a fault's availability).
+struct DropoutEvent {
+  int robot = -1;
+  double time = 0.0;  // [s] of the first step it was out
+  Availability mode = Availability::stopped;
+};
+
+/// A follower that lost a leader and what it does since.
+struct FallbackEvent {
+  int follower = -1;    // robot index
+  int lost = -1;        // the leader that dropped out (the first one, if several)
+  int leader = -1;      // the robot it keeps (l, psi) to now
+  double time = 0.0;    // [s]
+  double l = 0.0;       // set-point [m]: the start geometry (leader's centre to follower's head)
+  double psi = 0.0;     // set-point [rad], wrapped
+};
+
+/// Where a tuned option lives in a scenario: which strategy instance.
+struct StrategySlot {
+  enum class Kind { tracking, follower_law, fault };
+  Kind kind = Kind::tracking;
+  int index = 0;  // follower_law: the follower's robot index; fault: its position in Scenario::faults
+  friend bool operator<(const StrategySlot& a, const StrategySlot& b) {
+    return a.kind != b.kind ? a.kind < b.kind : a.index < b.index;
+  }
+};
+/// The tuned options of every strategy instance of a Jet run.
+using ScalarSeeds = std::map<StrategySlot, JetSeeds>;
+
+/// Per-step compute time of the method (phases 1 and 2, without the probe
+/// and the observers), accumulated by run(): sums, the slowest step, and a
+/// histogram in quarter octaves from 1 ns for percentiles.
+struct StepTiming {
+  static constexpr int kBins = 128;
+  double sum = 0.0;      // [s]
+  double max = 0.0;      // [s]
+  std::int64_t count = 0;
+  std::int64_t bins[kBins] = {};
+  void add(double seconds);
+  /// The q-quantile (0 < q <= 1) to within a quarter octave (the bin's upper edge) [s]; 0 when empty.
+  double quantile(double q) const;
+  double mean() const { return count > 0 ? sum / static_cast<double>(count) : 0.0; }
+};
+
+/// The radius of a disc about the leader's start centre that covers every
+/// robot's footprint at the start [m] (the r_r of seed eq. 15 for the formation).
+double formation_radius(const Scenario& scenario);
+/// The generator's planning problem of a scenario (the one place it is built).
+PlanningProblem planning_problem(const Scenario& scenario);
+
+/// Why a strategy of `scenario` cannot run on Jets (empty if every strategy
+/// on the derivative path is written on the scalar template and the
+/// reference does not depend on the leader's pose).
+std::string jet_blocker(const Scenario& scenario, const StrategyRegistry& registry);
+
+template <class T>
+class BasicSimulator;
 
 /// Measures every robot's clearances at a frame (and the motion since the
 /// previous frame) and says whether any robot is in collision. Called inside
@@ -81,24 +155,30 @@ class SafetyProbe {
   virtual bool measure(StepFrame& frame) = 0;
 };
 
-class StepObserver {
+template <class T>
+class BasicStepObserver {
  public:
-  virtual ~StepObserver() = default;
+  virtual ~BasicStepObserver() = default;
   /// Called after phase 1 of every step, and for the final frame.
-  virtual void on_step(const Simulator& simulator, const StepFrame& frame) = 0;
+  virtual void on_step(const BasicSimulator<T>& simulator, const StepFrame_<T>& frame) = 0;
 };
+using StepObserver = BasicStepObserver<double>;
 
-class Simulator {
+template <class T>
+class BasicSimulator {
  public:
   /// Builds the strategies named by the scenario and sets up the reference
-  /// generator; a failed setup leaves status() at no_path or invalid.
-  Simulator(const Scenario& scenario, const StrategyRegistry& registry);
-  ~Simulator();
-  Simulator(const Simulator&) = delete;
-  Simulator& operator=(const Simulator&) = delete;
+  /// generator; a failed setup leaves status() at no_path or invalid. For
+  /// T = Jet, `seeds` gives the tuned options of each strategy instance, and
+  /// every strategy on the derivative path must be templated (jet_blocker;
+  /// else std::invalid_argument).
+  BasicSimulator(const Scenario& scenario, const StrategyRegistry& registry, const ScalarSeeds& seeds = {});
+  ~BasicSimulator();
+  BasicSimulator(const BasicSimulator&) = delete;
+  BasicSimulator& operator=(const BasicSimulator&) = delete;
 
   /// Attaches a probe (not owned; nullptr detaches). Call before the run;
-  /// the probe must outlive every later step.
+  /// the probe must outlive every later step. T = double only.
   void set_safety_probe(SafetyProbe* probe) { probe_ = probe; }
   const SafetyProbe* safety_probe() const { return probe_; }
 
@@ -119,20 +199,22 @@ class Simulator {
     compute_commands();
     if (status_ == RunStatus::running) integrate();
   }
-  /// Runs to the end, calling the observers after every phase 1.
-  RunStatus run(std::span<StepObserver* const> observers);
+  /// Runs to the end, calling the observers after every phase 1 (and for the
+  /// final frame). The one loop every caller uses: `lcform run`, compare, the tuner.
+  RunStatus run(std::span<BasicStepObserver<T>* const> observers);
 
   RunStatus status() const { return status_; }
   double time() const { return static_cast<double>(step_) * dt_; }
   std::int64_t step_index() const { return step_; }
   std::int64_t max_steps() const { return max_steps_; }
-  const StepFrame& frame() const { return frame_; }
+  const StepFrame_<T>& frame() const { return frame_; }
   const Scenario& scenario() const { return scenario_; }
+  const StrategyRegistry& registry() const { return registry_; }
   const SetupResult& setup_result() const { return setup_; }
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
-  std::span<const Pose> poses() const { return poses_; }
-  /// The faults in the loop (faults.hpp); nullptr when the scenario has none.
-  const FaultModel* faults() const { return faults_.get(); }
+  std::span<const Pose_<T>> poses() const { return poses_; }
+  /// The per-step compute time of run() (empty for other loops).
+  const StepTiming& timing() const { return timing_; }
   /// When the leader first came within the arrival radius [s], also when a
   /// collision earlier in the run makes the status `collision`.
   std::optional<double> time_to_target() const { return time_to_target_; }
@@ -144,10 +226,33 @@ class Simulator {
   /// (a static string; empty otherwise; setup failures: setup_result().message).
   const char* end_reason() const { return end_reason_; }
 
+  // Faults in the loop.
+  bool has_faults() const { return !faults_.empty(); }
+  /// Whether robot i has dropped out (stopped or left).
+  bool dropped(std::size_t robot) const { return availability_[robot] != Availability::active; }
+  bool left(std::size_t robot) const { return availability_[robot] == Availability::left; }
+  const std::vector<DropoutEvent>& dropout_events() const { return dropout_events_; }
+  const std::vector<FallbackEvent>& fallback_events() const { return fallback_events_; }
+  /// The follower's current fallback (index into fallback_events()), -1 if none.
+  int active_fallback(std::size_t robot) const { return active_fallback_[robot]; }
+  /// The fallback law's samples (l, psi) of robot `robot` this step.
+  const ConstraintSample_<T>* fallback_samples(std::size_t robot) const { return &fallback_samples_[2 * robot]; }
+  /// The upper bound on fallback events of a run (for observers that size their storage).
+  std::size_t max_fallback_events() const { return fallback_events_.capacity(); }
+
  private:
   bool stuck_without_progress(double t);
+  void begin_faults();
+  void update_availability(double t);
+  void update_fallbacks(double t);
+  LeaderState_<T> leader_state(std::size_t follower, std::size_t leader);
+  FormationOutput_<T> follower_command(std::size_t k, std::size_t j, const FormationOutput_<T>& own);
+  void actuate(std::size_t robot, RobotFrame_<T>& rf);
+  bool remove_left_robots(bool any_collision);
+  void make_fallback_laws(const ScalarSeeds& seeds);
 
   Scenario scenario_;
+  const StrategyRegistry& registry_;
   double dt_ = 0.01;
   std::int64_t step_ = 0;
   std::int64_t max_steps_ = 0;
@@ -159,21 +264,43 @@ class Simulator {
   std::optional<double> time_to_target_;
   std::optional<double> first_collision_time_;
   Reference last_reference_;
+  StepTiming timing_;
   // Stuck check: the leader's best distance to the target [m] and when it last improved [s].
   double best_target_distance_ = std::numeric_limits<double>::infinity();
   double best_target_time_ = 0.0;
 
-  std::unique_ptr<FaultModel> faults_;  // only when scenario_.faults.any()
   std::unique_ptr<ReferenceGenerator> reference_;
-  std::unique_ptr<TrackingController> tracking_;
-  std::vector<std::unique_ptr<FormationController>> laws_;  // one per follower, in robot order
-  std::vector<int> constraint_offset_;                      // per follower, into frame_.constraints
+  std::unique_ptr<TrackingController_<T>> tracking_;
+  std::vector<std::unique_ptr<FormationController_<T>>> laws_;  // one per follower, in robot order
+  std::vector<int> constraint_offset_;                          // per follower, into frame_.constraints
 
-  std::vector<Pose> poses_;
-  std::vector<Twist> previous_applied_;
-  std::vector<LeaderState> leader_buffer_;
+  std::vector<Pose_<T>> poses_;
+  std::vector<Twist_<T>> previous_applied_;
+  std::vector<LeaderState_<T>> leader_buffer_;
   std::vector<ConstraintLabel> labels_;
-  StepFrame frame_;
+  StepFrame_<T> frame_;
+
+  // Faults (empty without `faults:`: the step is then the fault-free one, bit for bit).
+  std::vector<std::unique_ptr<FaultModel_<T>>> faults_;
+  std::vector<Pose_<T>> sensed_;            // per robot, this step
+  std::vector<Pose_<T>> last_frame_, previous_frame_;
+  std::vector<std::int64_t> last_frame_step_, previous_frame_step_;
+  std::vector<Twist_<T>> sent_;             // per robot, the limited command of this step
+  std::vector<unsigned> fault_flags_;       // per robot, this step
+  std::vector<Availability> availability_;  // per robot
+  std::vector<DropoutEvent> dropout_events_;
+  bool any_left_ = false;
+  // Fallback laws (the registry's dropout_fallback), per (follower, earlier robot).
+  std::vector<FallbackEvent> fallback_events_;
+  std::vector<int> active_fallback_;                                  // per robot
+  std::vector<std::unique_ptr<FormationController_<T>>> fallback_law_;  // [follower * n + leader]
+  std::vector<ConstraintSample_<T>> fallback_samples_;                // 2 per robot
+  std::vector<double> fallback_l_, fallback_psi_;                     // set-points per (follower, leader)
 };
+
+using Simulator = BasicSimulator<double>;
+
+extern template class BasicSimulator<double>;
+extern template class BasicSimulator<Jet>;
 
 }  // namespace lcform

@@ -19,6 +19,13 @@
 
 namespace lcform::planners {
 
+/// An analytic curve: a function of time, never of the leader's pose.
+inline GeneratorSpecs analytic_specs() {
+  GeneratorSpecs s;
+  s.uses_leader_pose = false;
+  return s;
+}
+
 /// A straight line from the leader's start position at constant speed.
 class LineReference final : public ReferenceGenerator {
  public:
@@ -30,7 +37,7 @@ class LineReference final : public ReferenceGenerator {
   static const ParamTable<Options>& param_table();
   explicit LineReference(Options options) : options_(options) {}
 
-  GeneratorSpecs specs() const override { return {}; }
+  GeneratorSpecs specs() const override { return analytic_specs(); }
   SetupResult setup(const PlanningProblem& problem) override;
   Reference reference(double t, const Pose& leader) override;
   void advance(double /*t*/, double /*dt*/) override {}
@@ -52,7 +59,7 @@ class CircleReference final : public ReferenceGenerator {
   static const ParamTable<Options>& param_table();
   explicit CircleReference(Options options) : options_(options) {}
 
-  GeneratorSpecs specs() const override { return {}; }
+  GeneratorSpecs specs() const override { return analytic_specs(); }
   SetupResult setup(const PlanningProblem& problem) override;
   Reference reference(double t, const Pose& leader) override;
   void advance(double /*t*/, double /*dt*/) override {}
@@ -74,7 +81,7 @@ class FigureEightReference final : public ReferenceGenerator {
   static const ParamTable<Options>& param_table();
   explicit FigureEightReference(Options options) : options_(options) {}
 
-  GeneratorSpecs specs() const override { return {}; }
+  GeneratorSpecs specs() const override { return analytic_specs(); }
   SetupResult setup(const PlanningProblem& problem) override;
   Reference reference(double t, const Pose& leader) override;
   void advance(double /*t*/, double /*dt*/) override {}
