@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "lcform/core/faults.hpp"
+#include "lcform/core/fault_model.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
@@ -51,9 +51,20 @@ std::vector<RobotFrame> frames_of(const experiments::RunResult& run, int robot) 
 
 bool same(const Pose& a, const Pose& b) { return a.x == b.x && a.y == b.y && a.theta == b.theta; }
 
+/// An option of fault `type` as the scenario resolved it.
+const ParamValue& fault_option(const Scenario& sc, const std::string& type, const std::string& name) {
+  for (const StrategyConfig& f : sc.faults)
+    if (f.type == type) return f.params.at(name);
+  throw std::out_of_range("no fault " + type);
+}
+
+double fault_number(const Scenario& sc, const std::string& type, const std::string& name) {
+  return std::get<double>(fault_option(sc, type, name));
+}
+
 TEST(Faults, OffByDefaultAndNothingActs) {
   const auto run = run_text(one_robot("{}"));
-  EXPECT_EQ(run.simulator->faults(), nullptr);
+  EXPECT_FALSE(run.simulator->has_faults());
   for (const RobotFrame& f : frames_of(run, 0)) {
     EXPECT_TRUE(same(f.sensed, f.pose));
     EXPECT_EQ(f.fault_flags, 0u);
@@ -87,9 +98,11 @@ TEST(Faults, PoseNoiseHasTheStatedStandardDeviation) {
 TEST(Faults, MapFormOfTheNoiseInDegrees) {
   const Scenario sc = load_scenario_text(one_robot("{sensing: {pose_noise_std: {position: 0.002, heading_deg: 0.5}}}"),
                                          "f.yaml", experiments::strategies());
-  EXPECT_EQ(sc.faults.sensing.pose_noise_std[0], 0.002);
-  EXPECT_EQ(sc.faults.sensing.pose_noise_std[1], 0.002);
-  EXPECT_DOUBLE_EQ(sc.faults.sensing.pose_noise_std[2], deg_to_rad(0.5));
+  const auto& noise = std::get<std::vector<double>>(fault_option(sc, "sensing", "pose_noise_std"));
+  ASSERT_EQ(noise.size(), 3u);
+  EXPECT_EQ(noise[0], 0.002);
+  EXPECT_EQ(noise[1], 0.002);
+  EXPECT_DOUBLE_EQ(noise[2], deg_to_rad(0.5));
 }
 
 TEST(Faults, TenHertzCameraHoldsItsFrameForTenSteps) {
@@ -101,13 +114,12 @@ TEST(Faults, TenHertzCameraHoldsItsFrameForTenSteps) {
     EXPECT_TRUE(same(frames[k].sensed, frames[taken].pose)) << k;
     EXPECT_EQ((frames[k].fault_flags & kFaultSensingStale) != 0, k % 10 != 0) << k;
   }
-  EXPECT_EQ(run.simulator->faults()->sensing_period_steps(), 10);
 }
 
 TEST(Faults, SensingLatencyShiftsByExactlyLatencyOverDtSteps) {
   const auto run = run_text(one_robot("{sensing: {latency: 0.05}}"));
   const auto frames = frames_of(run, 0);
-  ASSERT_EQ(run.simulator->faults()->sensing_latency_steps(), 5);
+  ASSERT_EQ(fault_number(run.simulator->scenario(), "sensing", "latency"), 0.05);  // 5 steps of 0.01 s
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const Pose expected = k >= 5 ? frames[k - 5].pose : run.simulator->scenario().robots[0].initial_pose;
     EXPECT_TRUE(same(frames[k].sensed, expected)) << k;
@@ -199,29 +211,45 @@ TEST(Faults, CommandLatencyAndLossAsTheFollowerHearsIt) {
                              "  followers: [{robot: r2, leaders: [r1], law: {type: separation_bearing, l: 0.25, psi_deg: 180}}]\n"
                              "faults: " + faults + "\n";
     const Scenario sc = load_scenario_text(text, "c.yaml", experiments::strategies());
-    FaultModel model(sc, experiments::strategies());
-    std::vector<Pose> poses = {sc.robots[0].initial_pose, sc.robots[1].initial_pose};
+    // The communication fault as a strategy on its own (fault_model.hpp), with
+    // the sensed history the simulator would keep: two frames of r1, one step apart.
+    const StrategyConfig& config = sc.faults.front();
+    auto model = experiments::strategies().faults.find(config.type)->create(config.params);
+    const std::vector<std::string> names = {"r1", "r2"};
+    FaultContext context;
+    context.seed = sc.seed;
+    context.dt = sc.simulation.dt;
+    context.robots = sc.robots;
+    context.robot_names = names;
+    model->setup(context);
+    std::vector<Pose> last = {sc.robots[0].initial_pose, sc.robots[1].initial_pose}, previous = last;
+    std::vector<std::int64_t> last_step = {-1, -1}, previous_step = {-1, -1};
     for (std::int64_t k = 0; k < 20; ++k) {
-      model.begin_step(k, poses);
-      model.command_sent(0, Twist{0.01 * static_cast<double>(k), 0.0});
-      const LeaderState heard = model.leader_state(1, 0);
+      previous = last;
+      previous_step = last_step;
+      last[0].x = 0.001 * static_cast<double>(k);  // r1 moves 1 mm per step along x
+      last_step = {k, k};
+      const SensedHistory_<double> history{last, previous, last_step, previous_step};
+      const Twist sent{0.01 * static_cast<double>(k), 0.0};
+      model->sent(0, k, sent);
+      Twist heard = sent;
+      const unsigned flags = model->hear(1, 0, k, history, heard);
       if (std::string(mode) == "latency") {
-        EXPECT_EQ(heard.applied.v, k >= 3 ? 0.01 * static_cast<double>(k - 3) : 0.0) << k;
-        EXPECT_EQ((model.flags(1) & kFaultCommandLost) != 0, k < 3) << k;
+        EXPECT_EQ(heard.v, k >= 3 ? 0.01 * static_cast<double>(k - 3) : 0.0) << k;
+        EXPECT_EQ((flags & kFaultCommandLost) != 0, k < 3) << k;
       } else if (std::string(mode) == "hold") {
-        EXPECT_EQ(heard.applied.v, 0.0) << k;
-        EXPECT_TRUE(model.flags(1) & kFaultCommandLost);
+        EXPECT_EQ(heard.v, 0.0) << k;
+        EXPECT_TRUE(flags & kFaultCommandLost);
       } else {
-        // r1 moves 1 mm per step along x: the estimate is 0.1 m/s from the second step on.
-        EXPECT_NEAR(heard.applied.v, k >= 1 ? 0.1 : 0.0, 1e-12) << k;
+        // The estimate from the two latest frames: 0.1 m/s from the second step on.
+        EXPECT_NEAR(heard.v, k >= 1 ? 0.1 : 0.0, 1e-12) << k;
       }
-      poses[0].x += 0.001;
     }
   }
   // On the paper's run, 200 ms late commands still keep the formation.
   const auto late = run_paper({"faults={communication: {latency: 0.2}}"});
   EXPECT_EQ(late.summary.status, RunStatus::reached);
-  EXPECT_EQ(late.simulator->faults()->command_latency_steps(), 20);
+  EXPECT_EQ(fault_number(late.simulator->scenario(), "communication", "latency"), 0.2);
   EXPECT_NE(late.trajectory_hash, run_paper({}).trajectory_hash);
 }
 
@@ -275,7 +303,7 @@ TEST(Faults, AFollowerThatLeavesIsNoLongerAnObstacle) {
       EXPECT_NE(row.frame.safety.robot, 1);
     }
   }
-  EXPECT_EQ(run.summary.faults.dropouts.at(0).mode, DropoutMode::leave);
+  EXPECT_EQ(run.summary.faults.dropouts.at(0).mode, Availability::left);
 }
 
 TEST(Faults, LosingTheOnlyLeaderFallsBackToItsLeader) {
@@ -318,11 +346,11 @@ TEST(Faults, ValidationNamesTheKeyAndTheReason) {
   EXPECT_NE(message("{sensing: {pose_noise_std: [0.1, -1, 0]}}").find("faults.sensing.pose_noise_std[1]"), std::string::npos);
   EXPECT_NE(message("{sensing: {laterncy: 0.1}}").find("did you mean 'latency'"), std::string::npos);
   EXPECT_NE(message("{actuation: {dead_band: 0.5, wheel_speed_max: 0.2}}").find("faults.actuation.dead_band"), std::string::npos);
-  EXPECT_NE(message("{communication: {on_loss: guess}}").find("hold or estimate"), std::string::npos);
+  EXPECT_NE(message("{communication: {on_loss: guess}}").find("hold, estimate"), std::string::npos);
   EXPECT_NE(message("{dropouts: [{robot: r1, time: 1}]}").find("cannot drop out"), std::string::npos);
   EXPECT_NE(message("{dropouts: [{robot: r9, time: 1}]}").find("no robot named 'r9'"), std::string::npos);
   EXPECT_NE(message("{dropouts: [{robot: r1}]}").find("faults.dropouts[0].time"), std::string::npos);
-  EXPECT_NE(message("{dropouts: [{robot: r1, time: 1, mode: vanish}]}").find("stop or leave"), std::string::npos);
+  EXPECT_NE(message("{dropouts: [{robot: r1, time: 1, mode: vanish}]}").find("stop, leave"), std::string::npos);
   EXPECT_EQ(message("{sensing: {rate: 100}}"), "");  // exactly the control rate is fine
 }
 
@@ -337,13 +365,15 @@ TEST(Faults, ResolvedFileRoundTrips) {
   const std::string text = write_scenario_yaml(a);
   const Scenario b = load_scenario_text(text, "resolved.yaml", experiments::strategies());
   EXPECT_EQ(write_scenario_yaml(b), text);
-  EXPECT_EQ(b.faults.sensing.pose_noise_std, a.faults.sensing.pose_noise_std);
-  EXPECT_EQ(b.faults.actuation.delay, a.faults.actuation.delay);
-  EXPECT_EQ(b.faults.communication.on_loss, CommandLoss::estimate);
-  ASSERT_EQ(b.faults.dropouts.size(), 2u);
-  EXPECT_EQ(b.faults.dropouts[0].robot, 2);
-  EXPECT_EQ(b.faults.dropouts[0].mode, DropoutMode::leave);
-  EXPECT_EQ(b.faults.dropouts[1].mode, DropoutMode::stop);
+  EXPECT_EQ(std::get<std::vector<double>>(fault_option(b, "sensing", "pose_noise_std")),
+            std::get<std::vector<double>>(fault_option(a, "sensing", "pose_noise_std")));
+  EXPECT_EQ(fault_number(b, "actuation", "delay"), fault_number(a, "actuation", "delay"));
+  EXPECT_EQ(std::get<std::string>(fault_option(b, "communication", "on_loss")), "estimate");
+  const auto& drops = record_items(std::get<ParamRecords>(fault_option(b, "dropouts", "dropouts")));
+  ASSERT_EQ(drops.size(), 2u);
+  EXPECT_EQ(std::get<std::string>(drops[0].at("robot")), "r3");
+  EXPECT_EQ(std::get<std::string>(drops[0].at("mode")), "leave");
+  EXPECT_EQ(std::get<std::string>(drops[1].at("mode")), "stop");
   // Without faults the resolved file has no faults section (and so the same scenario hash as before).
   const Scenario clean = load_scenario_file(paper_path(), experiments::strategies());
   EXPECT_EQ(write_scenario_yaml(clean).find("faults"), std::string::npos);

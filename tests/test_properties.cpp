@@ -123,7 +123,7 @@ TEST(Properties, RandomScenariosEndWithAStatusAndNoNaN) {
       continue;
     }
     ++runs;
-    with_faults += sc.faults.any() ? 1 : 0;
+    with_faults += !sc.faults.empty() ? 1 : 0;
     const experiments::RunResult run = experiments::simulate(sc, experiments::strategies());
     const RunSummary& s = run.summary;
     SCOPED_TRACE(text);

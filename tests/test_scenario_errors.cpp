@@ -139,7 +139,11 @@ TEST(ScenarioErrors, SetOverridesGetTheSameChecksAndSaySo) {
   expect_issue(first_issue(kValid, unknown), "leader.tracking.gain", ErrorKind::unknown_key);
 
   EXPECT_THROW(parse_override("simulation.dt"), ScenarioError);
-  EXPECT_THROW(parse_override("robots[x].pose=[0,0,0]"), ScenarioError);
+  EXPECT_THROW(parse_override("robots[x y].pose=[0,0,0]"), ScenarioError);
+  EXPECT_THROW(parse_override("robots[99999999999999999999].pose=[0,0,0]"), ScenarioError);
+  LoadOptions no_such_name;
+  no_such_name.overrides.push_back(parse_override("robots[r9].radius=0.06"));
+  EXPECT_THROW(load_scenario_text(kValid, "bad.yaml", experiments::strategies(), no_such_name), ScenarioError);
   LoadOptions past_end;
   past_end.overrides.push_back(parse_override("robots[5].pose=[0,0,0]"));
   EXPECT_THROW(load_scenario_text(kValid, "bad.yaml", experiments::strategies(), past_end), ScenarioError);

@@ -40,7 +40,7 @@ TuningResult run(const std::string& text) {
   const TuningSpec spec =
       load_tuning_text(text, "recovery.yaml", std::string(LCFORM_SOURCE_DIR) + "/experiments/tuning");
   TuningProblem problem = build_problem(spec, experiments::strategies());
-  for (const TunedParameter& p : problem.parameters) EXPECT_TRUE(p.automatic) << p.spec.key;
+  for (const TunedParameter& p : problem.parameters) EXPECT_TRUE(p.automatic) << p.spec.name();
   return tune(problem);
 }
 

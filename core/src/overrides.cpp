@@ -40,7 +40,7 @@ std::vector<PathStep> parse_path(const std::string& path) {
     std::size_t j = i;
     while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
     if (j == i) throw fail("empty key at position " + std::to_string(i));
-    steps.push_back({path.substr(i, j - i), -1});
+    steps.push_back({path.substr(i, j - i), -1, ""});
     i = j;
     while (i < path.size() && path[i] == '[') {
       const std::size_t close = path.find(']', i);
@@ -71,7 +71,7 @@ Override parse_override(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw set_error(text, ErrorKind::syntax, "expected key.path=value, got '" + text + "'");
-  Override o{text.substr(0, eq), text.substr(eq + 1)};
+  Override o{text.substr(0, eq), text.substr(eq + 1), ""};
   parse_path(o.path);  // validates the syntax now, before anything runs
   return o;
 }

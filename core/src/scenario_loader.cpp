@@ -623,21 +623,23 @@ void read_faults(YamlReader& r, const YAML::Node& node, const StrategyRegistry& 
       r.error(key, ErrorKind::unknown_key, reason + "; known: " + known, &item.first);
       continue;
     }
-    YAML::Node options = item.second;
-    if (options.IsSequence()) {
-      YAML::Node wrapped(YAML::NodeType::Map);
-      wrapped[type] = options;
-      options = wrapped;
-    } else if (options.IsNull()) {
-      options = YAML::Node(YAML::NodeType::Map);
-    }
-    if (!options.IsMap()) {
-      r.error(key, ErrorKind::wrong_type, "expected a map of the fault's options", &item.second);
-      continue;
-    }
+    const YAML::Node options = item.second;
     StrategyConfig cfg;
     cfg.type = type;
-    cfg.params = read_params(r, options, key, entry->params, {});
+    const auto own = std::find_if(entry->params.begin(), entry->params.end(),
+                                  [&](const ParamInfo& p) { return p.name == type; });
+    if (options.IsSequence() && own != entry->params.end()) {
+      // The short form: the list is the fault's option of its own name (keys as written: faults.dropouts[0]).
+      cfg.params = default_values(entry->params);
+      if (const auto v = r.param(options, key, *own)) cfg.params[type] = *v;
+    } else if (options.IsNull()) {
+      cfg.params = default_values(entry->params);
+    } else if (!options.IsMap()) {
+      r.error(key, ErrorKind::wrong_type, "expected a map of the fault's options", &item.second);
+      continue;
+    } else {
+      cfg.params = read_params(r, options, key, entry->params, {});
+    }
     sc->faults.push_back(cfg);
   }
 }

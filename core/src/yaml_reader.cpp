@@ -309,8 +309,10 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
           const YAML::Node v = item[f.name];
           if (!v) {
             // A field without a usable default (a robot's name) is required.
-            if (f.robot_name || (f.kind == ParamKind::text && f.choices.empty())) {
-              error(child_key(ikey, f.name), ErrorKind::missing_key, "required: " + f.description, &item);
+            if (f.required || f.robot_name || (f.kind == ParamKind::text && f.choices.empty())) {
+              error(child_key(ikey, f.name), ErrorKind::missing_key,
+                    "required: " + f.description + (f.kind == ParamKind::real ? ", " + f.range.describe() : std::string()),
+                    &item);
               ok = false;
             }
             continue;

@@ -19,8 +19,11 @@ namespace lcform::experiments {
 
 namespace {
 
-LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed) {
+/// --params FILE first, then every --set: a --set wins over the file.
+LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                         const std::string& params = "") {
   LoadOptions o;
+  if (!params.empty()) o.overrides = load_params_file(params);
   for (const std::string& s : sets) o.overrides.push_back(parse_override(s));
   o.seed = seed;
   return o;
@@ -35,7 +38,7 @@ void print_issues(const ScenarioError& e, std::ostream& err) {
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   Scenario scenario;
   try {
-    scenario = load_scenario_file(args.scenario, strategies(), load_options(args.sets, args.seed));
+    scenario = load_scenario_file(args.scenario, strategies(), load_options(args.sets, args.seed, args.params));
   } catch (const ScenarioError& e) {
     print_issues(e, err);
     return 2;
@@ -80,7 +83,8 @@ FileKind file_kind(const std::string& file) {
 
 }  // namespace
 
-int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err) {
+int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,
+                     const std::string& params) {
   try {
     switch (file_kind(file)) {
       case FileKind::suite: {
@@ -95,12 +99,13 @@ int validate_command(const std::string& file, const std::vector<std::string>& se
         std::vector<Override> overrides;
         for (const std::string& s : sets) overrides.push_back(parse_override(s));
         const tuning::TuningSpec spec = tuning::load_tuning_file(file, overrides);
-        const tuning::TuningProblem problem = tuning::build_problem(spec, strategies());
+        const tuning::TuningProblem problem = tuning::build_problem(
+            spec, strategies(), params.empty() ? std::vector<Override>{} : load_params_file(params));
         out << file << ": valid tuning file '" << spec.name << "' (" << problem.parameters.size() << " parameters)\n";
         return 0;
       }
       case FileKind::scenario: {
-        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt));
+        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt, params));
         out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
             << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
         return 0;
@@ -131,16 +136,21 @@ void print_params(std::ostream& out, const std::vector<ParamInfo>& params) {
     out << "    " << std::left << std::setw(18) << p.name << std::setw(9) << (p.unit.empty() ? "-" : p.unit)
         << "default " << std::setw(10) << format_value(p.default_value);
     if (p.kind == ParamKind::real || p.kind == ParamKind::integer) out << " range " << std::setw(14) << p.range.describe();
-    else out << " (" << to_string(p.kind) << ")";
+    else if (!p.choices.empty()) {
+      std::string c;
+      for (const std::string& x : p.choices) c += (c.empty() ? "" : "|") + x;
+      out << " (one of " << c << ")";
+    } else out << " (" << to_string(p.kind) << ")";
+    if (p.tunable) out << " [tunable]";
     out << "  " << p.description << "\n";
   }
 }
 
-template <class Interface>
-void print_registry(std::ostream& out, const char* title, const Registry<Interface>& registry) {
+template <class Registry>
+void print_registry(std::ostream& out, const char* title, const Registry& registry) {
   out << title << ":\n";
   for (const auto& [name, entry] : registry.entries()) {
-    out << "  " << name << ": " << entry.description << "\n";
+    out << "  " << name << ": " << entry.description << (entry.templated() ? " [exact derivatives]" : "") << "\n";
     print_params(out, entry.params);
   }
   out << "\n";
@@ -154,6 +164,7 @@ int list_command(std::ostream& out) {
   print_registry(out, "Reference generators (leader.reference)", r.references);
   print_registry(out, "Tracking controllers (leader.tracking)", r.trackers);
   print_registry(out, "Formation laws (formation.followers[i].law)", r.formations);
+  print_registry(out, "Faults in the loop (faults.<name>)", r.faults);
   out << "Formation presets (formation.preset):\n";
   for (const auto& [name, preset] : r.formation_presets) {
     out << "  " << name << " (" << preset.num_robots << " robots): " << preset.description << "\n";

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario file (YAML)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--out,-o", run.out, "Output folder (default: out/<scenario name>); replaced whole, or left as it was");
   run_cmd->add_option("--set", run.sets, "Override a scenario key: key.path=value (repeatable)");
+  run_cmd->add_option("--params", run.params, "A file of key: value overrides (e.g. tuned.yaml), applied before --set");
   run_cmd->add_option("--seed", run.seed, "Seed for every random choice (overrides the scenario's)");
   run_cmd->add_flag("--no-plots", [&](std::int64_t) { run.figures = false; }, "Do not draw the PNG figures");
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing on success");
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scenario file without running it");
   validate_cmd->add_option("file", validate_file, "Scenario file (YAML)")->required();
   validate_cmd->add_option("--set", validate_sets, "Override a scenario key: key.path=value (repeatable)");
+  std::string validate_params;
+  validate_cmd->add_option("--params", validate_params, "A file of key: value overrides (e.g. tuned.yaml), applied before --set");
 
   std::string plot_dir;
   CLI::App* plot_cmd = app.add_subcommand("plot", "Redraw the figures of a run from its CSV files");
@@ -41,7 +44,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (*run_cmd) return run_command(run, std::cout, std::cerr);
-  if (*validate_cmd) return validate_command(validate_file, validate_sets, std::cout, std::cerr);
+  if (*validate_cmd) return validate_command(validate_file, validate_sets, std::cout, std::cerr, validate_params);
   if (*plot_cmd) return plot_command(plot_dir, std::cout, std::cerr);
   if (*list_cmd) return list_command(std::cout);
   return hook_exit_code;

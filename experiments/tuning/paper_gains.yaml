@@ -33,10 +33,15 @@ test:
   family: {base: ../scenarios/paper.yaml, seeds: [101, 102, 103, 104], obstacle_offset: 0.3, start_offset: 0.2,
            start_heading_deg: 20, follower_offset: 0.04, follower_heading_deg: 15}
 cost:
-  tracking: 1.0              # [1/m^2]  time-mean of e1^2 + e2^2
-  formation: 1.0             # [1/m^2]  time-mean of every constraint's error^2 (bearing as arc at l_d)
-  effort: 0.0001             # [s^2/m^2] time-mean of the wheel speeds^2 (nearly constant: the reference fixes the speed)
-  limit_violation: 10.0      # [s^2/m^2] commanded wheel speed, |v|, r|omega| above the limits
-  clearance_barrier: 100.0   # [1/m^2]  clearance below safety_distance
+  # Each term is divided by its value at the initial gains on the training set
+  # (or by its scale below), so a weight is the term's share of the cost there.
+  tracking: 1.0              # leader's e1^2 + e2^2, time mean [m^2]
+  formation: 1.0             # every constraint's error^2, bearings as arcs at l_d, time mean [m^2]
+  effort: 0.01               # wheel speeds^2, time mean (nearly constant: the reference fixes the speed)
+  limit_violation: 1.0       # commanded wheel speed, |v|, r|omega| above the limits, squared hinge
+  clearance_barrier: 1.0     # clearance below safety_distance, squared hinge
   safety_distance: 0.3       # [m]
-  time_to_target: 0.0        # [1/s^2]  off: the leader follows the reference, which fixes its arrival (gains move it by < 1 ms)
+  time_to_target: 0.0        # off: the leader follows the reference, which fixes its arrival
+  scales:                    # zero at the initial gains: the size of violation that costs as much as the weight
+    limit_violation: 1.0e-4  # (1 cm/s)^2 of mean excess wheel speed
+    clearance_barrier: 1.0e-4  # (1 cm)^2 of mean depth below the safety distance

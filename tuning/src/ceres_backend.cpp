@@ -46,7 +46,7 @@ class ScenarioResiduals final : public ceres::CostFunction {
       if (want_jacobian) j = &e->jacobians[member_];
     } else {
       // Not prepared (Ceres evaluates without the callback, e.g. for its final report).
-      RolloutSummary ignored;
+      MemberOutcome ignored;
       set_.evaluate_member(member_, parameters[0], &own_r, want_jacobian ? &own_j : nullptr, &ignored);
       r = &own_r;
       j = &own_j;
@@ -69,6 +69,7 @@ class CheckpointCallback final : public ceres::IterationCallback {
   CheckpointCallback(Objective& objective, const double* x) : objective_(objective), x_(x) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (s.step_is_successful || s.iteration == 0) objective_.checkpoint(x_);
+    objective_.report(s.iteration, "iteration");  // progress in what Ceres bounds: iterations of max_iterations
     return ceres::SOLVER_CONTINUE;
   }
 
@@ -86,8 +87,9 @@ void run_ceres(Objective& objective, std::vector<double>& x) {
   ceres::Problem::Options po;
   po.evaluation_callback = &shared;
   ceres::Problem problem(po);
-  for (std::size_t i = 0; i < p.train->size(); ++i)
-    problem.AddResidualBlock(new ScenarioResiduals(shared, *p.train, i), nullptr, x.data());
+  SetEvaluator& train = objective.train();
+  for (std::size_t i = 0; i < train.size(); ++i)
+    problem.AddResidualBlock(new ScenarioResiduals(shared, train, i), nullptr, x.data());
   for (std::size_t i = 0; i < p.parameters.size(); ++i) {
     problem.SetParameterLowerBound(x.data(), static_cast<int>(i), p.parameters[i].spec.min);
     problem.SetParameterUpperBound(x.data(), static_cast<int>(i), p.parameters[i].spec.max);

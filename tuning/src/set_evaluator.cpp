@@ -1,32 +1,25 @@
-// Evaluating a set of scenarios at a parameter vector: residuals by the
-// double rollout, Jacobian columns by automatic differentiation (Jets of
-// kJetSize parameters, in chunks) or central differences (rebuilding the
-// scenario), scenarios in parallel on a few std::threads, sums in a fixed order.
+// Evaluating a set of scenarios at a parameter vector (tuning_problem.hpp):
+// residuals from the simulator's run on double, Jacobian columns from the
+// same run on Jets (kJetSize parameters per run) or central differences,
+// scenarios in parallel on a few std::threads, sums in a fixed order.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <thread>
 
-#include "lcform/core/scenario_io.hpp"
-#include "lcform/core/simulator.hpp"
-#include "lcform/tuning/tuning_problem.hpp"
+#include "lcform/collision/collision_world.hpp"
+#include "lcform/collision/safety_monitor.hpp"
+#include "lcform/core/trajectory_hash.hpp"
+#include "member_model.hpp"
 
 namespace lcform::tuning {
 
 namespace {
 
-constexpr int kJetSize = 4;
-using Jet = ceres::Jet<double, kJetSize>;
-
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-/// Runs fn(i) for i in [0, count) on up to `threads` threads.
+/// Runs fn(i) for i in [0, count) on up to `threads` threads; the first
+/// exception is rethrown after every thread has finished.
 template <class Fn>
 void parallel_for(std::size_t count, int threads, Fn fn) {
   const std::size_t workers = std::min<std::size_t>(count, static_cast<std::size_t>(std::max(1, threads)));
@@ -54,43 +47,15 @@ void parallel_for(std::size_t count, int threads, Fn fn) {
   if (failure) std::rethrow_exception(failure);
 }
 
-/// The Simulator-driven evaluation for strategies without a templated law here.
-RolloutSummary simulate_with_simulator(const Scenario& scenario, const RolloutModel& m, const StrategyRegistry& registry,
-                                       double* residuals) {
-  Simulator sim(scenario, registry);
-  ResidualWriter<double> out(m, residuals);
-  out.init_limit_slots();
-  RolloutSummary summary;
-  const std::size_t n = m.robots.size();
-  std::vector<Pose> pose(n);
-  std::vector<Twist> command(n), applied(n);
-  for (std::int64_t k = 0; k <= m.steps; ++k) {
-    sim.compute_commands();
-    const StepFrame& f = sim.frame();
-    for (std::size_t i = 0; i < n; ++i) {
-      pose[i] = f.robots[i].pose;
-      command[i] = f.robots[i].command;
-      applied[i] = f.robots[i].applied;
-    }
-    out.leader_distance(k, pose[0]);
-    if (k == m.steps) break;
-    if (out.wants(CostTerm::tracking)) {
-      out.put(CostTerm::tracking, k, 0, f.leader.error.e1);
-      out.put(CostTerm::tracking, k, 1, f.leader.error.e2);
-    }
-    if (out.wants(CostTerm::formation)) {
-      for (std::size_t c = 0; c < m.constraints.size(); ++c) {
-        const ConstraintSample& s = f.constraints[c];
-        const bool bearing = m.constraints[c].kind == ConstraintKind::bearing;
-        out.put(CostTerm::formation, k, static_cast<int>(c),
-                bearing ? m.constraints[c].scale * wrap_angle(s.value - s.setpoint) : s.value - s.setpoint);
-      }
-    }
-    out.robot_terms(k, pose.data(), command.data(), applied.data(), &summary);
-    sim.integrate();
+StrategyConfig& config_of(Scenario& s, const StrategySlot& slot) {
+  switch (slot.kind) {
+    case StrategySlot::Kind::tracking: return s.tracking;
+    case StrategySlot::Kind::fault: return s.faults[static_cast<std::size_t>(slot.index)];
+    case StrategySlot::Kind::follower_law: break;
   }
-  out.finish(&summary);
-  return summary;
+  for (FollowerConfig& f : s.followers)
+    if (f.robot == slot.index) return f.law;
+  return s.tracking;  // never: bindings name followers of the scenario
 }
 
 }  // namespace
@@ -99,67 +64,113 @@ SetEvaluator::SetEvaluator(const StrategyRegistry& registry, std::vector<MemberM
                            const std::vector<TunedParameter>& parameters, const BackendOptions& options)
     : registry_(registry), members_(std::move(members)), parameters_(parameters), options_(options) {}
 
-RolloutModel SetEvaluator::model_at(const MemberModel& mm, const double* x) const {
-  if (!mm.rebuild) return mm.model;
-  LoadOptions o;
-  o.overrides = mm.member.overrides;
-  for (std::size_t p = 0; p < parameters_.size(); ++p)
-    o.overrides.push_back(Override{parameters_[p].spec.key, number_text(x[p])});
-  const Scenario s = load_scenario_text(mm.member.text, mm.member.file_name, registry_, o);
-  RolloutModel m = build_rollout_model(s, registry_, mm.model.weights, mm.model.steps, &mm.model.layout);
-  m.fit_target = mm.model.fit_target;
-  if (static_cast<int>(m.robots.size()) != static_cast<int>(mm.model.robots.size()) ||
-      m.constraints.size() != mm.model.constraints.size() || m.obstacles.size() != mm.model.obstacles.size())
-    throw std::runtime_error(mm.member.label + ": a tuned parameter changes the scenario's structure");
-  return m;
+void SetEvaluator::set_scales(const CostWeights& weights, const std::array<double, kNumCostTerms>& scales) {
+  weights_ = weights;
+  scales_ = scales;
+  for (MemberModel& mm : members_) {
+    const double steps = static_cast<double>(std::max<std::int64_t>(1, mm.cost.steps));
+    for (int t = 0; t < kNumCostTerms; ++t) {
+      const auto term = static_cast<CostTerm>(t);
+      const double share = weights.weight(term) * mm.member.weight / scales[static_cast<std::size_t>(t)];
+      mm.cost.factor[static_cast<std::size_t>(t)] =
+          std::sqrt(term == CostTerm::time_to_target ? share : share / steps);
+    }
+  }
 }
 
-void SetEvaluator::residuals_at(const MemberModel& mm, const RolloutModel& model, const double* x, double* r,
-                                RolloutSummary* summary) const {
-  ++rollouts_;
-  if (!model.templated) {
-    LoadOptions o;
-    o.overrides = mm.member.overrides;
-    for (std::size_t p = 0; p < parameters_.size(); ++p)
-      o.overrides.push_back(Override{parameters_[p].spec.key, number_text(x[p])});
-    const Scenario s = load_scenario_text(mm.member.text, mm.member.file_name, registry_, o);
-    *summary = simulate_with_simulator(s, model, registry_, r);
-    return;
+int SetEvaluator::threads() const {
+  return options_.threads > 0 ? options_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+Scenario SetEvaluator::scenario_at(const MemberModel& mm, const double* x) const {
+  if (mm.rebuild) {
+    std::vector<Override> o = mm.member.overrides;
+    o.insert(o.end(), mm.horizon.begin(), mm.horizon.end());
+    return load_member(mm.member, with_values(o, parameters_, x), registry_);
   }
-  RolloutGains<double> g = gains_from_model<double>(model);
+  // Every parameter sets strategy options to its value: set them directly.
+  Scenario s = mm.scenario;
   for (std::size_t p = 0; p < parameters_.size(); ++p)
-    for (const GainTarget& t : mm.targets[p]) set_gain(g, model, t, x[p]);
-  *summary = simulate_rollout(model, g, r);
+    for (const auto& [slot, name] : mm.bindings[p].options) config_of(s, slot).params[name] = x[p];
+  return s;
+}
+
+bool SetEvaluator::residuals_at(const MemberModel& mm, const Scenario& s, double* r, MemberOutcome* outcome,
+                                bool report) const {
+  Simulator sim(s, registry_);
+  CostObserver<double> cost(mm.cost, s, r);
+  std::vector<StepObserver*> observers = {&cost};
+  std::unique_ptr<collision::CollisionWorld> world;
+  std::unique_ptr<collision::SafetyMonitor> monitor;
+  std::unique_ptr<TrajectoryHasher> hasher;
+  if (report) {
+    // The same measurement as `lcform run` (it does not change the trajectory).
+    world = std::make_unique<collision::CollisionWorld>(s.world);
+    monitor = std::make_unique<collision::SafetyMonitor>(*world, s);
+    sim.set_safety_probe(monitor.get());
+    hasher = std::make_unique<TrajectoryHasher>(sim);
+    observers.push_back(hasher.get());
+  }
+  ++rollouts_;
+  const RunStatus status = sim.run(observers);
+  sim.set_safety_probe(nullptr);
+  outcome->figures = cost.figures();
+  outcome->status = status;
+  outcome->measured_safety = report;
+  outcome->collided = report && sim.first_collision_time().has_value();
+  if (hasher) outcome->trajectory_hash = hasher->hex();
+  if (status == RunStatus::invalid || status == RunStatus::no_path || sim.step_index() < mm.cost.steps) return false;
+  for (int k = 0; k < mm.cost.layout.total; ++k)
+    if (!std::isfinite(r[k])) return false;
+  return true;
 }
 
 void SetEvaluator::evaluate_member(std::size_t i, const double* x, std::vector<double>* residuals,
-                                   std::vector<double>* jacobian, RolloutSummary* summary) const {
+                                   std::vector<double>* jacobian, MemberOutcome* outcome, bool report) const {
   const MemberModel& mm = members_[i];
-  const int m = mm.model.layout.total;
+  const int m = mm.cost.layout.total;
   const int n = num_parameters();
-  const RolloutModel model = model_at(mm, x);
   residuals->assign(static_cast<std::size_t>(m), 0.0);
-  residuals_at(mm, model, x, residuals->data(), summary);
+  if (jacobian != nullptr) jacobian->assign(static_cast<std::size_t>(m) * static_cast<std::size_t>(n), 0.0);
+  auto fail = [&] {
+    // A run that does not finish (a scenario that no longer loads, a run that
+    // diverged): non-finite residuals, which every backend treats as a failed step.
+    std::fill(residuals->begin(), residuals->end(), std::numeric_limits<double>::quiet_NaN());
+  };
+  Scenario s;
+  try {
+    s = scenario_at(mm, x);
+  } catch (const ScenarioError&) {
+    fail();
+    return;
+  }
+  if (!residuals_at(mm, s, residuals->data(), outcome, report)) {
+    fail();
+    return;
+  }
   if (jacobian == nullptr) return;
-  jacobian->assign(static_cast<std::size_t>(m) * static_cast<std::size_t>(n), 0.0);
 
-  // Automatic differentiation: the parameters that drive templated gains, kJetSize at a time.
+  // Exact derivatives: the parameters whose options run on Jets, kJetSize per run.
   std::vector<int> automatic, numeric;
-  for (int p = 0; p < n; ++p) (model.templated && !mm.targets[static_cast<std::size_t>(p)].empty() ? automatic : numeric).push_back(p);
+  for (int p = 0; p < n; ++p) (mm.bindings[static_cast<std::size_t>(p)].automatic ? automatic : numeric).push_back(p);
   std::vector<Jet> rj(static_cast<std::size_t>(m));
   for (std::size_t first = 0; first < automatic.size(); first += kJetSize) {
-    RolloutGains<Jet> g = gains_from_model<Jet>(model);
-    for (int p = 0; p < n; ++p) {
-      const auto pos = std::find(automatic.begin(), automatic.end(), p) - automatic.begin();
-      const bool in_chunk = pos >= static_cast<long>(first) && pos < static_cast<long>(first + kJetSize);
-      const Jet value = in_chunk ? Jet(x[p], static_cast<int>(pos - static_cast<long>(first))) : Jet(x[p]);
-      for (const GainTarget& t : mm.targets[static_cast<std::size_t>(p)]) set_gain(g, model, t, value);
+    const std::size_t last = std::min(automatic.size(), first + kJetSize);
+    ScalarSeeds seeds;
+    for (std::size_t c = first; c < last; ++c) {
+      const int p = automatic[c];
+      for (const auto& [slot, name] : mm.bindings[static_cast<std::size_t>(p)].options)
+        seeds[slot].push_back({name, Jet(x[p], static_cast<int>(c - first))});
     }
+    std::fill(rj.begin(), rj.end(), Jet(0.0));
+    BasicSimulator<Jet> sim(s, registry_, seeds);
+    CostObserver<Jet> cost(mm.cost, s, rj.data());
+    BasicStepObserver<Jet>* observers[] = {&cost};
     ++rollouts_;
-    simulate_rollout(model, g, rj.data());
-    for (std::size_t c = first; c < std::min(automatic.size(), first + kJetSize); ++c)
+    sim.run(observers);
+    for (std::size_t c = first; c < last; ++c)
       for (int row = 0; row < m; ++row)
-        (*jacobian)[static_cast<std::size_t>(row) * n + automatic[c]] = rj[static_cast<std::size_t>(row)].v[c - first];
+        (*jacobian)[static_cast<std::size_t>(row) * n + automatic[c]] = rj[static_cast<std::size_t>(row)].v[static_cast<int>(c - first)];
   }
   // Central differences for the rest, one-sided at a bound.
   std::vector<double> xp(x, x + n), rp(static_cast<std::size_t>(m)), rm(static_cast<std::size_t>(m));
@@ -167,64 +178,72 @@ void SetEvaluator::evaluate_member(std::size_t i, const double* x, std::vector<d
     const ParameterSpec& ps = parameters_[static_cast<std::size_t>(p)].spec;
     const double h = options_.numeric_step * std::max(1.0, std::abs(x[p]));
     const double hi = std::min(ps.max, x[p] + h), lo = std::max(ps.min, x[p] - h);
-    RolloutSummary ignored;
-    xp[static_cast<std::size_t>(p)] = hi;
-    residuals_at(mm, model_at(mm, xp.data()), xp.data(), rp.data(), &ignored);
-    xp[static_cast<std::size_t>(p)] = lo;
-    residuals_at(mm, model_at(mm, xp.data()), xp.data(), rm.data(), &ignored);
+    MemberOutcome ignored;
+    bool ok = true;
+    for (auto [value, out] : {std::pair{hi, &rp}, std::pair{lo, &rm}}) {
+      xp[static_cast<std::size_t>(p)] = value;
+      try {
+        ok = ok && residuals_at(mm, scenario_at(mm, xp.data()), out->data(), &ignored, false);
+      } catch (const ScenarioError&) {
+        ok = false;
+      }
+    }
     xp[static_cast<std::size_t>(p)] = x[p];
     for (int row = 0; row < m; ++row)
-      (*jacobian)[static_cast<std::size_t>(row) * n + p] = (rp[static_cast<std::size_t>(row)] - rm[static_cast<std::size_t>(row)]) / (hi - lo);
+      (*jacobian)[static_cast<std::size_t>(row) * n + p] =
+          ok ? (rp[static_cast<std::size_t>(row)] - rm[static_cast<std::size_t>(row)]) / (hi - lo)
+             : std::numeric_limits<double>::quiet_NaN();
   }
 }
 
-SetEvaluation SetEvaluator::evaluate(const double* x, bool jacobians) const {
+SetEvaluation SetEvaluator::evaluate(const double* x, bool jacobians, bool report) const {
   SetEvaluation e;
   const std::size_t count = members_.size();
   e.residuals.resize(count);
+  e.outcomes.resize(count);
   if (jacobians) e.jacobians.resize(count);
-  std::vector<RolloutSummary> summaries(count);
-  const int threads = options_.threads > 0 ? options_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  parallel_for(count, threads, [&](std::size_t i) {
-    evaluate_member(i, x, &e.residuals[i], jacobians ? &e.jacobians[i] : nullptr, &summaries[i]);
+  parallel_for(count, threads(), [&](std::size_t i) {
+    evaluate_member(i, x, &e.residuals[i], jacobians ? &e.jacobians[i] : nullptr, &e.outcomes[i], report);
   });
   // Sums in scenario order, whatever thread computed what.
   e.min_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < count; ++i) {
-    const RolloutModel& m = members_[i].model;
+    const CostModel& m = members_[i].cost;
     const std::vector<double>& r = e.residuals[i];
     double total = 0.0;
+    std::array<double, kNumCostTerms> own{};
     for (const ResidualLayout::Block& b : m.layout.blocks) {
-      double s = 0.0;
-      for (int k = b.offset; k < b.offset + b.count; ++k) s += r[static_cast<std::size_t>(k)] * r[static_cast<std::size_t>(k)];
-      e.terms[static_cast<int>(b.term)] += s;
-      total += s;
+      double sum = 0.0;
+      for (int k = b.offset; k < b.offset + b.count; ++k) sum += r[static_cast<std::size_t>(k)] * r[static_cast<std::size_t>(k)];
+      e.terms[static_cast<std::size_t>(b.term)] += sum;
+      own[static_cast<std::size_t>(b.term)] = sum;
+      total += sum;
       if (b.term == CostTerm::formation) {
         std::vector<double> per(static_cast<std::size_t>(b.per_step), 0.0);
-        for (int k = 0; k < b.count; ++k) per[static_cast<std::size_t>(k % b.per_step)] += r[static_cast<std::size_t>(b.offset + k)] * r[static_cast<std::size_t>(b.offset + k)];
+        for (int k = 0; k < b.count; ++k)
+          per[static_cast<std::size_t>(k % b.per_step)] +=
+              r[static_cast<std::size_t>(b.offset + k)] * r[static_cast<std::size_t>(b.offset + k)];
         e.constraint_cost.push_back(per);
       }
     }
+    if (e.constraint_cost.size() < i + 1) e.constraint_cost.resize(i + 1);
     e.scenario_cost.push_back(total);
+    e.scenario_terms.push_back(own);
     e.cost += total;
-    e.min_clearance = std::min(e.min_clearance, summaries[i].min_clearance);
-    e.peak_wheel_speed = std::max(e.peak_wheel_speed, summaries[i].peak_wheel_speed);
-    e.mean_time_to_target += summaries[i].time_to_target / static_cast<double>(count);
+    e.ok = e.ok && std::isfinite(total);
+    const RunFigures& f = e.outcomes[i].figures;
+    e.min_clearance = std::min(e.min_clearance, f.min_clearance);
+    e.peak_wheel_speed = std::max(e.peak_wheel_speed, f.peak_wheel_speed);
+    e.mean_time_to_target += f.time_to_target / static_cast<double>(count);
   }
+  for (int t = 0; t < kNumCostTerms; ++t) {
+    const double w = weights_.weight(static_cast<CostTerm>(t));
+    e.raw_terms[static_cast<std::size_t>(t)] = e.terms[static_cast<std::size_t>(t)] * scales_[static_cast<std::size_t>(t)];
+    e.unweighted[static_cast<std::size_t>(t)] = w > 0.0 ? e.raw_terms[static_cast<std::size_t>(t)] / w : 0.0;
+    e.raw_cost += e.raw_terms[static_cast<std::size_t>(t)];
+  }
+  if (!e.ok) e.cost = std::numeric_limits<double>::infinity();
   return e;
-}
-
-std::vector<std::vector<Pose>> simulator_poses(const Scenario& scenario, const StrategyRegistry& registry,
-                                               std::int64_t steps) {
-  Simulator sim(scenario, registry);
-  std::vector<std::vector<Pose>> out;
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    out.emplace_back(sim.poses().begin(), sim.poses().end());
-    if (k == steps) break;
-    sim.compute_commands();
-    sim.integrate();
-  }
-  return out;
 }
 
 }  // namespace lcform::tuning

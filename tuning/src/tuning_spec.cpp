@@ -59,6 +59,12 @@ bool CostWeights::IsValid(std::string* error) const {
   return true;
 }
 
+std::string ParameterSpec::name() const {
+  std::string out;
+  for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
+  return out;
+}
+
 bool BackendOptions::IsValid(std::string* error) const {
   static const std::set<std::string> ceres_algorithms = {"levenberg_marquardt", "dogleg"};
   static const std::set<std::string> nlopt_algorithms = {"bobyqa", "sbplx", "cobyla", "crs2_lm", "isres", "direct_l"};
@@ -255,8 +261,22 @@ void read_backend(Reader& r, const YAML::Node& n, BackendOptions* b) {
 void read_cost(Reader& r, const YAML::Node& n, CostWeights* c) {
   if (!n) { r.error("cost", ErrorKind::missing_key, "required: the weights of the cost terms"); return; }
   if (!r.map(n, "cost", {"tracking", "formation", "effort", "limit_violation", "clearance_barrier", "safety_distance",
-                         "time_to_target", "trajectory_fit"}))
+                         "time_to_target", "trajectory_fit", "scales"}))
     return;
+  if (const YAML::Node sc = n["scales"]) {
+    std::vector<std::string> terms;
+    for (int t = 0; t < kNumCostTerms; ++t) terms.push_back(to_string(static_cast<CostTerm>(t)));
+    if (r.map(sc, "cost.scales", terms)) {
+      for (int t = 0; t < kNumCostTerms; ++t) {
+        double v = 0.0;
+        r.number(sc, "cost.scales", terms[static_cast<std::size_t>(t)].c_str(), &v);
+        if (sc[terms[static_cast<std::size_t>(t)]] && !(v > 0.0))
+          r.error("cost.scales." + terms[static_cast<std::size_t>(t)], ErrorKind::out_of_range,
+                  "a scale must be > 0 (the term's unweighted value it is divided by)", &sc);
+        c->scales[static_cast<std::size_t>(t)] = v;
+      }
+    }
+  }
   r.number(n, "cost", "tracking", &c->tracking);
   r.number(n, "cost", "formation", &c->formation);
   r.number(n, "cost", "effort", &c->effort);
@@ -283,23 +303,40 @@ void read_parameters(Reader& r, const YAML::Node& n, std::vector<ParameterSpec>*
   std::set<std::string> seen;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string key = "parameters[" + std::to_string(i) + "]";
-    if (!r.map(n[i], key, {"key", "min", "max", "initial"})) continue;
+    if (!r.map(n[i], key, {"key", "keys", "min", "max", "initial"})) continue;
     ParameterSpec p;
     bool ok = true;
-    if (const YAML::Node k = n[i]["key"]) {
-      if (const auto t = r.text(k, key + ".key")) {
-        p.key = *t;
-        try {
-          parse_override(p.key + "=0");
-        } catch (const ScenarioError& e) {
-          r.error(key + ".key", ErrorKind::syntax, e.issues().front().reason, &k);
-          ok = false;
-        }
-        if (!seen.insert(p.key).second) r.error(key + ".key", ErrorKind::infeasible, "'" + p.key + "' is tuned twice", &k);
+    // One key, or several that take the one tuned value (keys: [a, b]).
+    std::vector<std::pair<std::string, YAML::Node>> given;
+    if (n[i]["key"] && n[i]["keys"]) {
+      r.error(key + ".keys", ErrorKind::infeasible, "give either key: or keys: [...]", n[i]);
+      ok = false;
+    } else if (const YAML::Node k = n[i]["key"]) {
+      given.push_back({key + ".key", k});
+    } else if (const YAML::Node ks = n[i]["keys"]) {
+      if (!ks.IsSequence() || ks.size() == 0) {
+        r.error(key + ".keys", ErrorKind::wrong_type, "expected a non-empty list of key paths", ks);
+        ok = false;
+      } else {
+        for (std::size_t j = 0; j < ks.size(); ++j) given.push_back({key + ".keys[" + std::to_string(j) + "]", ks[j]});
       }
     } else {
-      r.error(key + ".key", ErrorKind::missing_key, "required: the key path, as --set takes it", n[i]);
+      r.error(key + ".key", ErrorKind::missing_key, "required: the key path, as --set takes it (or keys: [...])", n[i]);
       ok = false;
+    }
+    for (const auto& [kkey, k] : given) {
+      if (const auto t = r.text(k, kkey)) {
+        try {
+          parse_override(*t + "=0");
+        } catch (const ScenarioError& e) {
+          r.error(kkey, ErrorKind::syntax, e.issues().front().reason, &k);
+          ok = false;
+        }
+        if (!seen.insert(*t).second) r.error(kkey, ErrorKind::infeasible, "'" + *t + "' is tuned twice", &k);
+        p.keys.push_back(*t);
+      } else {
+        ok = false;
+      }
     }
     for (const char* bound : {"min", "max"}) {
       if (!n[i][bound]) { r.error(key + "." + bound, ErrorKind::missing_key, "required: every parameter needs bounds", n[i]); ok = false; }
@@ -331,8 +368,17 @@ TuningSpec read_tuning(const std::string& text, const std::string& file_name, co
   TuningSpec spec;
   spec.source = file_name;
   spec.base_dir = base_dir;
-  if (!r.map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost"}))
+  if (!r.map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost", "multi_start",
+                        "noise_seeds", "warn_worse"}))
     throw ScenarioError(r.issues());
+  r.integer(root, "", "multi_start", &spec.multi_start);
+  if (spec.multi_start < 1 || spec.multi_start > 10000)
+    r.error("multi_start", ErrorKind::out_of_range, "must be a whole number in [1, 10000], got " + std::to_string(spec.multi_start));
+  r.integer(root, "", "noise_seeds", &spec.noise_seeds);
+  if (spec.noise_seeds < 1 || spec.noise_seeds > 1000)
+    r.error("noise_seeds", ErrorKind::out_of_range, "must be a whole number in [1, 1000], got " + std::to_string(spec.noise_seeds));
+  r.number(root, "", "warn_worse", &spec.warn_worse);
+  if (!(spec.warn_worse >= 0.0)) r.error("warn_worse", ErrorKind::out_of_range, "must be >= 0 (a share: 0.1 is 10 %)");
   if (const YAML::Node n = root["name"]) { if (const auto t = r.text(n, "name")) spec.name = *t; }
   if (const YAML::Node n = root["seed"]) { if (const auto s = r.seed(n, "seed")) spec.seed = *s; }
   r.number(root, "", "horizon_tail", &spec.horizon_tail);

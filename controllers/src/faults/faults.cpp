@@ -277,6 +277,7 @@ const ParamTable<typename DropoutFault<T>::Dropout>& DropoutFault<T>::dropout_ta
     ParamTable<Dropout> t;
     t.robot("robot", &Dropout::robot, "the follower that drops out (its name)")
         .real("time", &Dropout::time, "s", "from the first step at or after this", Range::non_negative())
+        .required()
         .choice("mode", &Dropout::mode, {"stop", "leave"},
                 "stop: it stands still where it is (still an obstacle); leave: it leaves the world");
     return t;

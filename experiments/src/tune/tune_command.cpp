@@ -23,6 +23,8 @@ struct TuneArgs {
   std::string file;
   std::string out;
   std::vector<std::string> sets;
+  std::string params;  // --params FILE: scenario overrides for every training and test scenario
+  int jobs = -1;       // --jobs: scenarios evaluated in parallel (-1: the file's backend.threads)
   bool figures = true;
   bool quiet = false;
 };
@@ -35,7 +37,9 @@ int tune_command(const TuneArgs& args) {
     std::vector<Override> overrides;
     for (const std::string& s : args.sets) overrides.push_back(parse_override(s));
     spec = load_tuning_file(args.file, overrides);
-    problem = build_problem(spec, strategies());
+    if (args.jobs >= 0) spec.backend.threads = args.jobs;
+    const std::vector<Override> scenario_overrides = args.params.empty() ? std::vector<Override>{} : load_params_file(args.params);
+    problem = build_problem(spec, strategies(), scenario_overrides);
   } catch (const ScenarioError& e) {
     for (const ScenarioIssue& i : e.issues()) std::cerr << "error: " << i.message() << "\n";
     std::cerr << "nothing was written\n";
@@ -49,8 +53,10 @@ int tune_command(const TuneArgs& args) {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::milliseconds(200)) return;
       last = now;
-      std::fprintf(stderr, "\rtune [%s] evaluation %d%s  cost %.6g  best %.6g   ", p.phase.c_str(), p.evaluation,
-                   p.max_evaluations > 0 ? ("/" + std::to_string(p.max_evaluations)).c_str() : "", p.cost, p.best);
+      // In what the backend bounds: Ceres iterations of max_iterations, NLopt evaluations of max_evaluations.
+      const std::string start = p.starts > 1 ? "start " + std::to_string(p.start + 1) + "/" + std::to_string(p.starts) + " " : "";
+      std::fprintf(stderr, "\rtune %s[%s] %s %d/%d  cost %.6g  best %.6g   ", start.c_str(), p.phase.c_str(), p.unit,
+                   p.done, p.budget, p.cost, p.best);
       std::fflush(stderr);
     };
   }
@@ -68,7 +74,7 @@ int tune_command(const TuneArgs& args) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
   }
-  if (!args.quiet) std::cout << tuning_brief_report(problem, result) << "  wrote " << dir << "/ (tuned.yaml, report.json, history.csv"
+  if (!args.quiet) std::cout << tuning_brief_report(problem, result) << "  wrote " << dir << "/ (tuned.yaml, report.json, history.csv, scenarios/"
                              << (args.figures ? ", cost.png" : "") << ")\n";
   return 0;
 }
@@ -81,6 +87,10 @@ void add_tune_command(CLI::App& app, int* exit_code) {
   cmd->add_option("file", args->file, "Tuning file (YAML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out,-o", args->out, "Output folder (default: out/tune-<name>); replaced whole, or left as it was");
   cmd->add_option("--set", args->sets, "Override a key of the tuning file: key.path=value (repeatable)");
+  cmd->add_option("--params", args->params,
+                  "A file of scenario key: value overrides (e.g. an earlier tuned.yaml) for every training and test scenario");
+  cmd->add_option("--jobs,-j", args->jobs, "Scenarios evaluated in parallel (0: every core; default: backend.threads)")
+      ->check(CLI::Range(0, 4096));
   cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw cost.png");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress line, no report on success");
   cmd->callback([args, exit_code] { *exit_code = tune_command(*args); });

@@ -111,6 +111,7 @@ struct ParamInfo {
   std::size_t list_size = 0;          // real_list: the exact length (0: any length >= 1)
   std::vector<MapFormKey> map_form;   // real_list: the map form's keys (empty: list form only)
   std::vector<ParamInfo> fields;      // records: the declared fields of every record
+  bool required = false;              // a record's field that must be given (no default)
 };
 
 std::string to_string(ParamKind kind);
@@ -245,6 +246,12 @@ class ParamTable {
       for (const Record& r : o.*member) items.push_back(table->values(r));
       return ParamValue{make_records(std::move(items))};
     };
+    return *this;
+  }
+
+  /// Marks the last declared option as required (a record's field with no default).
+  ParamTable& required() {
+    entries_.back().info.required = true;
     return *this;
   }
 

@@ -25,6 +25,9 @@ namespace lcform {
 
 /// One `--set key.path=value` override.
 struct Override {
+  Override() = default;
+  Override(std::string path_, std::string value_, std::string source_ = {})
+      : path(std::move(path_)), value(std::move(value_)), source(std::move(source_)) {}
   std::string path;   // e.g. robots[2].pose, or by name: formation.followers[r3].law.k_l
   std::string value;  // YAML text, e.g. [0,0,1.57]
   std::string source; // where it came from, for messages: empty for --set, else the --params file

@@ -15,13 +15,15 @@ struct RunArgs {
   std::string scenario;
   std::string out;                  // empty: out/<scenario name>
   std::vector<std::string> sets;    // --set key.path=value
+  std::string params;               // --params FILE: key: value overrides applied before --set
   std::optional<std::uint64_t> seed;
   bool figures = true;
   bool quiet = false;
 };
 
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
-int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err);
+int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,
+                     const std::string& params = "");
 int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err);
 int list_command(std::ostream& out);
 

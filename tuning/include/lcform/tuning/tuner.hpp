@@ -32,29 +32,48 @@ struct HistoryPoint {
   double test_cost = -1.0;   // < 0: the test set was not evaluated here
 };
 
+/// Where a run stands, in what its backend bounds: Ceres counts iterations
+/// (out of max_iterations), NLopt evaluations (out of max_evaluations).
 struct Progress {
-  int evaluation = 0;
-  int max_evaluations = 0;   // the budget (nlopt) or 0
-  double cost = 0.0;
-  double best = 0.0;
+  int start = 0;             // 0-based, of `starts`
+  int starts = 1;
+  int done = 0;              // iterations (ceres) or evaluations (nlopt) so far
+  int budget = 0;            // max_iterations or max_evaluations
+  const char* unit = "evaluation";  // "iteration" or "evaluation"
+  double cost = 0.0;         // the last training cost (normalised)
+  double best = 0.0;         // the best so far
   std::string phase;         // e.g. "levenberg_marquardt", "crs2_lm", "bobyqa polish"
 };
 
 struct TuneOptions {
-  std::function<void(const Progress&)> progress;  // after every evaluation (from the calling thread)
+  std::function<void(const Progress&)> progress;  // after every iteration / evaluation (never from two threads at once)
   int test_checkpoints = 30;  // about this many test-set evaluations along the run
 };
 
 struct SetSummary {
-  double cost = 0.0;
-  std::array<double, kNumCostTerms> terms{};
+  bool ok = true;
+  double cost = 0.0;        // normalised (what is optimised)
+  double raw_cost = 0.0;    // the weighted terms before normalisation
+  std::array<double, kNumCostTerms> terms{};       // normalised, weighted
+  std::array<double, kNumCostTerms> raw_terms{};   // weighted, not normalised
+  std::array<double, kNumCostTerms> unweighted{};  // the terms' own values (their units squared)
   std::vector<double> scenario_cost;
+  std::vector<std::array<double, kNumCostTerms>> scenario_terms;
   std::vector<std::vector<double>> constraint_cost;
+  std::vector<MemberOutcome> outcomes;
   double min_clearance = 0.0;
   double peak_wheel_speed = 0.0;
   double mean_time_to_target = 0.0;
 };
 SetSummary summarise(const SetEvaluation& e);
+
+/// One start of a multi-start run.
+struct StartResult {
+  std::vector<double> initial, final;
+  double train_cost = 0.0;  // normalised, at `final`
+  int evaluations = 0;
+  std::string termination;
+};
 
 struct TuningResult {
   std::string backend;
@@ -68,11 +87,23 @@ struct TuningResult {
   int jacobian_evaluations = 0;   // of those, with derivatives
   std::int64_t rollouts = 0;      // simulated runs, all kinds
   double wall_time = 0.0;         // [s] of the optimisation
-  std::vector<HistoryPoint> history;
+  std::vector<HistoryPoint> history;  // of the best start
   std::vector<int> on_bound;      // per parameter: -1 lower, +1 upper, 0 inside
+  std::vector<StartResult> starts;  // every start (one without multi_start), in start order
+  int best_start = 0;
+  std::vector<std::string> warnings;  // held-out terms that got worse, collisions, misses, bounds
 };
 
+/// Runs the backend from every start (the initial values, then a seeded Latin
+/// hypercube in the bounds; in parallel for the local methods), keeps the best
+/// final training cost, and evaluates both sets at the initial and the final
+/// values with the safety monitor (for the warnings and the trajectory hashes).
 TuningResult tune(TuningProblem& problem, const TuneOptions& options = {});
+
+/// The starting points of a multi-start run: the initial values, then
+/// `starts` - 1 points of a Latin hypercube in the bounds, from `seed`.
+std::vector<std::vector<double>> start_points(const std::vector<TunedParameter>& parameters, int starts,
+                                              std::uint64_t seed);
 
 /// Each parameter's side if it ended within 1e-6 of its range of a bound.
 std::vector<int> bound_sides(const std::vector<TunedParameter>& parameters, const std::vector<double>& x);
@@ -83,20 +114,28 @@ namespace detail {
 /// the best cost so far and the test-set checkpoints.
 class Objective {
  public:
-  Objective(TuningProblem& problem, const TuneOptions& options, int budget);
+  /// `train` and `test` are the evaluators this start uses (its own, when starts run in parallel).
+  Objective(TuningProblem& problem, SetEvaluator& train, SetEvaluator& test, const TuneOptions& options, int budget,
+            int start, int starts);
   const SetEvaluation& evaluate(const double* x, bool jacobians);
   /// The test set at x, recorded on the last history point.
   void checkpoint(const double* x);
   /// A checkpoint when the last evaluation was a new best and enough evaluations passed.
   void maybe_checkpoint(const double* x);
   void set_phase(std::string phase) { phase_ = std::move(phase); }
+  /// Reports progress in the backend's own unit.
+  void report(int done, const char* unit);
   TuningProblem& problem() { return problem_; }
+  SetEvaluator& train() { return train_; }
   TuningResult& result() { return result_; }
   const std::vector<double>& best_x() const { return best_x_; }
 
  private:
   TuningProblem& problem_;
+  SetEvaluator& train_;
+  SetEvaluator& test_;
   TuneOptions options_;
+  int start_ = 0, starts_ = 1;
   int budget_;
   int stride_;
   int last_checkpoint_ = -1000000;

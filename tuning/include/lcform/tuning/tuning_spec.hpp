@@ -5,6 +5,7 @@
 // scenario errors do.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -15,9 +16,13 @@
 
 namespace lcform::tuning {
 
-/// The terms of the cost. Each is a sum of squared residuals; per-step terms
-/// are time averages over the horizon (residual = sqrt(w dt / T) e), so a
-/// weight means the same at any dt and horizon.
+/// The terms of the cost. Each term's raw value is a sum over the set's
+/// scenarios of a time mean of squared errors (per-step terms: residual
+/// sqrt(w / N) e over the N steps of the horizon), so a weight means the same
+/// at any dt and horizon. The optimised cost normalises each term by its
+/// scale (its unweighted value at the initial gains on the training set, or
+/// the user's `cost.scales`), so that the weights mean what they say: at the
+/// initial gains, term t contributes w_t to the normalised training cost.
 enum class CostTerm {
   tracking,           // leader's position error e1, e2 [m] (equations.md section 2)
   formation,          // every constraint's error: l [m], psi [rad] times the pair's l_d [m]
@@ -40,17 +45,24 @@ struct CostWeights {
   double time_to_target = 0.0;      // [1/s^2]
   double trajectory_fit = 0.0;      // [1/m^2]
   std::vector<Override> fit_set;    // the overrides of the run the fit term pulls towards
+  /// A stated scale per term (unweighted, in the term's unit squared), in place
+  /// of its value at the initial gains; a term that is zero at the initial
+  /// gains needs one. <= 0: not given.
+  std::array<double, kNumCostTerms> scales{};
 
   double weight(CostTerm term) const;
   bool IsValid(std::string* error) const;
 };
 
-/// One tuned parameter: a key path as `--set` takes it, with bounds.
+/// One tuned value: one or more scenario keys (as `--set` takes them, robots
+/// and followers by name) that take it together, with bounds in the keys' unit.
 struct ParameterSpec {
-  std::string key;                // e.g. leader.tracking.k1, formation.k_l
+  std::vector<std::string> keys;  // e.g. leader.tracking.k1; formation.followers[r4].law.k_l
   double min = 0.0;
   double max = 0.0;
   std::optional<double> initial;  // default: the value in the first training scenario
+  /// The name used in reports and progress: the key, or the keys joined by ", ".
+  std::string name() const;
 };
 
 /// A family of scenarios: one base file perturbed by seeded random offsets
@@ -99,6 +111,9 @@ struct BackendOptions {
 
 struct TuningSpec {
   std::string name = "tuning";
+  int multi_start = 1;           // optimisations from this many starts (the initial values, then a Latin hypercube)
+  int noise_seeds = 1;           // per scenario, the mean over this many draws of its faults' noise (common random numbers)
+  double warn_worse = 0.1;       // warn about a held-out term that got worse by more than this share
   std::string source;            // the tuning file
   std::string base_dir;          // relative scenario paths start here
   std::uint64_t seed = 1;        // families' offsets and the global methods' sampling
