@@ -1,0 +1,319 @@
+// The tuner evaluates a scenario by running the simulator itself
+// (BasicSimulator<double> for values, BasicSimulator<Jet> for derivatives):
+// the Jet run has the double run's values; the exact gradient of the cost
+// matches central differences, also through faults in the loop and for a
+// templated law registered here, in the test, with no edit to lcform_tuning;
+// every evaluation replays with `lcform run` of its resolved file (same
+// trajectory hash); the normalised cost gives each term its weight at the
+// initial values; keys address followers by name and may share one value;
+// multi_start is seeded, and --jobs changes nothing but the time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "lcform/controllers/formation_laws.hpp"
+#include "lcform/core/scenario_io.hpp"
+#include "lcform/core/simulator.hpp"
+#include "lcform/experiments/run.hpp"
+#include "lcform/experiments/strategies.hpp"
+#include "lcform/tuning/tuner.hpp"
+
+namespace lcform::tuning {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTuningDir = std::string(LCFORM_SOURCE_DIR) + "/experiments/tuning";
+
+/// Three robots, the graph written out (so followers are addressed by name),
+/// robot 2 started off its set-points and the leader off the reference's
+/// heading, so every gain acts from the start. `faults` goes under faults:.
+std::string graph_scenario(const std::string& law2 = "separation_bearing", const std::string& faults = "") {
+  std::string s =
+      "name: graph\nseed: 4\nsimulation: {dt: 0.01, duration: 8}\n"
+      "world: {target: [1.6, 0.1], arrival_radius: 0.02, obstacles: [{type: circle, center: [0.8, -0.35], radius: 0.15}]}\n"
+      "robot_defaults: {limits: {wheel_speed_max: 0.35}}\n"
+      "robots:\n  - {name: lead, pose_deg: [0, 0, 20]}\n  - {name: r2, pose: [-0.32, 0.12, 0.25]}\n"
+      "  - {name: r3, pose: setpoints}\n"
+      "leader:\n  reference: {type: limit_cycle, r_v: 0.45, speed: 0.2}\n  tracking: {type: kanayama}\n"
+      "formation:\n  followers:\n"
+      "    - {robot: r2, leaders: [lead], law: {type: " + law2 + ", l: 0.3, psi_deg: 220}}\n"
+      "    - {robot: r3, leaders: [lead, r2], law: {type: separation_separation, l_a: 0.3, l_b: 0.3}}\n";
+  if (!faults.empty()) s += "faults: " + faults + "\n";
+  return s;
+}
+
+fs::path write_temp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("lcform_tuning_sim_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+/// A tuning file over one training scenario file (and one test file).
+std::string tuning_text(const fs::path& scenario, const std::string& parameters, const std::string& cost,
+                        const std::string& extra = "") {
+  return "name: t\nseed: 3\nhorizon_tail: 0.5\n" + extra +
+         "backend: {type: ceres, max_iterations: 5, threads: 1}\nparameters:\n" + parameters +
+         "train: {scenarios: [" + scenario.string() + "]}\ntest: {scenarios: [" + scenario.string() + "]}\ncost: " + cost + "\n";
+}
+
+TuningProblem problem_of(const std::string& text, const StrategyRegistry& registry = experiments::strategies()) {
+  const TuningSpec spec = load_tuning_text(text, "t.yaml", kTuningDir);
+  return build_problem(spec, registry);
+}
+
+const std::string kSevenGains =
+    "  - {key: leader.tracking.k1, min: 0.5, max: 8}\n"
+    "  - {key: leader.tracking.k2, min: 5, max: 80}\n"
+    "  - {key: leader.tracking.k3, min: 2, max: 30}\n"
+    "  - {key: 'formation.followers[r2].law.k_l', min: 0.5, max: 8}\n"
+    "  - {key: 'formation.followers[r2].law.k_psi', min: 0.5, max: 8}\n"
+    "  - {key: 'formation.followers[r3].law.k_a', min: 0.5, max: 8}\n"
+    "  - {key: 'formation.followers[r3].law.k_b', min: 0.5, max: 8}\n";
+
+// Every term on, the barrier active from the start (safety distance 0.6 m).
+const std::string kEveryTerm =
+    "{tracking: 1, formation: 1, effort: 0.1, limit_violation: 1, clearance_barrier: 1, safety_distance: 0.6, "
+    "time_to_target: 0.1, scales: {limit_violation: 1.0e-4}}";
+
+/// The gradient of the set's cost, 2 J^T r, against central differences of the cost.
+void expect_gradient_matches(TuningProblem& problem, double tolerance) {
+  std::vector<double> x;
+  for (const TunedParameter& p : problem.parameters) x.push_back(p.initial * 1.05);  // off the file's values
+  const SetEvaluation e = problem.train->evaluate(x.data(), true);
+  ASSERT_TRUE(e.ok);
+  const std::size_t n = x.size();
+  std::vector<double> gradient(n, 0.0);
+  for (std::size_t s = 0; s < e.residuals.size(); ++s)
+    for (std::size_t row = 0; row < e.residuals[s].size(); ++row)
+      for (std::size_t p = 0; p < n; ++p) gradient[p] += 2.0 * e.residuals[s][row] * e.jacobians[s][row * n + p];
+  double norm = 0.0;
+  for (double g : gradient) norm += g * g;
+  norm = std::sqrt(norm);
+  for (std::size_t p = 0; p < n; ++p) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[p]));
+    std::vector<double> xp = x, xm = x;
+    xp[p] += h;
+    xm[p] -= h;
+    const double fd = (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
+    EXPECT_NEAR(gradient[p], fd, tolerance * std::max(std::abs(fd), 1e-3 * norm))
+        << problem.parameters[p].spec.name() << ": exact " << gradient[p] << ", central difference " << fd;
+  }
+}
+
+TEST(TuningSimulator, JetRunHasTheValuesOfTheDoubleRun) {
+  const StrategyRegistry& reg = experiments::strategies();
+  const Scenario s = load_scenario_text(graph_scenario(), "graph.yaml", reg);
+  ASSERT_EQ(jet_blocker(s, reg), "");
+  Simulator a(s, reg);
+  BasicSimulator<Jet> b(s, reg);
+  double worst = 0.0;
+  int steps = 0;
+  while (a.status() == RunStatus::running && b.status() == RunStatus::running) {
+    a.step();
+    b.step();
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      worst = std::max({worst, std::abs(a.poses()[i].x - b.poses()[i].x.a), std::abs(a.poses()[i].y - b.poses()[i].y.a),
+                        std::abs(wrap_angle(a.poses()[i].theta - b.poses()[i].theta.a))});
+    }
+    ++steps;
+  }
+  EXPECT_GT(steps, 700);
+  EXPECT_EQ(a.status(), b.status());
+  // The same step on both scalars; only wrap_angle's double fast path differs in the last bits.
+  EXPECT_LE(worst, 1e-12) << "over " << steps << " steps";
+}
+
+TEST(TuningSimulator, ExactGradientMatchesCentralDifferences) {
+  TuningProblem problem = problem_of(tuning_text(write_temp("graph.yaml", graph_scenario()), kSevenGains, kEveryTerm));
+  for (const TunedParameter& p : problem.parameters) EXPECT_TRUE(p.automatic) << p.spec.name();
+  expect_gradient_matches(problem, 1e-5);
+}
+
+TEST(TuningSimulator, ExactGradientThroughFaultsInTheLoop) {
+  // Noise, a slow camera with latency, late commands, late wheels: every fault
+  // acts as in a run, and the derivative flows through their arithmetic.
+  const std::string faults =
+      "{sensing: {pose_noise_std: [0.002, 0.002, 0.008], rate: 50, latency: 0.03}, communication: {latency: 0.02}, "
+      "actuation: {delay: 0.02}}";
+  TuningProblem problem =
+      problem_of(tuning_text(write_temp("faulted.yaml", graph_scenario("separation_bearing", faults)), kSevenGains,
+                             "{tracking: 1, formation: 1, effort: 0.1}"));
+  for (const TunedParameter& p : problem.parameters) EXPECT_TRUE(p.automatic) << p.spec.name();
+  // Common random numbers: the same noise at every evaluation.
+  std::vector<double> x0;
+  for (const TunedParameter& p : problem.parameters) x0.push_back(p.initial);
+  EXPECT_EQ(problem.train->evaluate(x0.data(), false).cost, problem.train->evaluate(x0.data(), false).cost);
+  expect_gradient_matches(problem, 1e-5);
+}
+
+// A formation law written on the scalar template, here in the test: the l-psi
+// law with one gain k for both errors. Registered beside the built-ins, it
+// gets exact derivatives with no edit to lcform_tuning.
+template <class T>
+class OneGainBearingLaw final : public FormationController_<T> {
+ public:
+  struct Options {
+    T l = T(0.2);
+    T psi = T(kPi);
+    T k = T(2.0);
+  };
+  static const ParamTable<Options>& param_table() {
+    static const ParamTable<Options> table = [] {
+      ParamTable<Options> t;
+      t.tunable("l", &Options::l, "m", "distance set-point", Range::positive(), kRoleDistanceSetpoint)
+          .tunable_degrees("psi_deg", &Options::psi, "bearing set-point", Range::closed(-360, 360), kRoleBearingSetpoint)
+          .tunable("k", &Options::k, "1/s", "decay rate of both errors", Range::positive(), kRoleDecayRate);
+      return t;
+    }();
+    return table;
+  }
+  explicit OneGainBearingLaw(Options o) : law_{o.l, o.psi, o.k, o.k, {}} {}
+  int num_leaders() const override { return 1; }
+  int num_constraints() const override { return 2; }
+  ConstraintInfo constraint(int i) const override {
+    return i == 1 ? ConstraintInfo{ConstraintKind::bearing, 0} : ConstraintInfo{ConstraintKind::distance, 0};
+  }
+  void setup(const FollowerGeometry& g) override { d_ = T(g.head_offset); }
+  FormationOutput_<T> command(const Pose_<T>& self, std::span<const LeaderState_<T>> leaders,
+                              std::span<ConstraintSample_<T>> samples) override {
+    const auto r = controllers::separation_bearing_command(leaders[0].pose, leaders[0].applied, self, d_, law_);
+    samples[0] = {r.outputs.l, law_.l_d};
+    samples[1] = {r.outputs.psi, wrap_angle(law_.psi_d)};
+    return {r.command, r.singular};
+  }
+  std::optional<Pose> place_on_setpoints(std::span<const Pose>, double, bool) const override { return std::nullopt; }
+
+ private:
+  controllers::SeparationBearingLaw_<T> law_;
+  T d_ = T(0.05);
+};
+
+TEST(TuningSimulator, ATemplatedLawRegisteredInTheTestGetsExactDerivatives) {
+  StrategyRegistry reg = experiments::strategies();
+  ASSERT_TRUE(reg.formations.add_templated<OneGainBearingLaw>("one_gain_bearing", "l-psi with one gain (test)"));
+  const std::string params = "  - {key: 'formation.followers[r2].law.k', min: 0.5, max: 8}\n"
+                             "  - {key: leader.tracking.k1, min: 0.5, max: 8}\n";
+  TuningProblem problem =
+      problem_of(tuning_text(write_temp("one_gain.yaml", graph_scenario("one_gain_bearing")), params,
+                             "{tracking: 1, formation: 1}"),
+                 reg);
+  ASSERT_TRUE(problem.parameters[0].automatic);
+  expect_gradient_matches(problem, 1e-5);
+
+  // The same law as a double-only class: central differences, and the report says why.
+  StrategyRegistry plain = experiments::strategies();
+  ASSERT_TRUE(plain.formations.add<OneGainBearingLaw<double>>("one_gain_bearing", "double only (test)"));
+  TuningProblem numeric =
+      problem_of(tuning_text(write_temp("one_gain.yaml", graph_scenario("one_gain_bearing")), params,
+                             "{tracking: 1, formation: 1}"),
+                 plain);
+  EXPECT_FALSE(numeric.parameters[0].automatic);
+  EXPECT_FALSE(numeric.parameters[1].automatic);  // the whole scenario runs on values
+  const ParameterBinding& b = numeric.train->members()[0].bindings[0];
+  EXPECT_NE(b.numeric_reason.find("one_gain_bearing"), std::string::npos) << b.numeric_reason;
+  expect_gradient_matches(numeric, 1e-4);
+}
+
+TEST(TuningSimulator, EveryEvaluationReplaysWithLcformRun) {
+  const StrategyRegistry& reg = experiments::strategies();
+  // The paper (a preset), a faulted scenario, and a 5-robot graph.
+  const std::string paper = std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml";
+  const std::string five =
+      "name: five\nsimulation: {dt: 0.01, duration: 20}\nworld: {target: [3, 0]}\n"
+      "robots:\n  - {name: a, pose: [0, 0, 0]}\n  - {name: b, pose: setpoints}\n  - {name: c, pose: setpoints}\n"
+      "  - {name: d, pose: setpoints}\n  - {name: e, pose: setpoints, mirror: true}\n"
+      "leader: {reference: {type: limit_cycle, speed: 0.2}, tracking: {type: kanayama}}\n"
+      "formation:\n  followers:\n"
+      "    - {robot: b, leaders: [a], law: {type: separation_bearing, l: 0.3, psi_deg: 225}}\n"
+      "    - {robot: c, leaders: [a], law: {type: separation_bearing, l: 0.3, psi_deg: 135}}\n"
+      "    - {robot: d, leaders: [b], law: {type: separation_bearing, l: 0.3, psi_deg: 200}}\n"
+      "    - {robot: e, leaders: [a, c], law: {type: separation_separation, l_a: 0.5, l_b: 0.3}}\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {paper, "  - {key: formation.k_l, min: 0.5, max: 8}\n"},
+      {write_temp("faulted.yaml", graph_scenario("separation_bearing",
+                                                 "{sensing: {pose_noise_std: [0.002, 0.002, 0.008], rate: 20}, "
+                                                 "dropouts: [{robot: r2, time: 3}]}"))
+           .string(),
+       "  - {key: 'formation.followers[r3].law.k_a', min: 0.5, max: 8}\n"},
+      {write_temp("five.yaml", five).string(), "  - {key: 'formation.followers[d].law.k_psi', min: 0.5, max: 8}\n"}};
+  for (const auto& [file, parameter] : cases) {
+    TuningProblem problem = problem_of(tuning_text(file, parameter, "{tracking: 1, formation: 1}"));
+    std::vector<double> x0 = {problem.parameters[0].initial};
+    const SetEvaluation e = problem.train->evaluate(x0.data(), false, true);
+    const MemberModel& mm = problem.train->members()[0];
+    const std::string text = write_scenario_yaml(mm.scenario);
+    EXPECT_NE(text.find("stop_at_target: false"), std::string::npos);
+    const auto run = experiments::simulate(load_scenario_text(text, "resolved.yaml", reg), reg);
+    EXPECT_EQ(run.trajectory_hash, e.outcomes[0].trajectory_hash) << file;
+    EXPECT_EQ(run.summary.steps, mm.cost.steps) << file;  // the whole horizon, past the arrival
+  }
+}
+
+TEST(TuningSimulator, NormalisedTermsAreTheirWeightsAtTheInitialValues) {
+  TuningProblem problem = problem_of(tuning_text(write_temp("graph.yaml", graph_scenario()), kSevenGains,
+                                                 "{tracking: 2, formation: 0.5, effort: 0.25}"));
+  std::vector<double> x0;
+  for (const TunedParameter& p : problem.parameters) x0.push_back(p.initial);
+  const SetEvaluation e = problem.train->evaluate(x0.data(), false);
+  EXPECT_NEAR(e.terms[static_cast<int>(CostTerm::tracking)], 2.0, 1e-12);
+  EXPECT_NEAR(e.terms[static_cast<int>(CostTerm::formation)], 0.5, 1e-12);
+  EXPECT_NEAR(e.terms[static_cast<int>(CostTerm::effort)], 0.25, 1e-12);
+  EXPECT_NEAR(e.cost, 2.75, 1e-12);
+  // Raw terms: the weight times the unweighted term.
+  for (CostTerm t : {CostTerm::tracking, CostTerm::formation, CostTerm::effort})
+    EXPECT_NEAR(e.raw_terms[static_cast<int>(t)], problem.spec.cost.weight(t) * e.unweighted[static_cast<int>(t)],
+                1e-12 * e.raw_terms[static_cast<int>(t)]);
+}
+
+TEST(TuningSimulator, SharedKeysTakeOneValue) {
+  TuningProblem problem = problem_of(tuning_text(
+      write_temp("graph.yaml", graph_scenario()),
+      "  - {keys: ['formation.followers[r2].law.k_l', 'formation.followers[r3].law.k_a', "
+      "'formation.followers[r3].law.k_b'], min: 0.5, max: 8}\n",
+      "{tracking: 1, formation: 1}"));
+  ASSERT_EQ(problem.parameters.size(), 1u);
+  EXPECT_EQ(problem.train->members()[0].bindings[0].options.size(), 3u);
+  EXPECT_TRUE(problem.parameters[0].automatic);
+  expect_gradient_matches(problem, 1e-5);
+}
+
+TEST(TuningSimulator, MultiStartIsSeededAndJobsChangeNothing) {
+  const std::string text = tuning_text(write_temp("graph.yaml", graph_scenario()),
+                                       "  - {key: leader.tracking.k1, min: 0.5, max: 8}\n"
+                                       "  - {key: 'formation.followers[r2].law.k_l', min: 0.5, max: 8}\n",
+                                       "{tracking: 1, formation: 1}", "multi_start: 3\n");
+  TuningSpec spec = load_tuning_text(text, "t.yaml", kTuningDir);
+  spec.backend.threads = 1;
+  TuningProblem one = build_problem(spec, experiments::strategies());
+  const TuningResult a = tune(one);
+  spec.backend.threads = 2;
+  TuningProblem two = build_problem(spec, experiments::strategies());
+  const TuningResult b = tune(two);
+  ASSERT_EQ(a.starts.size(), 3u);
+  ASSERT_EQ(b.starts.size(), 3u);
+  for (std::size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(a.starts[s].initial, b.starts[s].initial);
+    EXPECT_EQ(a.starts[s].final, b.starts[s].final);
+    EXPECT_EQ(a.starts[s].train_cost, b.starts[s].train_cost);
+  }
+  EXPECT_EQ(a.final, b.final);
+  EXPECT_EQ(a.best_start, b.best_start);
+  // The first start is the initial values; the others a Latin hypercube: one per stratum of each range.
+  const auto points = start_points(one.parameters, 5, 7);
+  EXPECT_EQ(points[0][0], one.parameters[0].initial);
+  for (std::size_t p = 0; p < 2; ++p) {
+    std::set<int> strata;
+    for (std::size_t k = 1; k < points.size(); ++k)
+      strata.insert(static_cast<int>((points[k][p] - 0.5) / (7.5 / 4.0)));
+    EXPECT_EQ(strata.size(), 4u);
+  }
+}
+
+}  // namespace
+}  // namespace lcform::tuning
