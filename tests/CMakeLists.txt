@@ -1,12 +1,13 @@
 # One GoogleTest executable per tests/test_*.cpp file.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+add_subdirectory(kit)
 file(GLOB LCFORM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${LCFORM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE lcform_experiments lcform_controllers lcform_planners lcform_collision lcform_core
-                        GTest::gtest_main lcform_warnings)
+                        lcform_testing GTest::gtest_main lcform_warnings)
   target_compile_definitions(${name} PRIVATE
     LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     LCFORM_BINARY_DIR="${CMAKE_BINARY_DIR}")
