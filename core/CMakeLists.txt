@@ -16,6 +16,8 @@ add_library(lcform_core
   src/recorder.cpp
   src/trajectory_hash.cpp
   src/run_summary.cpp
+  src/scenario_family.cpp
+  src/reachability.cpp
 )
 target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_warnings)

@@ -707,7 +707,7 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
     if (generator->specs().needs_target && !sc_.world.target)
       r_.error("world.target", ErrorKind::missing_key, "reference '" + sc_.reference.type + "' needs a target");
   }
-  if (!sc_.reference.type.empty() && r_.ok()) detail::check_reference_setup(r_, sc_, checks_);
+  if (options.check_reference && !sc_.reference.type.empty() && r_.ok()) detail::check_reference_setup(r_, sc_, checks_);
   return sc_;
 }
 

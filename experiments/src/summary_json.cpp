@@ -62,6 +62,14 @@ std::string summary_json(const RunResult& run) {
     }
     world["obstacles"].push_back(entry);
   }
+  // The circles the reference generator really keeps out of (the limit
+  // cycle: one r_v circle per covering disc of each obstacle).
+  world["avoidance_circles"] = nlohmann::json::array();
+  for (const AvoidanceCircle& c : run.simulator->setup_result().avoidance_circles)
+    world["avoidance_circles"].push_back({{"obstacle", sc.world.obstacles.at(static_cast<std::size_t>(c.obstacle)).name},
+                                          {"center", point(c.center)},
+                                          {"radius", c.radius},
+                                          {"r_v", c.r_v}});
   j["world"] = world;
 
   j["robots"] = nlohmann::json::array();

@@ -85,6 +85,7 @@ SetupResult LimitCycleGenerator::setup(const PlanningProblem& problem) {
         return fail(why.str());
       }
       circles_.push_back({c.center, c.radius, r_v, static_cast<int>(i)});
+      result.avoidance_circles.push_back({c.center, c.radius, r_v, static_cast<int>(i)});
       largest = std::max(largest, r_v);
     }
     result.avoidance_radius.push_back(largest);

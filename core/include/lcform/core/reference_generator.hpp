@@ -75,6 +75,15 @@ struct GeneratorSpecs {
   bool uses_leader_pose = true;
 };
 
+/// A circle the generator keeps the reference outside of: the limit cycle's
+/// cycle about one covering disc of an obstacle.
+struct AvoidanceCircle {
+  Vec2 center;          // [m]
+  double radius = 0.0;  // the covering disc's own radius [m]
+  double r_v = 0.0;     // the cycle radius the reference keeps to [m]
+  int obstacle = -1;    // index into World::obstacles
+};
+
 struct SetupResult {
   bool ok = true;
   std::string message;        // why not, when !ok
@@ -83,6 +92,9 @@ struct SetupResult {
   /// keeps the reference outside of (the limit cycle's r_v) [m]; empty if the
   /// generator has no such notion. Used for figures and reports.
   std::vector<double> avoidance_radius;
+  /// Every circle the generator really avoids (the limit cycle: one per
+  /// covering disc), for figures; empty if it has no such notion.
+  std::vector<AvoidanceCircle> avoidance_circles;
 };
 
 class ReferenceGenerator {

@@ -49,6 +49,10 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, c
 struct LoadOptions {
   std::vector<Override> overrides;
   std::optional<std::uint64_t> seed;  // --seed: wins over the file's seed
+  /// false: skip the reference generator's own set-up check (the limit
+  /// cycle's target-inside-r_v), keeping every method-independent check;
+  /// lcform compare judges a world this way.
+  bool check_reference = true;
 };
 
 /// Reads, overrides, validates and resolves a scenario. Throws ScenarioError
