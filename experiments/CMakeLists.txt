@@ -14,6 +14,7 @@ add_library(lcform_experiments
   src/output_folder.cpp
   src/write_run.cpp
   src/commands.cpp
+  src/animate_command.cpp
 )
 add_dependencies(lcform_experiments lcform_git_info)
 target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

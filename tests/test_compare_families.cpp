@@ -6,7 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "lcform/core/scenario_family.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/compare_families.hpp"
 #include "lcform/experiments/strategies.hpp"
 
@@ -53,6 +55,7 @@ bool same(const FamilyWorld& a, const FamilyWorld& b) {
 
 TEST(CompareFamilies, EveryFamilyIsDeterministicForASeedAndVariesWithIt) {
   for (const FamilyInfo& info : family_infos()) {
+    if (!info.built_in) continue;  // fixed and perturbed: test_world_validity.cpp
     const FamilySpec f = family(info.type);
     EXPECT_TRUE(same(generate_family(f, 12345), generate_family(f, 12345))) << to_string(info.type);
     EXPECT_FALSE(same(generate_family(f, 12345), generate_family(f, 54321))) << to_string(info.type);
@@ -74,6 +77,7 @@ TEST(CompareFamilies, EpisodeSeedsAreStableAndDistinct) {
 
 TEST(CompareFamilies, GeneratedScenariosAreValid) {
   for (const FamilyInfo& info : family_infos()) {
+    if (!info.built_in) continue;
     const FamilySpec f = family(info.type);
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       const FamilyWorld w = generate_family(f, seed);
@@ -152,4 +156,33 @@ TEST(CompareFamilies, ImpossibleKnobCombinationsAreNamed) {
   EXPECT_FALSE(family_knob_problems(family(FamilyType::disc_field, {{"radius_min", 0.5}})).empty());
   EXPECT_FALSE(family_knob_problems(family(FamilyType::u_trap, {{"depth", 4.0}})).empty());
   for (const FamilyInfo& info : family_infos()) EXPECT_TRUE(family_knob_problems(family(info.type)).empty());
+}
+
+TEST(CompareFamilies, ClearZonesAndGapsScaleWithTheFormationRadius) {
+  // The paper's formation with every distance doubled: r_f grows, and with
+  // it the defaults of the clear zones and gaps (a knob given stays as given).
+  const std::string suite =
+      "name: big\nbase_scenario: " + std::string(LCFORM_SOURCE_DIR) +
+      "/experiments/scenarios/paper.yaml\nset: [formation.l12=0.4, formation.l13=0.4, formation.l23=0.4]\n"
+      "methods: [{name: lc, reference: {type: limit_cycle, r_v: 0}}]\n"
+      "families: [{type: disc_field, seeds: 1}, {type: corridor, seeds: 1}, {type: u_trap, seeds: 1, width: 2.0}]\n";
+  const Suite s = load_suite_text(suite, "big.yaml", ".", strategies());
+  LoadOptions o;
+  o.overrides = s.sets;
+  const double r_f = start_formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies(), o));
+  EXPECT_DOUBLE_EQ(s.formation_radius, r_f);
+  EXPECT_GT(r_f, 0.45);  // the paper's is 0.2995 m
+  EXPECT_DOUBLE_EQ(s.families[0].knobs.at("min_gap"), 2.0 * r_f);
+  EXPECT_DOUBLE_EQ(s.families[0].knobs.at("clear_radius"), 2.5 * r_f);
+  EXPECT_DOUBLE_EQ(s.families[1].knobs.at("gap"), 4.0 * r_f);
+  EXPECT_DOUBLE_EQ(s.families[2].knobs.at("width"), 2.0);
+  // The paper's own formation gives the documented defaults.
+  const double paper_r_f = start_formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies()));
+  for (const FamilyInfo& info : family_infos()) {
+    for (const FamilyKnob& k : info.knobs) {
+      if (k.per_formation_radius > 0.0) {
+        EXPECT_NEAR(knob_default(k, paper_r_f), k.default_value, 1e-3) << k.name;
+      }
+    }
+  }
 }

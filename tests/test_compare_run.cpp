@@ -93,15 +93,52 @@ TEST(CompareRun, WritesEveryOutput) {
   const SuiteResults r = run_suite(suite, strategies(), 2);
   const fs::path dir = test_dir("compare-outputs") / "smoke";
   write_compare(dir, suite, r, CompareWriteOptions{false});
-  for (const char* f : {"results.csv", "report.md", "benchmark.log", "paths/corridor_0.world.json",
-                        "paths/u_trap_0_ompl_path.csv"})
+  for (const char* f : {"results.csv", "formation_errors.csv", "stats.csv", "report.md", "tables.tex", "benchmark.log",
+                        "paths/corridor_0.world.json", "paths/u_trap_0_ompl_path.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const std::string report = read_text(dir / "report.md");
   EXPECT_NE(report.find("95% interval"), std::string::npos);
-  EXPECT_NE(report.find("Paired differences"), std::string::npos);
+  EXPECT_NE(report.find("## Paired tests"), std::string::npos);
+  EXPECT_NE(report.find("Holm"), std::string::npos);
+  // A pure function of the results: no wall time or worker count.
+  EXPECT_EQ(report.find("worker"), std::string::npos);
   // One header and one row per episode.
   const std::string csv = read_text(dir / "results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 12);
+  // formation_errors.csv: one row per episode that ran and constraint (the paper's preset has 4).
+  int ran = 0;
+  for (const EpisodeResult& e : r.episodes) ran += e.ran() ? 1 : 0;
+  const std::string fe = read_text(dir / "formation_errors.csv");
+  EXPECT_EQ(std::count(fe.begin(), fe.end(), '\n'), 1 + 4 * ran);
+  EXPECT_EQ(fe.substr(0, fe.find('\n')),
+            "method,family,seed_index,follower,leader,kind,setpoint,setpoint_unit,rms_error,max_error,final_error,error_unit");
+  // stats.csv: the documented columns, McNemar and Wilcoxon rows for every family and pair.
+  const std::string stats = read_text(dir / "stats.csv");
+  EXPECT_EQ(stats.rfind("family,metric,method_a,method_b,n,test,statistic,p_value,p_holm,", 0), 0u);
+  EXPECT_NE(stats.find("corridor,reached,limit_cycle,potential_field,1,mcnemar,"), std::string::npos);
+  EXPECT_NE(stats.find("u_trap,path_length_m,"), std::string::npos);
+  // tables.tex: booktabs, every environment closed, every row as wide as its header.
+  const std::string tex = read_text(dir / "tables.tex");
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto p = tex.find(what); p != std::string::npos; p = tex.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_GT(count("\\toprule"), 0u);
+  EXPECT_EQ(count("\\toprule"), count("\\bottomrule"));
+  EXPECT_EQ(count("\\begin{tabular}"), count("\\end{tabular}"));
+  EXPECT_EQ(count("\\begin{table}"), count("\\end{table}"));
+  std::istringstream lines(tex);
+  std::string line;
+  std::size_t columns = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("\\begin{tabular}{", 0) == 0) columns = line.size() - std::string("\\begin{tabular}{}").size();
+    if (line.size() >= 2 && line.substr(line.size() - 2) == "\\\\") {
+      std::size_t amps = 0;
+      for (std::size_t i = 0; i < line.size(); ++i) amps += (line[i] == '&' && (i == 0 || line[i - 1] != '\\')) ? 1 : 0;
+      EXPECT_EQ(amps + 1, columns) << line;
+    }
+  }
 }
 
 TEST(CompareRun, BenchmarkLogParsesWithOmplBenchmarkStatistics) {

@@ -63,7 +63,9 @@ TEST(CompareSuite, DefaultsAndDifficultyAlias) {
   ASSERT_EQ(s.families.size(), 1u);
   EXPECT_EQ(s.families[0].name, "disc_field");
   EXPECT_DOUBLE_EQ(s.families[0].knobs.at("density"), 0.4);
-  EXPECT_DOUBLE_EQ(s.families[0].knobs.at("min_gap"), 0.6);  // default filled in
+  // Default filled in: 2 r_f, the paper's formation radius r_f = 0.2995 m.
+  EXPECT_DOUBLE_EQ(s.families[0].knobs.at("min_gap"), 2.0 * s.formation_radius);
+  EXPECT_NEAR(s.formation_radius, 0.2995, 5e-5);
   EXPECT_EQ(s.name, "bad");                                  // from the file name
   EXPECT_NE(s.base_source.find("paper.yaml"), std::string::npos);
 }

@@ -2,14 +2,17 @@
 """Figures for one lcform run directory.
 
 Usage:
-    /usr/bin/python3 experiments/plot/plot_run.py RUN_DIR [--out FIG_DIR]
+    /usr/bin/python3 experiments/plot/plot_run.py RUN_DIR [--out FIG_DIR] [--format png|pdf|svg]
 
 Reads RUN_DIR/{trajectory.csv, leader.csv, formation.csv, summary.json} and
-writes into FIG_DIR (default RUN_DIR):
+writes into FIG_DIR (default RUN_DIR), in the given format (default png):
 
-    paths.png            x-y paths, reference, obstacles, target, snapshots
+    paths.png            x-y paths, reference, obstacles, target, snapshots,
+                         every avoidance circle the generator uses (the limit
+                         cycle's r_v about each covering disc), collisions
                          (seed paper Figs. 7-8)
-    tracking_errors.png  leader tracking errors e1, e2 [m] and e3 [deg] (Fig. 9)
+    tracking_errors.png  leader tracking errors e1, e2 [m] and e3 [deg] (Fig. 9),
+                         the reference's mode as shaded spans with a legend
     distances.png        each l constraint: measured vs set-point (Fig. 10 a-c)
     bearing.png          each psi constraint in degrees (Fig. 10 d)
     speeds.png           per robot v, omega (applied / commanded), wheel speeds
@@ -36,6 +39,7 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 DPI = 150
+FORMAT = "png"             # --format: png, pdf or svg
 MAX_POINTS = 2000          # per plotted line
 SETTLE_TIME = 2.0          # [s] errors are reported after t0 + SETTLE_TIME
 DEFAULT_RADIUS = 0.05      # footprint radius when summary.json has none
@@ -195,6 +199,15 @@ def read_summary(path):
                           "center": c, "radius": rad, "avoidance_radius": rv,
                           "points": points})
 
+    circles = []
+    for i, c in enumerate(world.get("avoidance_circles") or []):
+        try:
+            circles.append({"obstacle": str(c.get("obstacle", "")),
+                            "center": (float(c["center"][0]), float(c["center"][1])),
+                            "radius": float(c["radius"]), "r_v": float(c["r_v"])})
+        except (TypeError, ValueError, IndexError, KeyError, AttributeError):
+            bad("world.avoidance_circles[%d] needs center [x, y], radius and r_v" % i)
+
     ttt = outcome.get("time_to_target")
     try:
         ttt = float(ttt) if ttt is not None else None
@@ -207,6 +220,7 @@ def read_summary(path):
         "target": target,
         "arrival_radius": arrival,
         "obstacles": obstacles,
+        "avoidance_circles": circles,
         "status": str(outcome.get("status", "?")),
         "time_to_target": ttt,
     }
@@ -277,8 +291,9 @@ def constraint_label(kind, leader, follower):
 
 
 def save(fig, out_dir, fname, written):
-    path = os.path.join(out_dir, fname)
-    fig.savefig(path, dpi=DPI)
+    """Saves fig as fname with the chosen format's extension."""
+    path = os.path.join(out_dir, os.path.splitext(fname)[0] + "." + FORMAT)
+    fig.savefig(path, dpi=DPI, format=FORMAT)
     plt.close(fig)
     written.append(path)
 
@@ -308,7 +323,9 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
             ax.add_patch(Polygon(o["points"], closed=True, **style))
         else:
             ax.add_patch(Circle(o["center"], o["radius"], **style))
-        if o["avoidance_radius"] is not None:
+        # Without the generator's own circles (older run folders): the
+        # per-obstacle radius.
+        if o["avoidance_radius"] is not None and not summary["avoidance_circles"]:
             ax.add_patch(Circle(o["center"], o["avoidance_radius"], fill=False,
                                 edgecolor="0.35", linestyle="--", lw=1.0,
                                 zorder=1,
@@ -316,6 +333,28 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
                                 else None))
         ax.annotate(o["name"], o["center"], ha="center", va="center",
                     fontsize=7, color="white", zorder=2)
+    # the circles the generator really avoids: r_v about every covering disc
+    for k, c in enumerate(summary["avoidance_circles"]):
+        ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.35",
+                            linestyle="--", lw=0.9, zorder=1,
+                            label=r"avoidance circles $r_v$ (per covering disc)"
+                            if k == 0 else None))
+        if len(summary["avoidance_circles"]) > len(summary["obstacles"]):
+            ax.add_patch(Circle(c["center"], c["radius"], fill=False,
+                                edgecolor="0.55", linestyle=":", lw=0.7,
+                                zorder=1,
+                                label="covering discs" if k == 0 else None))
+    # collisions
+    if "in_collision" in traj:
+        hit = np.nonzero(traj["in_collision"] > 0.5)[0]
+        if len(hit):
+            first = {}
+            for i in hit:
+                first.setdefault(traj["robot"][i], i)
+            xs = [traj["x"][i] for i in first.values()]
+            ys = [traj["y"][i] for i in first.values()]
+            ax.plot(xs, ys, "x", color="red", ms=10, mew=2.2, zorder=8,
+                    label="first collision")
     # target
     if summary["target"] is not None:
         tx, ty = summary["target"]
@@ -434,20 +473,26 @@ def fig_tracking(leader, out_dir, written):
     a2.set_ylabel("$e_3$ [deg]")
     a2.set_xlabel("t [s]")
     a2.legend(loc="best", fontsize=8)
-    # mode changes as thin vertical lines with the new mode's name
+    # The reference's mode as shaded spans with one legend entry per mode:
+    # no text on the axes, so nothing can overprint however often it changes.
     mode = leader["mode"]
     if len(mode):
         change = np.nonzero(mode[1:] != mode[:-1])[0] + 1
-        if len(change) <= 20:
+        starts = np.concatenate(([0], change))
+        ends = np.concatenate((change, [len(mode) - 1]))
+        palette = {"to_target": "tab:green", "limit_cycle": "tab:orange",
+                   "arrived": "tab:gray", "trajectory": "tab:blue",
+                   "stuck": "tab:red"}
+        seen = set()
+        for a, b in zip(starts, ends):
+            m = str(mode[a])
             for ax in (a1, a2):
-                for k in change:
-                    ax.axvline(t[k], color="0.5", lw=0.7, ls=":")
-            trans = a1.get_xaxis_transform()
-            for k in np.concatenate(([0], change)):
-                a1.text(t[k], 1.0, " " + mode[k], transform=trans, fontsize=7,
-                        color="0.35", va="bottom", ha="left", rotation=0,
-                        clip_on=False)
-            a1.set_title("Leader tracking errors", pad=14)
+                ax.axvspan(t[a], t[b], color=palette.get(m, "tab:purple"),
+                           alpha=0.10, lw=0,
+                           label=("mode: " + m) if (ax is a2 and m not in seen)
+                           else None)
+            seen.add(m)
+        a2.legend(loc="best", fontsize=8)
     for ax in (a1, a2):
         ax.grid(True, lw=0.4, alpha=0.5)
     fig.tight_layout()
@@ -603,8 +648,12 @@ def main(argv=None):
     ap.add_argument("run_dir", help="directory with trajectory.csv, "
                     "leader.csv, formation.csv and summary.json")
     ap.add_argument("--out", default=None,
-                    help="directory for the PNGs (default: RUN_DIR)")
+                    help="directory for the figures (default: RUN_DIR)")
+    ap.add_argument("--format", default="png", choices=("png", "pdf", "svg"),
+                    help="figure format (default png)")
     args = ap.parse_args(argv)
+    global FORMAT
+    FORMAT = args.format
     run_dir = args.run_dir
     out_dir = args.out or run_dir
 
@@ -614,6 +663,13 @@ def main(argv=None):
         summary = read_summary(os.path.join(run_dir, "summary.json"))
         traj = read_csv(os.path.join(run_dir, "trajectory.csv"), TRAJ_COLS,
                         {"robot"})
+        # in_collision is optional (older run folders lack it)
+        try:
+            extra = read_csv(os.path.join(run_dir, "trajectory.csv"),
+                             ["in_collision"], set())
+            traj["in_collision"] = extra["in_collision"]
+        except InputError:
+            pass
         leader = read_csv(os.path.join(run_dir, "leader.csv"), LEADER_COLS,
                           {"mode"})
         form = read_csv(os.path.join(run_dir, "formation.csv"), FORM_COLS,

@@ -3,8 +3,10 @@
 evaluation, the best so far, and the held-out test cost at its checkpoints,
 against the number of training-set evaluations (log scale of cost).
 
-Usage: plot_tuning.py DIR   (reads DIR/history.csv and DIR/report.json)
+Usage: plot_tuning.py DIR [--format png|pdf|svg]
+       (reads DIR/history.csv and DIR/report.json, writes DIR/cost.<format>)
 """
+import argparse
 import csv
 import json
 import os
@@ -16,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def main(folder):
+def main(folder, fmt="png"):
     rows = list(csv.DictReader(open(os.path.join(folder, "history.csv"))))
     report = json.load(open(os.path.join(folder, "report.json")))
     ev = [int(r["evaluation"]) for r in rows]
@@ -37,10 +39,12 @@ def main(folder):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(folder, "cost.png"), dpi=120)
+    fig.savefig(os.path.join(folder, "cost." + fmt), dpi=120, format=fmt)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    parser = argparse.ArgumentParser(usage=__doc__)
+    parser.add_argument("dir")
+    parser.add_argument("--format", default="png", choices=("png", "pdf", "svg"))
+    args = parser.parse_args()
+    main(args.dir, args.format)

@@ -1,4 +1,4 @@
-// Subcommands defined in their own folders (src/compare, src/tune): each adds
+// Subcommands defined in their own folders or files (src/compare, src/tune, animate_command.cpp): each adds
 // itself to the program and sets *exit_code when it runs.
 #pragma once
 
@@ -10,5 +10,6 @@ namespace lcform::experiments {
 
 void add_compare_command(CLI::App& app, int* exit_code);
 void add_tune_command(CLI::App& app, int* exit_code);
+void add_animate_command(CLI::App& app, int* exit_code);
 
 }  // namespace lcform::experiments

@@ -46,7 +46,12 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   const std::string dir = args.out.empty() ? "out/" + scenario.name : args.out;
   RunResult run = simulate(scenario, strategies());
   try {
-    write_run(dir, run, WriteOptions{args.figures});
+    WriteOptions options;
+    options.figures = args.figures;
+    options.format = args.format;
+    options.animate = args.animate;
+    options.gif = args.gif;
+    write_run(dir, run, options);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -54,7 +59,8 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   if (!args.quiet) {
     out << run.summary.brief_report(run.simulator->scenario());
     out << "  wrote " << dir << "/ (trajectory.csv, leader.csv, formation.csv, summary.json, scenario.resolved.yaml"
-        << (args.figures ? ", figures" : "") << ")\n";
+        << (args.figures ? ", figures" : "") << (args.animate ? (args.gif ? ", animation.gif" : ", animation.mp4") : "")
+        << ")\n";
   }
   const RunStatus s = run.summary.status;
   return (s == RunStatus::reached || s == RunStatus::completed) ? 0 : 3;
@@ -118,9 +124,9 @@ int validate_command(const std::string& file, const std::vector<std::string>& se
   return 2;
 }
 
-int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err) {
+int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err, const std::string& format) {
   try {
-    draw_figures(run_dir);
+    draw_figures(run_dir, format);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return 1;

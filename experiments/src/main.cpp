@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run.seed, "Seed for every random choice (overrides the scenario's)");
   run_cmd->add_flag("--no-plots", [&](std::int64_t) { run.figures = false; }, "Do not draw the PNG figures");
   run_cmd->add_flag("--quiet,-q", run.quiet, "Print nothing on success");
+  run_cmd->add_option("--format", run.format, "Figure format: png, pdf or svg")->check(CLI::IsMember({"png", "pdf", "svg"}));
+  run_cmd->add_flag("--animate", run.animate, "Also write animation.mp4 of the run (ffmpeg)");
+  run_cmd->add_flag("--gif", run.gif, "With --animate: animation.gif instead of the MP4");
 
   std::string validate_file;
   std::vector<std::string> validate_sets;
@@ -35,17 +38,20 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   CLI::App* plot_cmd = app.add_subcommand("plot", "Redraw the figures of a run from its CSV files");
   plot_cmd->add_option("dir", plot_dir, "A run's output folder")->required()->check(CLI::ExistingDirectory);
+  std::string plot_format = "png";
+  plot_cmd->add_option("--format", plot_format, "Figure format: png, pdf or svg")->check(CLI::IsMember({"png", "pdf", "svg"}));
 
   CLI::App* list_cmd = app.add_subcommand("list", "Print every registered strategy with its options, defaults and units");
 
   int hook_exit_code = 0;
   add_compare_command(app, &hook_exit_code);
   add_tune_command(app, &hook_exit_code);
+  add_animate_command(app, &hook_exit_code);
 
   CLI11_PARSE(app, argc, argv);
   if (*run_cmd) return run_command(run, std::cout, std::cerr);
   if (*validate_cmd) return validate_command(validate_file, validate_sets, std::cout, std::cerr, validate_params);
-  if (*plot_cmd) return plot_command(plot_dir, std::cout, std::cerr);
+  if (*plot_cmd) return plot_command(plot_dir, std::cout, std::cerr, plot_format);
   if (*list_cmd) return list_command(std::cout);
   return hook_exit_code;
 }

@@ -62,14 +62,34 @@ std::string python_interpreter() {
 
 }  // namespace
 
-void run_figure_script(const std::string& script_name, const char* override_variable, const fs::path& folder) {
+void write_file_atomically(const fs::path& path, const std::function<void(const fs::path& staging)>& fill) {
+  const fs::path target = fs::absolute(path).lexically_normal();
+  fs::create_directories(target.parent_path());
+  const fs::path staging =
+      target.parent_path() / (target.stem().string() + ".partial-" + std::to_string(::getpid()) + target.extension().string());
+  fs::remove(staging);
+  try {
+    fill(staging);
+    if (!fs::is_regular_file(staging)) throw std::runtime_error("nothing was written for " + target.string());
+    fs::rename(staging, target);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(staging, ignored);
+    throw;
+  }
+}
+
+void run_figure_script(const std::string& script_name, const char* override_variable, const fs::path& folder,
+                       const std::vector<std::string>& extra_args) {
   const std::string python = python_interpreter();
   const char* override_path = override_variable != nullptr ? std::getenv(override_variable) : nullptr;
   const std::string script =
       override_path != nullptr ? override_path : std::string(LCFORM_SOURCE_DIR) + "/experiments/plot/" + script_name;
   const std::string dir = folder.string();
   std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
-                             const_cast<char*>(dir.c_str()), nullptr};
+                             const_cast<char*>(dir.c_str())};
+  for (const std::string& a : extra_args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);

@@ -35,6 +35,9 @@ RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry) {
   run.summary = metrics.summary(sim);
   sim.set_safety_probe(nullptr);  // the monitor and world end here; the simulator lives on in the result
   run.summary.wall_time = std::chrono::duration<double>(stop - start).count();
+  // The 99th percentile of the per-step compute time, from Simulator::run's
+  // histogram (to within a quarter octave).
+  run.p99_step_time = sim.timing().quantile(0.99);
   run.resolved_yaml = write_scenario_yaml(scenario);
   run.scenario_hash = fnv1a_hex(run.resolved_yaml);
   run.trajectory_hash = trajectory_hash(*run.recorder);

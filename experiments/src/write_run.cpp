@@ -6,8 +6,21 @@
 
 namespace lcform::experiments {
 
-void draw_figures(const std::filesystem::path& run_dir) {
-  run_figure_script("plot_run.py", "LCFORM_PLOT_SCRIPT", run_dir);
+void draw_figures(const std::filesystem::path& run_dir, const std::string& format) {
+  run_figure_script("plot_run.py", "LCFORM_PLOT_SCRIPT", run_dir, {"--format", format});
+}
+
+void draw_animation(const std::filesystem::path& run_dir, const std::filesystem::path& file, bool gif, int fps) {
+  std::vector<std::string> args = {"--out", file.string(), "--fps", std::to_string(fps)};
+  if (gif) args.emplace_back("--gif");
+  run_figure_script("animate.py", "LCFORM_ANIMATE_SCRIPT", run_dir, args);
+}
+
+std::filesystem::path animate_run(const std::filesystem::path& run_dir, const std::filesystem::path& file, bool gif,
+                                  int fps) {
+  const std::filesystem::path target = file.empty() ? run_dir / (gif ? "animation.gif" : "animation.mp4") : file;
+  write_file_atomically(target, [&](const std::filesystem::path& staging) { draw_animation(run_dir, staging, gif, fps); });
+  return target;
 }
 
 void write_run(const std::filesystem::path& dir, const RunResult& run, const WriteOptions& options) {
@@ -17,7 +30,8 @@ void write_run(const std::filesystem::path& dir, const RunResult& run, const Wri
     write_formation_csv(staging / "formation.csv", run);
     write_text_file(staging / "scenario.resolved.yaml", run.resolved_yaml);
     write_text_file(staging / "summary.json", summary_json(run));
-    if (options.figures) draw_figures(staging);
+    if (options.figures) draw_figures(staging, options.format);
+    if (options.animate) draw_animation(staging, staging / (options.gif ? "animation.gif" : "animation.mp4"), options.gif);
   });
 }
 

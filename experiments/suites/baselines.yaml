@@ -33,5 +33,5 @@ methods:
 families:
   - {type: single_obstacle, seeds: 50, radius: 0.3}
   - {type: disc_field, seeds: 50, density: 0.25}
-  - {type: corridor, seeds: 50, gap: 1.2}
+  - {type: corridor, seeds: 50}          # gap: 4 r_f = 1.198 m (the default)
   - {type: u_trap, seeds: 50, depth: 1.0}

@@ -21,5 +21,5 @@ methods:
 families:
   - {type: single_obstacle, seeds: 2}
   - {type: disc_field, seeds: 2, density: 0.25}
-  - {type: corridor, seeds: 2, gap: 1.2}
+  - {type: corridor, seeds: 2}
   - {type: u_trap, seeds: 2, depth: 1.0}

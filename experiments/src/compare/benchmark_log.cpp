@@ -85,9 +85,9 @@ constexpr RunProperty kRunProperties[] = {
     {"min_obstacle_clearance", "REAL"},   // [m]
     {"min_robot_clearance", "REAL"},      // [m]
     {"collision_steps", "INTEGER"},
-    {"rms_formation_error", "REAL"},      // [m]
-    {"max_formation_error", "REAL"},      // [m]
-    {"max_bearing_error", "REAL"},        // [deg]
+    {"rms_formation_error_mm", "REAL"},   // [mm]
+    {"max_formation_error_mm", "REAL"},   // [mm]
+    {"max_bearing_error_deg", "REAL"},    // [deg]
     {"rms_tracking_error", "REAL"},       // [m]
     {"planning_time", "REAL"},            // [s]
     {"mean_step_time", "REAL"},           // [s]
@@ -96,8 +96,10 @@ constexpr RunProperty kRunProperties[] = {
     {"obstacles", "INTEGER"},
 };
 
+std::string count(const std::optional<std::int64_t>& v) { return v ? std::to_string(*v) : std::string(); }
+
 void write_run(std::ostream& out, const EpisodeResult& e) {
-  const double time = e.reached() && e.time_to_target ? *e.time_to_target : e.end_time;
+  const double time = e.reached() && e.time_to_target ? *e.time_to_target : e.end_time.value_or(0.0);
   const std::string values[] = {
       num(time),
       e.reached() ? "1" : "0",
@@ -109,10 +111,10 @@ void write_run(std::ostream& out, const EpisodeResult& e) {
       num(e.path_length),
       num(e.min_obstacle_clearance),
       num(e.min_robot_clearance),
-      std::to_string(e.collision_steps),
-      num(e.rms_formation_error),
-      num(e.max_formation_error),
-      num(e.max_bearing_error),
+      count(e.collision_steps),
+      num(e.rms_formation_error_mm),
+      num(e.max_formation_error_mm),
+      num(e.max_bearing_error_deg),
       num(e.rms_tracking_error),
       num(e.planning_time),
       num(e.mean_step_time),
@@ -129,10 +131,15 @@ void write_run(std::ostream& out, const EpisodeResult& e) {
 
 std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
   std::ostringstream out;
+  // world_invalid episodes are no runs of any planner: they are left out.
   std::size_t runs_per_method = 0;
-  for (const FamilySpec& f : suite.families) runs_per_method += static_cast<std::size_t>(f.seeds);
+  for (const EpisodeResult& e : results.episodes) runs_per_method += (e.method == 0 && !e.world_invalid) ? 1 : 0;
   double longest_run = 0.0;  // [s] simulated: the log's "seconds per run" limit
-  for (const EpisodeResult& e : results.episodes) longest_run = std::max(longest_run, e.end_time);
+  double collect_time = 0.0;  // [s] the episodes' wall times
+  for (const EpisodeResult& e : results.episodes) {
+    longest_run = std::max(longest_run, e.end_time.value_or(0.0));
+    collect_time += e.wall_time.value_or(0.0);
+  }
   std::string families;
   for (std::size_t j = 0; j < suite.families.size(); ++j)
     families += (j > 0 ? " " : "") + std::to_string(j) + ":" + suite.families[j].name;
@@ -159,7 +166,7 @@ std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
   out << num(longest_run) << " seconds per run\n";
   out << "0 MB per run\n";
   out << runs_per_method << " runs per planner\n";
-  out << num(results.wall_time) << " seconds spent to collect the data\n";
+  out << num(collect_time) << " seconds spent to collect the data\n";
   out << "1 enum type\n";
   out << "lcform_status";
   for (const RunStatus s : kAllStatuses) out << "|" << to_string(s);
@@ -175,10 +182,10 @@ std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
     out << std::size(kRunProperties) << " properties for each run\n";
     for (const RunProperty& p : kRunProperties) out << p.name << " " << p.type << "\n";
     std::size_t count = 0;
-    for (const EpisodeResult& e : results.episodes) count += e.method == static_cast<int>(i) ? 1 : 0;
+    for (const EpisodeResult& e : results.episodes) count += (e.method == static_cast<int>(i) && !e.world_invalid) ? 1 : 0;
     out << count << " runs\n";
     for (const EpisodeResult& e : results.episodes)
-      if (e.method == static_cast<int>(i)) write_run(out, e);
+      if (e.method == static_cast<int>(i) && !e.world_invalid) write_run(out, e);
     out << ".\n";
   }
   return out.str();

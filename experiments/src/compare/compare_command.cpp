@@ -10,6 +10,7 @@
 
 #include "../cli_hooks.hpp"
 #include "lcform/experiments/compare.hpp"
+#include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
 
 namespace lcform::experiments {
@@ -25,7 +26,81 @@ struct CompareArgs {
   int seeds = 0;                          // > 0: every family draws this many seeds
   bool figures = true;
   bool quiet = false;
+  std::string format = "png";             // png, pdf or svg
+  std::string episode;                    // METHOD/FAMILY/SEED_INDEX: rerun one episode into a run folder
 };
+
+/// `--episode METHOD/FAMILY/SEED_INDEX`: that episode's world, scenario and
+/// run, written as `lcform run` writes one (the same trajectory hash as its
+/// row of results.csv). Exit codes as `lcform run`: 0 reached, 3 any other
+/// outcome or a world or scenario that cannot run (nothing written), 2 an
+/// unknown episode, 1 a failed write.
+int episode_command_run(const CompareArgs& args, const Suite& suite) {
+  const auto first = args.episode.find('/');
+  const auto last = args.episode.rfind('/');
+  int method = -1, family = -1, seed_index = -1;
+  if (first != std::string::npos && last != first) {
+    const std::string m = args.episode.substr(0, first);
+    const std::string f = args.episode.substr(first + 1, last - first - 1);
+    for (std::size_t i = 0; i < suite.methods.size(); ++i)
+      if (suite.methods[i].name == m) method = static_cast<int>(i);
+    for (std::size_t j = 0; j < suite.families.size(); ++j)
+      if (suite.families[j].name == f) family = static_cast<int>(j);
+    try {
+      std::size_t used = 0;
+      seed_index = std::stoi(args.episode.substr(last + 1), &used);
+      if (used != args.episode.size() - last - 1) seed_index = -1;
+    } catch (const std::exception&) {
+      seed_index = -1;
+    }
+  }
+  if (method < 0 || family < 0 || seed_index < 0 ||
+      seed_index >= suite.families[static_cast<std::size_t>(family)].seeds) {
+    std::cerr << "error: --episode " << args.episode << ": expected METHOD/FAMILY/SEED_INDEX of suite " << suite.name
+              << " (methods:";
+    for (const MethodSpec& m : suite.methods) std::cerr << " " << m.name;
+    std::cerr << "; families:";
+    for (const FamilySpec& f : suite.families) std::cerr << " " << f.name << " (" << f.seeds << " seeds)";
+    std::cerr << ")\nnothing was run or written\n";
+    return 2;
+  }
+  const FamilyWorld world = episode_world(suite, family, seed_index, strategies());
+  if (!world.valid) {
+    std::cerr << "episode " << args.episode << ": world_invalid: " << world.invalid_reason
+              << "\nnothing was run or written\n";
+    return 3;
+  }
+  const std::uint64_t seed = episode_seed(suite.seed, suite.families[static_cast<std::size_t>(family)].name, seed_index);
+  Scenario scenario;
+  try {
+    scenario = episode_scenario(suite, method, world, seed, strategies(), episode_label(suite, family, seed_index, world));
+  } catch (const ScenarioError& e) {
+    std::cerr << "episode " << args.episode << ": invalid (the method refused the world):\n";
+    for (const ScenarioIssue& issue : e.issues()) std::cerr << "  " << issue.message() << "\n";
+    std::cerr << "nothing was run or written\n";
+    return 3;
+  }
+  const std::string dir = args.out.empty() ? "out/" + suite.name + "-episodes/" + suite.methods[static_cast<std::size_t>(method)].name +
+                                                 "_" + suite.families[static_cast<std::size_t>(family)].name + "_" +
+                                                 std::to_string(seed_index)
+                                           : args.out;
+  const RunResult run = simulate(scenario, strategies());
+  try {
+    WriteOptions options;
+    options.figures = args.figures;
+    options.format = args.format;
+    write_run(dir, run, options);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 1;
+  }
+  if (!args.quiet) {
+    std::cout << "episode " << args.episode << " (seed " << seed << ", world draw " << world.attempt << "): "
+              << to_string(run.summary.status) << ", trajectory hash " << run.trajectory_hash << "\n"
+              << run.summary.brief_report(run.simulator->scenario()) << "  wrote " << dir << "/\n";
+  }
+  return run.summary.status == RunStatus::reached || run.summary.status == RunStatus::completed ? 0 : 3;
+}
 
 int compare_command(const CompareArgs& args) {
   Suite suite;
@@ -40,11 +115,12 @@ int compare_command(const CompareArgs& args) {
     std::cerr << "nothing was run or written\n";
     return 2;
   }
+  if (!args.episode.empty()) return episode_command_run(args, suite);
   const std::string dir = args.out.empty() ? "out/" + suite.name : args.out;
   const int jobs = args.jobs >= 0 ? args.jobs : suite.jobs;
   const SuiteResults results = run_suite(suite, strategies(), jobs, args.quiet ? ProgressCallback{} : stderr_progress(suite.name));
   try {
-    write_compare(dir, suite, results, CompareWriteOptions{args.figures});
+    write_compare(dir, suite, results, CompareWriteOptions{args.figures, args.format});
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -54,7 +130,8 @@ int compare_command(const CompareArgs& args) {
     for (const EpisodeResult& e : results.episodes) reached += e.reached() ? 1 : 0;
     std::cout << "suite " << suite.name << ": " << results.episodes.size() << " episodes (" << reached
               << " reached the target) on " << results.jobs << " worker(s) in " << results.wall_time << " s\n"
-              << "  wrote " << dir << "/ (results.csv, report.md, benchmark.log, paths/"
+              << "  wrote " << dir << "/ (results.csv, formation_errors.csv, stats.csv, report.md, tables.tex, "
+                 "benchmark.log, paths/"
               << (args.figures ? ", plots" : "") << ")\n";
   }
   return 0;
@@ -63,15 +140,20 @@ int compare_command(const CompareArgs& args) {
 /// The families and their knobs, for `lcform compare --help`.
 std::string families_help() {
   std::ostringstream out;
-  out << "Families (families[i].type) and their knobs (defaults; `difficulty:` sets the starred one):\n";
+  out << "Families (families[i].type) and their knobs (defaults; `difficulty:` sets the starred one;\n"
+         "r_f: the base scenario's formation radius at the start):\n";
   for (const FamilyInfo& info : family_infos()) {
     out << "  " << to_string(info.type) << ": " << info.description << "\n";
     for (const FamilyKnob& k : info.knobs) {
-      out << "    " << (k.name == info.difficulty ? "*" : " ") << std::left << std::setw(14) << k.name << std::setw(7)
-          << (k.unit.empty() ? "-" : k.unit) << "default " << std::setw(6) << k.default_value << " " << k.description
-          << "\n";
+      std::ostringstream def;
+      if (k.per_formation_radius > 0.0) def << k.per_formation_radius << " r_f";
+      else def << k.default_value;
+      out << "    " << (k.name == info.difficulty ? "*" : " ") << std::left << std::setw(20) << k.name << std::setw(7)
+          << (k.unit.empty() ? "-" : k.unit) << "default " << std::setw(8) << def.str() << " " << k.description << "\n";
     }
   }
+  out << "Suite keys of the world check and the danger zone: safety_distance [m] (0.05), world_clearance [m] (0.05),\n"
+         "world_redraws (20), world_cell [m] (0: (r_f + world_clearance) / 8).\n";
   return out.str();
 }
 
@@ -87,7 +169,12 @@ void add_compare_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--set", args->sets, "Override a suite key: key.path=value, e.g. families[1].density=0.4 (repeatable)");
   cmd->add_option("--scenario-set", args->scenario_sets, "Override a key of every episode's scenario, e.g. simulation.dt=0.005 (repeatable)");
   cmd->add_option("--seeds", args->seeds, "Seeds per family, for every family (a quick look)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw the PNG plots");
+  cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw the plots");
+  cmd->add_option("--format", args->format, "Figure format: png, pdf or svg")
+      ->check(CLI::IsMember({"png", "pdf", "svg"}));
+  cmd->add_option("--episode", args->episode,
+                  "Rerun one episode, METHOD/FAMILY/SEED_INDEX, into its own run folder (--out; default "
+                  "out/<suite>-episodes/METHOD_FAMILY_SEED): CSV files, figures, scenario.resolved.yaml");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar and nothing printed on success");
   cmd->footer(families_help());
   cmd->callback([args, exit_code] { *exit_code = compare_command(*args); });

@@ -14,6 +14,13 @@ FamilyKnob length_knob() {
   return {"length", "m", 6.0, Range::closed(2.0, 100.0), "distance from the start to the target along +x"};
 }
 
+/// A knob whose default is `factor` times the formation radius r_f; `paper`
+/// is that default for the paper's formation (r_f = 0.2995 m), rounded.
+FamilyKnob scaled_knob(std::string name, double factor, double paper, Range range, std::string description) {
+  FamilyKnob k{std::move(name), "m", paper, range, std::move(description), factor};
+  return k;
+}
+
 std::vector<FamilyInfo> make_infos() {
   std::vector<FamilyInfo> infos;
   infos.push_back({FamilyType::single_obstacle,
@@ -31,14 +38,14 @@ std::vector<FamilyInfo> make_infos() {
                     {"width", "m", 3.0, Range::positive(), "full width of the band, centred on the line"},
                     {"radius_min", "m", 0.1, Range::positive(), "smallest disc radius"},
                     {"radius_max", "m", 0.25, Range::positive(), "largest disc radius"},
-                    {"min_gap", "m", 0.6, Range::non_negative(), "least surface-to-surface gap between two discs (the formation is about 0.35 m across)"},
-                    {"clear_radius", "m", 0.8, Range::non_negative(), "no disc surface within this of the start or the target"},
+                    scaled_knob("min_gap", 2.0, 0.599, Range::non_negative(), "least surface-to-surface gap between two discs"),
+                    scaled_knob("clear_radius", 2.5, 0.749, Range::non_negative(), "no disc surface within this of the start or the target"),
                     {"max_attempts", "", 200.0, Range::closed(1.0, 1e6), "rejection-sampling draws per disc asked for"}}});
   infos.push_back({FamilyType::corridor,
                    "a wall across the line made of two long boxes with a gap between them",
                    "gap",
                    {length_knob(),
-                    {"gap", "m", 1.2, Range::closed(0.2, 20.0), "width of the gap in the wall"},
+                    scaled_knob("gap", 4.0, 1.198, Range::closed(0.05, 20.0), "width of the gap in the wall"),
                     {"thickness", "m", 0.2, Range::positive(), "thickness of the wall along the line"},
                     {"half_span", "m", 3.0, Range::positive(), "the wall reaches this far on each side of the line"},
                     {"wall_jitter", "m", 0.5, Range::non_negative(), "wall offset from the middle of the line, uniform in [-wall_jitter, wall_jitter]"},
@@ -48,11 +55,28 @@ std::vector<FamilyInfo> make_infos() {
                    "depth",
                    {length_knob(),
                     {"depth", "m", 1.0, Range::closed(0.1, 20.0), "inner depth of the U along the line"},
-                    {"width", "m", 1.2, Range::closed(0.1, 20.0), "inner width of the U across the line"},
+                    scaled_knob("width", 4.0, 1.198, Range::closed(0.1, 20.0), "inner width of the U across the line"),
                     {"thickness", "m", 0.2, Range::positive(), "thickness of the three walls"},
                     {"behind", "m", 1.5, Range::positive(), "distance from the outer face of the base to the target"},
                     {"along", "m", 0.3, Range::non_negative(), "U offset along the line, uniform in [-along, along]"},
                     {"lateral", "m", 0.2, Range::non_negative(), "U centre offset from the line, uniform in [-lateral, lateral]"}}});
+  FamilyInfo fixed{FamilyType::fixed,
+                   "the user's scenario files, one episode each (`scenarios: [a.yaml, ...]`, relative to the suite file)",
+                   "",
+                   {},
+                   false};
+  infos.push_back(fixed);
+  FamilyInfo perturbed{
+      FamilyType::perturbed,
+      "a base scenario (`base_scenario:`, default the suite's) with obstacles, start and followers moved by seeded offsets",
+      "obstacle_offset",
+      {{"obstacle_offset", "m", 0.2, Range::non_negative(), "each obstacle's centre moved by uniform [-w, w] in x and y"},
+       {"start_offset", "m", 0.1, Range::non_negative(), "the leader's start moved by uniform [-w, w] in x and y"},
+       {"start_heading_deg", "deg", 5.0, Range::closed(0.0, 180.0), "the leader's start heading turned by uniform [-w, w]"},
+       {"follower_offset", "m", 0.0, Range::non_negative(), "each follower moved off its set-point position by uniform [-w, w] in x and y"},
+       {"follower_heading_deg", "deg", 0.0, Range::closed(0.0, 180.0), "each follower's start heading turned by uniform [-w, w]"}},
+      false};
+  infos.push_back(perturbed);
   return infos;
 }
 
@@ -60,6 +84,13 @@ std::vector<FamilyInfo> make_infos() {
 std::string num(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Lengths in messages [m], three significant digits.
+std::string short_num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 
@@ -78,8 +109,14 @@ const char* to_string(FamilyType type) {
     case FamilyType::disc_field: return "disc_field";
     case FamilyType::corridor: return "corridor";
     case FamilyType::u_trap: return "u_trap";
+    case FamilyType::fixed: return "fixed";
+    case FamilyType::perturbed: return "perturbed";
   }
   return "?";
+}
+
+double knob_default(const FamilyKnob& knob, double formation_radius) {
+  return knob.per_formation_radius > 0.0 ? knob.per_formation_radius * formation_radius : knob.default_value;
 }
 
 std::uint64_t splitmix64(std::uint64_t x) {
@@ -101,18 +138,17 @@ std::uint64_t episode_seed(std::uint64_t suite_seed, const std::string& family_n
   return cut == 0 ? 1 : cut;
 }
 
-std::vector<std::pair<std::string, std::string>> family_knob_problems(const FamilySpec& family) {
-  // Start and target need room: the formation starts behind the leader, about 0.35 m across.
-  constexpr double kStartRoom = 0.6;  // [m]
-  const std::string kRoomText = "0.6";
+std::vector<std::pair<std::string, std::string>> family_knob_problems(const FamilySpec& family, double formation_radius) {
+  // Start and target need room: the formation's disc about the leader.
+  const double room = 2.0 * formation_radius;  // [m]
+  const std::string room_text = short_num(room) + " m (2 r_f)";
   std::vector<std::pair<std::string, std::string>> problems;
   const auto k = [&](const char* name) { return family.knobs.at(name); };
-  const double half = 0.5 * k("length");
   switch (family.type) {
     case FamilyType::single_obstacle:
-      if (half - k("along") - k("radius") < kStartRoom)
-        problems.emplace_back("along", "the disc could come within " + kRoomText +
-                                           " m of the start or target: need length/2 - along - radius >= " + kRoomText);
+      if (0.5 * k("length") - k("along") - k("radius") < room)
+        problems.emplace_back("along", "the disc could come within " + room_text +
+                                           " of the start or target: need length/2 - along - radius >= " + room_text);
       break;
     case FamilyType::disc_field:
       if (k("radius_min") > k("radius_max")) problems.emplace_back("radius_min", "must not exceed radius_max");
@@ -120,22 +156,29 @@ std::vector<std::pair<std::string, std::string>> family_knob_problems(const Fami
     case FamilyType::corridor:
       if (k("gap_offset") + 0.5 * k("gap") >= k("half_span"))
         problems.emplace_back("gap", "the gap (gap/2 + gap_offset) must end inside the wall's half_span");
-      if (half - k("wall_jitter") - 0.5 * k("thickness") < kStartRoom)
-        problems.emplace_back("wall_jitter", "the wall could come within " + kRoomText +
-                                                 " m of the start or target: need length/2 - wall_jitter - thickness/2 >= " + kRoomText);
+      if (0.5 * k("length") - k("wall_jitter") - 0.5 * k("thickness") < room)
+        problems.emplace_back("wall_jitter", "the wall could come within " + room_text +
+                                                 " of the start or target: need length/2 - wall_jitter - thickness/2 >= " + room_text);
       break;
     case FamilyType::u_trap: {
       const double open_end = k("length") - k("behind") - k("thickness") - k("depth") - k("along");
-      if (open_end < kStartRoom)
-        problems.emplace_back("depth", "the U's open end could come within " + kRoomText +
-                                           " m of the start: need length - behind - thickness - depth - along >= " + kRoomText);
-      if (k("behind") - k("along") < kStartRoom)
-        problems.emplace_back("behind", "the target could come within " + kRoomText +
-                                            " m of the base: need behind - along >= " + kRoomText);
+      if (open_end < room)
+        problems.emplace_back("depth", "the U's open end could come within " + room_text +
+                                           " of the start: need length - behind - thickness - depth - along >= " + room_text);
+      if (k("behind") - k("along") < room)
+        problems.emplace_back("behind", "the target could come within " + room_text +
+                                            " of the base: need behind - along >= " + room_text);
       break;
     }
+    case FamilyType::fixed:
+    case FamilyType::perturbed:
+      break;
   }
   return problems;
+}
+
+std::uint64_t world_seed(std::uint64_t episode_seed, int attempt) {
+  return attempt == 0 ? episode_seed : splitmix64(episode_seed + static_cast<std::uint64_t>(attempt));
 }
 
 FamilyWorld generate_family(const FamilySpec& family, std::uint64_t seed) {
@@ -144,11 +187,14 @@ FamilyWorld generate_family(const FamilySpec& family, std::uint64_t seed) {
     case FamilyType::disc_field: return disc_field_world(family.knobs, seed);
     case FamilyType::corridor: return corridor_world(family.knobs, seed);
     case FamilyType::u_trap: return u_trap_world(family.knobs, seed);
+    case FamilyType::fixed:
+    case FamilyType::perturbed: break;
   }
-  throw std::logic_error("unknown family type");
+  throw std::logic_error(std::string("generate_family: '") + to_string(family.type) + "' is not a built-in family");
 }
 
 std::vector<Override> world_overrides(const FamilyWorld& world) {
+  if (!world.scenario_yaml.empty()) return {};
   std::string obstacles = "[";
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const Obstacle& o = world.obstacles[i];

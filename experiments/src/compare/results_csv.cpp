@@ -1,9 +1,11 @@
-// results.csv (one row per method x family x seed) and the world files of the
-// path overlay.
+// results.csv (one row per method x family x seed), formation_errors.csv
+// (one row per episode, follower and constraint) and the world files of the
+// path overlay. A figure that was not measured is an empty cell.
 #include <sstream>
 
 #include "format.hpp"
 #include "lcform/experiments/compare.hpp"
+#include "metric_table.hpp"
 
 namespace lcform::experiments {
 
@@ -19,29 +21,62 @@ std::string csv_text(const std::string& s) {
   return q + "\"";
 }
 
+std::string count(const std::optional<std::int64_t>& v) { return v ? std::to_string(*v) : std::string(); }
+
 }  // namespace
 
 const std::vector<std::string>& timing_columns() {
-  static const std::vector<std::string> columns = {"planning_time_s", "mean_step_time_s", "max_step_time_s", "wall_time_s"};
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    for (const detail::MetricColumn& m : detail::metric_columns())
+      if (m.timing) c.emplace_back(m.column);
+    return c;
+  }();
   return columns;
 }
 
 std::string results_csv(const Suite& suite, const SuiteResults& results) {
   std::ostringstream out;
-  out << "method,family,seed_index,seed,status,reached,time_to_target_s,end_time_s,path_length_m,"
-         "min_obstacle_clearance_m,min_robot_clearance_m,collision_steps,rms_formation_error_m,"
-         "max_formation_error_m,max_bearing_error_deg,rms_tracking_error_m,obstacles,steps,"
-         "planning_time_s,mean_step_time_s,max_step_time_s,wall_time_s,trajectory_hash,reason\n";
+  out << "method,family,seed_index,seed,world_attempt,status,reached";
+  for (const detail::MetricColumn& m : detail::metric_columns())
+    if (!m.timing) out << ',' << m.column;
+  out << ",end_time_s,steps,obstacles,first_collision_time_s,first_collision_robot,first_collision_x_m,"
+         "first_collision_y_m,end_x_m,end_y_m";
+  for (const detail::MetricColumn& m : detail::metric_columns())
+    if (m.timing) out << ',' << m.column;
+  out << ",trajectory_hash,reason\n";
   for (const EpisodeResult& e : results.episodes) {
     out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
         << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ',' << e.seed << ','
-        << to_string(e.status) << ',' << (e.reached() ? 1 : 0) << ',' << num(e.time_to_target) << ','
-        << num(e.end_time) << ',' << num(e.path_length) << ',' << num(e.min_obstacle_clearance) << ','
-        << num(e.min_robot_clearance) << ',' << e.collision_steps << ',' << num(e.rms_formation_error) << ','
-        << num(e.max_formation_error) << ',' << num(e.max_bearing_error) << ',' << num(e.rms_tracking_error) << ','
-        << e.obstacles << ',' << e.steps << ',' << num(e.planning_time) << ',' << num(e.mean_step_time) << ','
-        << num(e.max_step_time) << ',' << num(e.wall_time) << ',' << e.trajectory_hash << ',' << csv_text(e.reason)
-        << '\n';
+        << e.world_attempt << ',' << e.status_text() << ',' << (e.world_invalid ? "" : e.reached() ? "1" : "0");
+    for (const detail::MetricColumn& m : detail::metric_columns())
+      if (!m.timing) out << ',' << num(m.get(e));
+    out << ',' << num(e.end_time) << ',' << count(e.steps) << ',' << e.obstacles << ',' << num(e.first_collision_time)
+        << ',' << (e.first_collision_position ? std::to_string(e.first_collision_robot) : std::string()) << ','
+        << (e.first_collision_position ? num(e.first_collision_position->x) : std::string()) << ','
+        << (e.first_collision_position ? num(e.first_collision_position->y) : std::string()) << ','
+        << (e.end_position ? num(e.end_position->x) : std::string()) << ','
+        << (e.end_position ? num(e.end_position->y) : std::string());
+    for (const detail::MetricColumn& m : detail::metric_columns())
+      if (m.timing) out << ',' << num(m.get(e));
+    out << ',' << e.trajectory_hash << ',' << csv_text(e.reason) << '\n';
+  }
+  return out.str();
+}
+
+std::string formation_errors_csv(const Suite& suite, const SuiteResults& results) {
+  std::ostringstream out;
+  out << "method,family,seed_index,follower,leader,kind,setpoint,setpoint_unit,rms_error,max_error,final_error,"
+         "error_unit\n";
+  for (const EpisodeResult& e : results.episodes) {
+    for (const ConstraintError& c : e.formation_errors) {
+      const bool distance = c.kind == ConstraintKind::distance;
+      out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
+          << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ','
+          << csv_text(c.follower) << ',' << csv_text(c.leader) << ',' << (distance ? "l" : "psi") << ','
+          << num(c.setpoint) << ',' << (distance ? "m" : "deg") << ',' << num(c.rms_error) << ',' << num(c.max_error)
+          << ',' << num(c.final_error) << ',' << (distance ? "mm" : "deg") << '\n';
+    }
   }
   return out.str();
 }
@@ -49,10 +84,22 @@ std::string results_csv(const Suite& suite, const SuiteResults& results) {
 std::string world_json(const FamilyWorld& world) {
   std::ostringstream out;
   out << "{\"start\": [" << num(world.start.x) << ", " << num(world.start.y) << ", " << num(world.start.theta)
-      << "], \"target\": [" << num(world.target.x) << ", " << num(world.target.y) << "], \"obstacles\": [";
+      << "], \"target\": [" << num(world.target.x) << ", " << num(world.target.y) << "], \"valid\": "
+      << (world.valid ? "true" : "false") << ", \"attempt\": " << world.attempt << ", \"robots\": [";
+  for (std::size_t i = 0; i < world.robot_starts.size(); ++i) {
+    const Pose& p = world.robot_starts[i];
+    out << (i > 0 ? ", " : "") << "{\"pose\": [" << num(p.x) << ", " << num(p.y) << ", " << num(p.theta)
+        << "], \"radius\": " << num(world.robot_radii.at(i)) << "}";
+  }
+  out << "], \"obstacles\": [";
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const Obstacle& o = world.obstacles[i];
-    out << (i > 0 ? ", " : "") << "{\"name\": \"" << o.name << "\", ";
+    std::string name;
+    for (const char c : o.name) {
+      if (c == '"' || c == '\\') name += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) name += c;
+    }
+    out << (i > 0 ? ", " : "") << "{\"name\": \"" << name << "\", ";
     if (const auto* c = std::get_if<Circle>(&o.shape)) {
       out << "\"type\": \"circle\", \"center\": [" << num(c->center.x) << ", " << num(c->center.y)
           << "], \"radius\": " << num(c->radius) << "}";

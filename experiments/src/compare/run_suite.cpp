@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -34,16 +35,27 @@ std::string format_duration(double seconds) {
 
 }  // namespace
 
+namespace {
+
+/// Runs work(n) for n = 0 .. count - 1 on `jobs` threads (the caller's among
+/// them), each index taken once from one atomic counter.
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  auto loop = [&] {
+    for (std::size_t n = next.fetch_add(1); n < count; n = next.fetch_add(1)) work(n);
+  };
+  std::vector<std::thread> workers;
+  for (int w = 1; w < jobs; ++w) workers.emplace_back(loop);
+  loop();
+  for (std::thread& w : workers) w.join();
+}
+
+}  // namespace
+
 SuiteResults run_suite(const Suite& suite, const StrategyRegistry& registry, int jobs, const ProgressCallback& progress) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   SuiteResults results;
-  // Worlds first, once per family seed: every method runs on the same one.
-  results.worlds.resize(suite.families.size());
-  for (std::size_t j = 0; j < suite.families.size(); ++j) {
-    const FamilySpec& f = suite.families[j];
-    for (int k = 0; k < f.seeds; ++k) results.worlds[j].push_back(generate_family(f, episode_seed(suite.seed, f.name, k)));
-  }
   std::vector<Task> tasks;
   for (std::size_t i = 0; i < suite.methods.size(); ++i)
     for (std::size_t j = 0; j < suite.families.size(); ++j)
@@ -54,38 +66,53 @@ SuiteResults run_suite(const Suite& suite, const StrategyRegistry& registry, int
   jobs = std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, tasks.size())));
   results.jobs = jobs;
 
-  std::atomic<std::size_t> next{0};
+  // Worlds first, once per family seed (checked and redrawn while
+  // impossible): every method runs on the same one.
+  std::vector<Task> seeds;
+  results.worlds.resize(suite.families.size());
+  for (std::size_t j = 0; j < suite.families.size(); ++j) {
+    results.worlds[j].resize(static_cast<std::size_t>(suite.families[j].seeds));
+    for (int k = 0; k < suite.families[j].seeds; ++k) seeds.push_back({0, static_cast<int>(j), k});
+  }
+  parallel_for(seeds.size(), jobs, [&](std::size_t n) {
+    const Task& t = seeds[n];
+    FamilyWorld& slot = results.worlds[static_cast<std::size_t>(t.family)][static_cast<std::size_t>(t.seed_index)];
+    try {
+      slot = episode_world(suite, t.family, t.seed_index, registry);
+    } catch (const std::exception& e) {
+      // Nothing may escape a worker; the world is reported instead.
+      slot = FamilyWorld{};
+      slot.valid = false;
+      slot.invalid_reason = std::string("the world could not be drawn: ") + e.what();
+    }
+  });
+
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
-  auto work = [&] {
-    for (std::size_t n = next.fetch_add(1); n < tasks.size(); n = next.fetch_add(1)) {
-      const Task& t = tasks[n];
-      EpisodeResult& slot = results.episodes[n];
-      try {
-        slot = run_episode(suite, t.method, t.family, t.seed_index,
-                           results.worlds[static_cast<std::size_t>(t.family)][static_cast<std::size_t>(t.seed_index)],
-                           registry);
-      } catch (const std::exception& e) {
-        // Nothing may escape a worker; the episode is reported instead.
-        slot = EpisodeResult{};
-        slot.method = t.method;
-        slot.family = t.family;
-        slot.seed_index = t.seed_index;
-        slot.seed = episode_seed(suite.seed, suite.families[static_cast<std::size_t>(t.family)].name, t.seed_index);
-        slot.status = RunStatus::invalid;
-        slot.reason = std::string("the run failed: ") + e.what();
-      }
-      const std::size_t finished = done.fetch_add(1) + 1;
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(finished, tasks.size());
-      }
+  parallel_for(tasks.size(), jobs, [&](std::size_t n) {
+    const Task& t = tasks[n];
+    EpisodeResult& slot = results.episodes[n];
+    const FamilyWorld& world =
+        results.worlds[static_cast<std::size_t>(t.family)][static_cast<std::size_t>(t.seed_index)];
+    try {
+      slot = run_episode(suite, t.method, t.family, t.seed_index, world, registry);
+    } catch (const std::exception& e) {
+      // Nothing may escape a worker; the episode is reported instead.
+      slot = EpisodeResult{};
+      slot.method = t.method;
+      slot.family = t.family;
+      slot.seed_index = t.seed_index;
+      slot.seed = episode_seed(suite.seed, suite.families[static_cast<std::size_t>(t.family)].name, t.seed_index);
+      slot.world_attempt = world.attempt;
+      slot.status = RunStatus::invalid;
+      slot.reason = std::string("the run failed: ") + e.what();
     }
-  };
-  std::vector<std::thread> workers;
-  for (int w = 1; w < jobs; ++w) workers.emplace_back(work);
-  work();  // the calling thread is one of the workers
-  for (std::thread& w : workers) w.join();
+    const std::size_t finished = done.fetch_add(1) + 1;
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(finished, tasks.size());
+    }
+  });
   results.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   return results;
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "lcform/experiments/compare.hpp"
+#include "lcform/core/scenario_family.hpp"
 #include "lcform/experiments/compare_families.hpp"
 
 namespace lcform::experiments {
@@ -171,7 +172,73 @@ void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key,
   suite->methods.push_back(std::move(m));
 }
 
-void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key, Suite* suite) {
+std::string read_text_file(const fs::path& path, bool* ok) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  *ok = static_cast<bool>(in);
+  return text.str();
+}
+
+fs::path resolve(const std::string& file, const std::string& base_dir) {
+  return (fs::path(file).is_absolute() ? fs::path(file) : fs::path(base_dir) / file).lexically_normal();
+}
+
+/// fixed: `scenarios: [files]`, one episode each; perturbed: an optional
+/// `base_scenario:` (default the suite's base).
+void read_family_files(SuiteReader& r, const YAML::Node& node, const std::string& key, const std::string& base_dir,
+                       const Suite& suite, FamilySpec* f) {
+  if (f->type == FamilyType::fixed) {
+    const YAML::Node list = node["scenarios"];
+    if (!list || !list.IsSequence() || list.size() == 0) {
+      r.error(key + ".scenarios", list ? ErrorKind::wrong_type : ErrorKind::missing_key,
+              "required: a non-empty list of scenario files (relative to the suite file), one episode each",
+              list ? &list : &node);
+      return;
+    }
+    if (node["seeds"])
+      r.error(key + ".seeds", ErrorKind::infeasible, "a fixed family has one episode per scenario file: leave seeds out",
+              &node);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item_key = key + ".scenarios[" + std::to_string(i) + "]";
+      const YAML::Node item = list[i];
+      const auto file = r.text(item, item_key);
+      if (!file) continue;
+      const fs::path path = resolve(*file, base_dir);
+      bool ok = false;
+      const std::string text = read_text_file(path, &ok);
+      if (!ok) {
+        r.error(item_key, ErrorKind::io, "cannot read " + path.string(), &item);
+        continue;
+      }
+      f->scenario_files.push_back(path.string());
+      f->scenario_texts.push_back(text);
+    }
+    f->seeds = static_cast<int>(f->scenario_files.size());
+    return;
+  }
+  if (f->type == FamilyType::perturbed) {
+    if (const YAML::Node n = node["base_scenario"]) {
+      const auto file = r.text(n, key + ".base_scenario");
+      if (!file) return;
+      const fs::path path = resolve(*file, base_dir);
+      bool ok = false;
+      const std::string text = read_text_file(path, &ok);
+      if (!ok) {
+        r.error(key + ".base_scenario", ErrorKind::io, "cannot read " + path.string(), &n);
+        return;
+      }
+      f->scenario_files.push_back(path.string());
+      f->scenario_texts.push_back(text);
+    } else {
+      f->scenario_files.push_back(suite.base_source);
+      f->scenario_texts.push_back(suite.base_yaml);
+    }
+  }
+}
+
+void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key, const std::string& base_dir,
+                 Suite* suite) {
   if (!node.IsMap()) {
     r.error(key, ErrorKind::wrong_type, "expected a map {type: ..., seeds: N, knobs...}", &node);
     return;
@@ -193,10 +260,13 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
   }
   f.type = static_cast<FamilyType>(it - type_names.begin());
   const FamilyInfo& info = family_info(f.type);
-  std::vector<std::string> allowed = {"type", "name", "seeds", "difficulty"};
+  std::vector<std::string> allowed = {"type", "name", "seeds"};
+  if (!info.difficulty.empty()) allowed.emplace_back("difficulty");
+  if (f.type == FamilyType::fixed) allowed.emplace_back("scenarios");
+  if (f.type == FamilyType::perturbed) allowed.emplace_back("base_scenario");
   for (const FamilyKnob& k : info.knobs) {
     allowed.push_back(k.name);
-    f.knobs[k.name] = k.default_value;
+    f.knobs[k.name] = knob_default(k, suite->formation_radius);
   }
   r.check_map(node, key, allowed);
   f.name = *type;
@@ -207,12 +277,14 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
         r.error(key + ".name", ErrorKind::out_of_range, "a family name is letters, digits and _ . + - only", &n);
     }
   }
-  if (const YAML::Node n = node["seeds"]) {
-    if (const auto v = r.integer(n, key + ".seeds", Range::closed(1, 1e6))) f.seeds = static_cast<int>(*v);
-  } else {
-    r.error(key + ".seeds", ErrorKind::missing_key, "required: how many seeds (episodes per method)", &node);
+  if (f.type != FamilyType::fixed) {
+    if (const YAML::Node n = node["seeds"]) {
+      if (const auto v = r.integer(n, key + ".seeds", Range::closed(1, 1e6))) f.seeds = static_cast<int>(*v);
+    } else {
+      r.error(key + ".seeds", ErrorKind::missing_key, "required: how many seeds (episodes per method)", &node);
+    }
   }
-  if (node["difficulty"] && node[info.difficulty])
+  if (!info.difficulty.empty() && node["difficulty"] && node[info.difficulty])
     r.error(key + ".difficulty", ErrorKind::infeasible, "give either difficulty or " + info.difficulty + " (the same knob)", &node);
   for (const FamilyKnob& k : info.knobs) {
     const bool is_difficulty = k.name == info.difficulty;
@@ -222,8 +294,27 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
     const std::string kkey = key + "." + (direct ? k.name : std::string("difficulty"));
     if (const auto v = r.number(n, kkey, k.range)) f.knobs[k.name] = *v;
   }
-  for (const auto& [knob, reason] : family_knob_problems(f)) r.error(key + "." + knob, ErrorKind::infeasible, reason, &node);
+  read_family_files(r, node, key, base_dir, *suite, &f);
+  for (const auto& [knob, reason] : family_knob_problems(f, suite->formation_radius))
+    r.error(key + "." + knob, ErrorKind::infeasible, reason, &node);
   suite->families.push_back(std::move(f));
+}
+
+/// r_r of the base scenario with the suite's `set:` (the built-in families
+/// scale by it); a base that does not load is reported here.
+void read_formation_radius(SuiteReader& r, const StrategyRegistry& registry, Suite* suite) {
+  suite->formation_radius = 0.2995;  // the paper's, to go on checking the rest of the file
+  if (suite->base_yaml.empty()) return;
+  LoadOptions o;
+  o.overrides = suite->sets;
+  o.check_reference = false;
+  try {
+    suite->formation_radius = start_formation_radius(load_scenario_text(suite->base_yaml, suite->base_source, registry, o));
+  } catch (const ScenarioError& e) {
+    for (const ScenarioIssue& issue : e.issues())
+      r.error(issue.key.empty() ? "base_scenario" : issue.key, issue.kind,
+              issue.reason + " (in the base scenario " + issue.file + " with the suite's set:)");
+  }
 }
 
 void read_base(SuiteReader& r, const YAML::Node& root, const std::string& base_dir, Suite* suite) {
@@ -266,16 +357,36 @@ void check_unique(SuiteReader& r, const std::vector<Spec>& specs, const std::str
   }
 }
 
-/// Loads every method on each family's first seed; a problem is reported
-/// against the suite, under the method's reference where it lies there.
+/// Loads every method on each family's first seed with a possible world; a
+/// problem is reported against the suite, under the method's reference where
+/// it lies there. A method's own refusal of a world (its set-up check) is
+/// left to the run, where it counts against the method. A fixed family's
+/// files are read for malformed content (anything but an impossible world).
 void check_episodes(SuiteReader& r, const Suite& suite, const StrategyRegistry& registry) {
   for (std::size_t j = 0; j < suite.families.size(); ++j) {
     const FamilySpec& f = suite.families[j];
-    const FamilyWorld world = generate_family(f, episode_seed(suite.seed, f.name, 0));
+    if (f.type == FamilyType::fixed) {
+      for (std::size_t k = 0; k < f.scenario_texts.size(); ++k) {
+        LoadOptions o;
+        o.overrides = suite.sets;
+        o.check_reference = false;
+        try {
+          (void)load_scenario_text(f.scenario_texts[k], f.scenario_files[k], registry, o);
+        } catch (const ScenarioError& e) {
+          for (const ScenarioIssue& issue : e.issues())
+            if (issue.kind != ErrorKind::infeasible)
+              r.error("families[" + std::to_string(j) + "].scenarios[" + std::to_string(k) + "]", issue.kind,
+                      issue.message());
+        }
+      }
+    }
+    const FamilyWorld world = episode_world(suite, static_cast<int>(j), 0, registry);
+    if (!world.valid) continue;  // reported as world_invalid when it runs
     for (std::size_t i = 0; i < suite.methods.size(); ++i) {
       const std::string label = "method '" + suite.methods[i].name + "' on family '" + f.name + "', seed 0";
       try {
-        (void)episode_scenario(suite, static_cast<int>(i), world, 1, registry, suite.base_source);
+        (void)episode_scenario(suite, static_cast<int>(i), world, 1, registry, episode_label(suite, static_cast<int>(j), 0, world),
+                               false);
       } catch (const ScenarioError& e) {
         for (const ScenarioIssue& issue : e.issues()) {
           std::string key = issue.key;
@@ -311,7 +422,8 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
   suite.file = file_name;
   suite.name = fs::path(file_name).stem().string();
   r.check_map(root, "", {"name", "description", "seed", "reproducible", "jobs", "plot_seeds", "path_every",
-                         "base_scenario", "base", "set", "methods", "families"});
+                         "base_scenario", "base", "set", "methods", "families", "safety_distance", "world_clearance",
+                         "world_redraws", "world_cell"});
   if (const YAML::Node n = root["name"]) {
     if (const auto v = r.text(n, "name")) {
       suite.name = *v;
@@ -329,9 +441,21 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
     if (const auto v = r.integer(n, "plot_seeds", Range::closed(0, 1e6))) suite.plot_seeds = static_cast<int>(*v);
   if (const YAML::Node n = root["path_every"])
     if (const auto v = r.number(n, "path_every", Range::positive())) suite.path_every = *v;
+  if (const YAML::Node n = root["safety_distance"])
+    if (const auto v = r.number(n, "safety_distance", Range::non_negative())) suite.safety_distance = *v;
+  if (const YAML::Node n = root["world_clearance"])
+    if (const auto v = r.number(n, "world_clearance", Range::non_negative())) suite.world_clearance = *v;
+  if (const YAML::Node n = root["world_redraws"])
+    if (const auto v = r.integer(n, "world_redraws", Range::closed(0, 1000))) suite.world_redraws = static_cast<int>(*v);
+  if (const YAML::Node n = root["world_cell"])
+    if (const auto v = r.number(n, "world_cell", Range::non_negative())) suite.world_cell = *v;
   read_base(r, root, base_dir, &suite);
   if (const YAML::Node n = root["set"]) suite.sets = r.overrides(n, "set");
   suite.sets.insert(suite.sets.end(), options.scenario_overrides.begin(), options.scenario_overrides.end());
+  suite.cli_overrides = options.overrides;
+  suite.cli_scenario_overrides = options.scenario_overrides;
+  suite.cli_seeds = options.seeds;
+  read_formation_radius(r, registry, &suite);
   const YAML::Node methods = root["methods"];
   if (!methods || !methods.IsSequence() || methods.size() == 0) {
     r.error("methods", methods ? ErrorKind::wrong_type : ErrorKind::missing_key,
@@ -346,10 +470,11 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
             "required: a non-empty list of families [{type, seeds, knobs...}]", families ? &families : &root);
   } else {
     for (std::size_t i = 0; i < families.size(); ++i)
-      read_family(r, families[i], "families[" + std::to_string(i) + "]", &suite);
+      read_family(r, families[i], "families[" + std::to_string(i) + "]", base_dir, &suite);
   }
   if (options.seeds > 0)
-    for (FamilySpec& f : suite.families) f.seeds = options.seeds;
+    for (FamilySpec& f : suite.families)
+      if (f.type != FamilyType::fixed) f.seeds = options.seeds;  // a fixed family has one seed per file
   check_unique(r, suite.methods, "methods");
   check_unique(r, suite.families, "families");
   // Episodes are only tried on a suite whose own keys are sound.

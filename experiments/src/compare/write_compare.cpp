@@ -40,18 +40,21 @@ void write_paths(const fs::path& dir, const Suite& suite, const SuiteResults& re
 
 }  // namespace
 
-void draw_compare_figures(const fs::path& dir) {
-  run_figure_script("plot_compare.py", "LCFORM_COMPARE_PLOT_SCRIPT", dir);
+void draw_compare_figures(const fs::path& dir, const std::string& format) {
+  run_figure_script("plot_compare.py", "LCFORM_COMPARE_PLOT_SCRIPT", dir, {"--format", format});
 }
 
 void write_compare(const fs::path& dir, const Suite& suite, const SuiteResults& results,
                    const CompareWriteOptions& options) {
   write_folder_atomically(dir, [&](const fs::path& staging) {
     write_text_file(staging / "results.csv", results_csv(suite, results));
+    write_text_file(staging / "formation_errors.csv", formation_errors_csv(suite, results));
+    write_text_file(staging / "stats.csv", stats_csv(suite, results));
     write_text_file(staging / "report.md", report_markdown(suite, results));
+    write_text_file(staging / "tables.tex", tables_tex(suite, results));
     write_text_file(staging / "benchmark.log", benchmark_log(suite, results));
     write_paths(staging / "paths", suite, results);
-    if (options.figures) draw_compare_figures(staging);
+    if (options.figures) draw_compare_figures(staging, options.format);
   });
 }
 

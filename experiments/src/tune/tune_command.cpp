@@ -26,6 +26,7 @@ struct TuneArgs {
   std::string params;  // --params FILE: scenario overrides for every training and test scenario
   int jobs = -1;       // --jobs: scenarios evaluated in parallel (-1: the file's backend.threads)
   bool figures = true;
+  std::string format = "png";  // of cost.<format>
   bool quiet = false;
 };
 
@@ -69,13 +70,14 @@ int tune_command(const TuneArgs& args) {
   }
   if (!args.quiet) std::cerr << "\n";
   try {
-    write_tuning_outputs(dir, problem, result, args.figures);
+    write_tuning_outputs(dir, problem, result, args.figures, args.format);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
   }
   if (!args.quiet) std::cout << tuning_brief_report(problem, result) << "  wrote " << dir << "/ (tuned.yaml, report.json, history.csv, scenarios/"
-                             << (args.figures ? ", cost.png" : "") << ")\n";
+                             << (args.figures ? ", cost." + args.format : std::string()) << ")
+";
   return 0;
 }
 
@@ -92,6 +94,7 @@ void add_tune_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--jobs,-j", args->jobs, "Scenarios evaluated in parallel (0: every core; default: backend.threads)")
       ->check(CLI::Range(0, 4096));
   cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw cost.png");
+  cmd->add_option("--format", args->format, "Figure format: png, pdf or svg")->check(CLI::IsMember({"png", "pdf", "svg"}));
   cmd->add_flag("--quiet,-q", args->quiet, "No progress line, no report on success");
   cmd->callback([args, exit_code] { *exit_code = tune_command(*args); });
 }

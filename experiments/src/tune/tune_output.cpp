@@ -233,7 +233,8 @@ std::string tuning_brief_report(const TuningProblem& problem, const TuningResult
   return s.str();
 }
 
-void write_tuning_outputs(const fs::path& dir, const TuningProblem& problem, const TuningResult& result, bool figures) {
+void write_tuning_outputs(const fs::path& dir, const TuningProblem& problem, const TuningResult& result, bool figures,
+                          const std::string& format) {
   write_folder_atomically(dir, [&](const fs::path& staging) {
     write_text_file(staging / "tuned.yaml", tuned_yaml(problem, result));
     write_text_file(staging / "report.json", tuning_report_json(problem, result));
@@ -242,7 +243,7 @@ void write_tuning_outputs(const fs::path& dir, const TuningProblem& problem, con
     for (const auto& [set, which] : {std::pair{problem.train.get(), "train"}, std::pair{problem.test.get(), "test"}})
       for (std::size_t i = 0; i < set->size(); ++i)
         write_text_file(staging / resolved_path(which, i), write_scenario_yaml(set->members()[i].scenario));
-    if (figures) run_figure_script("plot_tuning.py", "LCFORM_TUNING_PLOT_SCRIPT", staging);
+    if (figures) run_figure_script("plot_tuning.py", "LCFORM_TUNING_PLOT_SCRIPT", staging, {"--format", format});
   });
 }
 

@@ -20,6 +20,6 @@ std::string tuning_brief_report(const tuning::TuningProblem& problem, const tuni
 
 /// Writes every output into `dir` through a staging folder beside it.
 void write_tuning_outputs(const std::filesystem::path& dir, const tuning::TuningProblem& problem,
-                          const tuning::TuningResult& result, bool figures);
+                          const tuning::TuningResult& result, bool figures, const std::string& format = "png");
 
 }  // namespace lcform::experiments

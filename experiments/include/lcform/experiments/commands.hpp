@@ -19,12 +19,15 @@ struct RunArgs {
   std::optional<std::uint64_t> seed;
   bool figures = true;
   bool quiet = false;
+  std::string format = "png";       // --format png|pdf|svg
+  bool animate = false;             // --animate: also animation.mp4 (or .gif with --gif)
+  bool gif = false;
 };
 
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
 int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,
                      const std::string& params = "");
-int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err);
+int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err, const std::string& format = "png");
 int list_command(std::ostream& out);
 
 }  // namespace lcform::experiments

@@ -26,15 +26,23 @@ struct MethodSpec {
   std::vector<Override> sets;        // applied to each of its scenarios after the family's world
 };
 
-enum class FamilyType { single_obstacle, disc_field, corridor, u_trap };
+/// The family types. To add one: a value here, its entry (description,
+/// knobs, defaults) in families.cpp's table, a case in generate_family, and
+/// its world function in a families_*.cpp file of its own (README of the suites).
+enum class FamilyType { single_obstacle, disc_field, corridor, u_trap, fixed, perturbed };
 
 /// One scenario family: a generator of worlds from a seed, its knobs and how
 /// many seeds it draws.
 struct FamilySpec {
   std::string name;                  // unique; defaults to the type's name
   FamilyType type = FamilyType::single_obstacle;
-  int seeds = 1;                     // episodes per method
+  int seeds = 1;                     // episodes per method (fixed: one per file)
   std::map<std::string, double> knobs;  // every knob of the type, defaults filled in (file units)
+  /// fixed: the scenario files, one episode each; perturbed: its base scenario
+  /// (the suite's base unless the family names its own). Paths as resolved
+  /// from the suite file's folder, and the files' texts.
+  std::vector<std::string> scenario_files;
+  std::vector<std::string> scenario_texts;
 };
 
 struct Suite {
@@ -53,6 +61,25 @@ struct Suite {
   std::vector<Override> sets;        // applied to every scenario before the family's world
   std::vector<MethodSpec> methods;
   std::vector<FamilySpec> families;
+  /// Danger zone: a frame counts towards danger_time_share when any robot's
+  /// footprint is closer than this to an obstacle or another robot [m].
+  double safety_distance = 0.05;
+  /// World validity: the formation's disc (formation radius at the start)
+  /// inflated by this must be able to go from start to target [m].
+  double world_clearance = 0.05;
+  /// An impossible world is drawn again from the episode seed this many
+  /// times at most before the episode is reported as world_invalid.
+  int world_redraws = 20;
+  /// Cell of the reachability grid [m]; 0: (formation radius + world_clearance) / 8.
+  double world_cell = 0.0;
+  /// r_r of the base scenario (with the suite's `set:`) at the start [m]: the
+  /// built-in families' clear zones and gaps are multiples of it.
+  double formation_radius = 0.0;
+  /// The command-line changes the suite was loaded with (to name the command
+  /// that reruns one episode).
+  std::vector<Override> cli_overrides;
+  std::vector<Override> cli_scenario_overrides;
+  int cli_seeds = 0;
 };
 
 /// What the command line changes in a suite before it is checked.

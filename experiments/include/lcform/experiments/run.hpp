@@ -21,6 +21,7 @@ struct RunResult {
   std::string resolved_yaml;             // scenario.resolved.yaml
   std::string scenario_hash;             // FNV-1a of resolved_yaml
   std::string trajectory_hash;           // trajectory_hash(*recorder)
+  double p99_step_time = 0.0;            // [s] 99th percentile of the per-step compute time (as mean_step_time)
 };
 
 /// FNV-1a 64 (16 hex digits) over the IEEE-754 bit patterns, as little-endian
@@ -33,7 +34,10 @@ std::string trajectory_hash(const Recorder& recorder);
 RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry);
 
 struct WriteOptions {
-  bool figures = true;  // draw the PNG figures (needs python3 with matplotlib)
+  bool figures = true;          // draw the figures (needs python3 with matplotlib)
+  std::string format = "png";   // png, pdf or svg
+  bool animate = false;         // also animation.mp4 (ffmpeg), or with `gif` animation.gif
+  bool gif = false;
 };
 
 /// Writes every output of `run` into `dir`: first into a staging folder next
@@ -41,9 +45,18 @@ struct WriteOptions {
 /// as it was. Throws std::runtime_error naming what failed.
 void write_run(const std::filesystem::path& dir, const RunResult& run, const WriteOptions& options);
 
-/// Draws the figures of the run in `run_dir` into `run_dir` (lcform plot).
-/// Throws std::runtime_error if the plotting script fails.
-void draw_figures(const std::filesystem::path& run_dir);
+/// Draws the figures of the run in `run_dir` into `run_dir` (lcform plot), in
+/// `format` (png, pdf or svg). Throws std::runtime_error if the script fails.
+void draw_figures(const std::filesystem::path& run_dir, const std::string& format = "png");
+
+/// Renders the run in `run_dir` as a video into `file` (experiments/plot/animate.py:
+/// an MP4 through ffmpeg, or a GIF), directly (callers make it all or nothing).
+void draw_animation(const std::filesystem::path& run_dir, const std::filesystem::path& file, bool gif, int fps = 20);
+
+/// `lcform animate`: draw_animation into `file` (default RUN_DIR/animation.mp4
+/// or .gif) through a staging file, so `file` is complete or left as it was.
+std::filesystem::path animate_run(const std::filesystem::path& run_dir, const std::filesystem::path& file, bool gif,
+                                  int fps = 20);
 
 /// The summary as JSON text (summary.json).
 std::string summary_json(const RunResult& run);

@@ -1,0 +1,282 @@
+#!/usr/bin/python3
+"""A video of one lcform run directory.
+
+Usage:
+    /usr/bin/python3 experiments/plot/animate.py RUN_DIR --out FILE [--gif] [--fps N]
+
+Reads RUN_DIR/{trajectory.csv, leader.csv, summary.json} and writes FILE:
+an H.264 MP4 (ffmpeg, libx264), or with --gif a GIF (ffmpeg's palette
+filters). Simulated time runs at real speed: frame k shows the recorded
+frame nearest to t0 + k / fps. Each frame shows every robot's footprint and
+heading, its trail so far, the reference point and its trail, the
+obstacles, the avoidance circles (the limit cycle's r_v about every
+covering disc; those of the active obstacle highlighted), the target and
+the time with the reference's mode.
+
+Speed: the static picture is drawn once and each frame only redraws the
+moving artists onto a copy of it (matplotlib blitting); the raw RGBA frames
+go through a pipe to one single-threaded ffmpeg. Only the Python standard
+library, numpy, matplotlib (Agg) and Debian's ffmpeg are used.
+Exit status: 0 on success, 2 when an input file is missing or malformed or
+ffmpeg fails.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+WIDTH, HEIGHT, DPI = 8.0, 6.0, 100   # 800 x 600 pixels (even, for yuv420p)
+GIF_WIDTH = 640                      # pixels
+
+
+class InputError(Exception):
+    """An input is missing or malformed, or ffmpeg failed; the message says which."""
+
+
+def read_columns(path, columns, text=()):
+    if not os.path.isfile(path):
+        raise InputError("%s: file not found" % path)
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise InputError("%s: empty file" % path)
+        missing = [c for c in columns if c not in header]
+        if missing:
+            raise InputError("%s: lacks column(s) %s" % (path, ", ".join(missing)))
+        idx = [header.index(c) for c in columns]
+        rows = [[r[i] for i in idx] for r in reader if r]
+    out = {}
+    for j, c in enumerate(columns):
+        values = [r[j] for r in rows]
+        if c in text:
+            out[c] = np.array(values, dtype=str)
+        else:
+            try:
+                out[c] = np.array(values, dtype=float)
+            except ValueError:
+                raise InputError("%s: column %s is not numeric" % (path, c))
+    return out
+
+
+def read_run(run_dir):
+    try:
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as exc:
+        raise InputError("%s: %s" % (os.path.join(run_dir, "summary.json"), exc))
+    traj = read_columns(os.path.join(run_dir, "trajectory.csv"), ["t", "robot", "x", "y", "theta"], {"robot"})
+    leader = read_columns(os.path.join(run_dir, "leader.csv"), ["t", "x_r", "y_r", "mode", "obstacle"], {"mode"})
+    robots = [r["name"] for r in summary.get("robots", [])]
+    if not robots or len(traj["t"]) == 0:
+        raise InputError("%s: no robots or no trajectory rows" % run_dir)
+    n = len(robots)
+    if len(traj["t"]) % n:
+        raise InputError("%s: trajectory.csv rows are not a whole number of frames of %d robots" % (run_dir, n))
+    frames = len(traj["t"]) // n
+    shape = (frames, n)
+    return {
+        "summary": summary,
+        "robots": robots,
+        "radius": [float(r.get("radius") or 0.05) for r in summary["robots"]],
+        "t": traj["t"].reshape(shape)[:, 0],
+        "x": traj["x"].reshape(shape),
+        "y": traj["y"].reshape(shape),
+        "theta": traj["theta"].reshape(shape),
+        "ref_t": leader["t"],
+        "ref_x": leader["x_r"],
+        "ref_y": leader["y_r"],
+        "mode": leader["mode"],
+        "active": leader["obstacle"].astype(int),
+    }
+
+
+def extent(run):
+    world = run["summary"].get("world", {})
+    xs = [run["x"].min(), run["x"].max(), run["ref_x"].min(), run["ref_x"].max()]
+    ys = [run["y"].min(), run["y"].max(), run["ref_y"].min(), run["ref_y"].max()]
+    for o in world.get("obstacles", []):
+        c, r = o["center"], o["radius"]
+        xs += [c[0] - r, c[0] + r]
+        ys += [c[1] - r, c[1] + r]
+    if world.get("target"):
+        xs.append(world["target"][0])
+        ys.append(world["target"][1])
+    pad = 0.3 + 2.0 * max(run["radius"])
+    x0, x1, y0, y1 = min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
+    # keep the figure's aspect ratio with equal axes
+    want = (WIDTH * 0.92) / (HEIGHT * 0.86)
+    w, h = x1 - x0, y1 - y0
+    if w / h < want:
+        grow = (h * want - w) / 2
+        x0, x1 = x0 - grow, x1 + grow
+    else:
+        grow = (w / want - h) / 2
+        y0, y1 = y0 - grow, y1 + grow
+    return x0, x1, y0, y1
+
+
+def ffmpeg_command(out, fps, gif, size):
+    base = ["ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba",
+            "-s", "%dx%d" % size, "-r", str(fps), "-i", "-", "-threads", "1"]
+    if gif:
+        # Lossless intermediate; the palette passes run on it afterwards.
+        return base + ["-c:v", "libx264rgb", "-preset", "ultrafast", "-qp", "0", out]
+    return base + ["-c:v", "libx264", "-preset", "veryfast", "-crf", "23", "-pix_fmt", "yuv420p",
+                   "-movflags", "+faststart", "-f", "mp4", out]
+
+
+def run_ffmpeg(args):
+    proc = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    if proc.returncode != 0:
+        raise InputError("ffmpeg failed: %s" % proc.stderr.decode(errors="replace").strip())
+
+
+def animate(run, out, fps, gif):
+    summary = run["summary"]
+    world = summary.get("world", {})
+    fig = plt.figure(figsize=(WIDTH, HEIGHT), dpi=DPI)
+    ax = fig.add_axes([0.07, 0.08, 0.9, 0.86])
+    x0, x1, y0, y1 = extent(run)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.set_title("%s: %s" % (summary.get("scenario", {}).get("name", "?"),
+                             summary.get("outcome", {}).get("status", "?")), fontsize=10)
+    # Static: obstacles, every avoidance circle (thin), the target.
+    for o in world.get("obstacles", []):
+        if o.get("points"):
+            ax.add_patch(Polygon(o["points"], closed=True, facecolor="0.55", edgecolor="0.3", zorder=1))
+        else:
+            ax.add_patch(Circle(o["center"], o["radius"], facecolor="0.55", edgecolor="0.3", zorder=1))
+    circles = world.get("avoidance_circles") or []
+    names = [o["name"] for o in world.get("obstacles", [])]
+    for c in circles:
+        ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.6", ls="--", lw=0.7, zorder=1))
+    if world.get("target"):
+        ax.plot([world["target"][0]], [world["target"][1]], "*", color="darkgoldenrod", ms=14, mec="k", mew=0.5)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    n = len(run["robots"])
+    # Moving artists, drawn over the cached background each frame.
+    trails = [ax.plot([], [], color=colours[i % len(colours)], lw=2.0 if i == 0 else 1.1, zorder=3,
+                      animated=True)[0] for i in range(n)]
+    ref_trail = ax.plot([], [], "k--", lw=0.9, zorder=3, animated=True)[0]
+    ref_point = ax.plot([], [], "o", color="k", ms=4, zorder=6, animated=True)[0]
+    bodies = [Circle((0, 0), run["radius"][i], facecolor=colours[i % len(colours)], edgecolor="k", lw=0.6,
+                     alpha=0.75, zorder=5, animated=True) for i in range(n)]
+    for b in bodies:
+        ax.add_patch(b)
+    headings = [ax.plot([], [], color="k", lw=1.2, zorder=6, animated=True)[0] for _ in range(n)]
+    active = [Circle(c["center"], c["r_v"], fill=False, edgecolor="tab:orange", lw=1.6, zorder=2, animated=True)
+              for c in circles]
+    for a in active:
+        ax.add_patch(a)
+    clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=10, zorder=7,
+                    bbox=dict(facecolor="white", alpha=0.8, lw=0), animated=True)
+    moving = trails + [ref_trail, ref_point] + bodies + headings + active + [clock]
+    # Legend once, in the static picture.
+    ax.plot([], [], "k--", lw=0.9, label="reference")
+    ax.plot([], [], ls="--", color="0.6", lw=0.7, label="avoidance circles $r_v$")
+    ax.plot([], [], color="tab:orange", lw=1.6, label="active $r_v$")
+    for i, name in enumerate(run["robots"]):
+        ax.plot([], [], color=colours[i % len(colours)], lw=2, label=name)
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
+
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    size = canvas.get_width_height()
+    t = run["t"]
+    times = np.arange(t[0], t[-1] + 1e-9, 1.0 / fps)
+    frame_of = np.clip(np.searchsorted(t, times), 0, len(t) - 1)
+    ref_of = np.clip(np.searchsorted(run["ref_t"], times), 0, len(run["ref_t"]) - 1)
+    # Trails are thinned to at most ~4 points per video frame, whatever the step.
+    stride = max(1, int(len(t) / max(1, len(times)) / 4))
+
+    target = out if not gif else os.path.join(tempfile.mkdtemp(prefix="lcform-gif-"), "frames.mkv")
+    proc = subprocess.Popen(ffmpeg_command(target, fps, gif, size), stdin=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        for f, k in enumerate(frame_of):
+            canvas.restore_region(background)
+            for i in range(n):
+                trails[i].set_data(run["x"][:k + 1:stride, i], run["y"][:k + 1:stride, i])
+                x, y, th = run["x"][k, i], run["y"][k, i], run["theta"][k, i]
+                bodies[i].center = (x, y)
+                r = run["radius"][i]
+                headings[i].set_data([x, x + 1.8 * r * math.cos(th)], [y, y + 1.8 * r * math.sin(th)])
+            kr = int(ref_of[f])
+            ref_trail.set_data(run["ref_x"][:kr + 1:stride], run["ref_y"][:kr + 1:stride])
+            ref_point.set_data([run["ref_x"][kr]], [run["ref_y"][kr]])
+            act = run["active"][kr]
+            act_name = names[act] if 0 <= act < len(names) else None
+            for c, a in zip(circles, active):
+                a.set_visible(act_name is not None and c["obstacle"] == act_name)
+            clock.set_text("t = %5.2f s   %s" % (t[k], run["mode"][kr]))
+            for a in moving:
+                ax.draw_artist(a)
+            proc.stdin.write(canvas.buffer_rgba())
+        proc.stdin.close()
+        err = proc.stderr.read()
+        if proc.wait() != 0:
+            raise InputError("ffmpeg failed: %s" % err.decode(errors="replace").strip())
+    except BrokenPipeError:
+        err = proc.stderr.read()
+        proc.wait()
+        raise InputError("ffmpeg failed: %s" % err.decode(errors="replace").strip())
+    finally:
+        plt.close(fig)
+    if gif:
+        folder = os.path.dirname(target)
+        try:
+            palette = os.path.join(folder, "palette.png")
+            scale = "fps=%d,scale=%d:-1:flags=lanczos" % (fps, GIF_WIDTH)
+            run_ffmpeg(["ffmpeg", "-y", "-loglevel", "error", "-threads", "1", "-i", target,
+                        "-vf", scale + ",palettegen=stats_mode=diff", palette])
+            run_ffmpeg(["ffmpeg", "-y", "-loglevel", "error", "-threads", "1", "-i", target, "-i", palette,
+                        "-lavfi", scale + " [v]; [v][1:v] paletteuse=dither=bayer:bayer_scale=4",
+                        "-loop", "0", "-f", "gif", out])
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+    return len(times)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Render one lcform run directory as a video.")
+    ap.add_argument("run_dir")
+    ap.add_argument("--out", required=True, help="the video file to write")
+    ap.add_argument("--gif", action="store_true", help="a GIF instead of an MP4")
+    ap.add_argument("--fps", type=int, default=20, help="frames per second (default 20)")
+    args = ap.parse_args(argv)
+    if shutil.which("ffmpeg") is None:
+        print("animate.py: error: ffmpeg not found (apt-get install ffmpeg)", file=sys.stderr)
+        return 2
+    try:
+        run = read_run(args.run_dir)
+        frames = animate(run, args.out, args.fps, args.gif)
+    except InputError as exc:
+        print("animate.py: error: %s" % exc, file=sys.stderr)
+        return 2
+    print("%s: %d frames at %d fps" % (args.out, frames, args.fps))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
