@@ -17,7 +17,7 @@ PACKAGES=(
   libceres-dev libnlopt-cxx-dev libompl-dev libfcl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libbenchmark-dev
-  python3-matplotlib python3-numpy ompl-demos
+  python3-matplotlib python3-numpy python3-scipy ffmpeg ompl-demos
   clang libclang-rt-14-dev
 )
 BUILD_DIR=${LCFORM_BUILD_DIR:-build}
