@@ -9,6 +9,7 @@ add_executable(lcform_bench
   bench_scale.cpp
   bench_run.cpp
   bench_tuning.cpp
+  bench_compare.cpp
   scale_scenarios.cpp)
 target_link_libraries(lcform_bench PRIVATE lcform_experiments benchmark::benchmark lcform_warnings)
 target_compile_definitions(lcform_bench PRIVATE LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -105,6 +105,18 @@ TEST(WorldValidity, GridFindsADoorWiderThanTheDiscAndNoneNarrower) {
   World wall;
   wall.obstacles.push_back(box("wall", {2.0, 0.0}, {0.2, 6.0}));
   EXPECT_EQ(disc_path_problem(wall, start, goal, 0.3, 0.04), DiscPathProblem::none);
+  // The closed room: two parts, the room's inside and the rest; component() and connected() agree.
+  const World closed = room(goal, 0.0);
+  const Vec2 both[] = {start, goal};
+  const FreeSpaceGrid parts(closed, both, radius, radius / 8);
+  EXPECT_FALSE(parts.connected(start, goal));
+  EXPECT_EQ(parts.components(), 2);
+  EXPECT_NE(parts.component(start), parts.component(goal));
+  EXPECT_GE(parts.component(goal), 0);
+  EXPECT_EQ(parts.component({goal.x - 0.7, goal.y}), -1);  // inside the left wall
+  EXPECT_FALSE(parts.connected(start, goal));               // the same once labelled
+  EXPECT_TRUE(parts.connected(start, {4.0, 1.14}));           // just above the room, inside the grid
+  EXPECT_FALSE(parts.connected(start, {0.0, 50.0}));          // outside the grid: not known free
   // The grid enlarges its cell rather than exceed its budget of cells.
   const Vec2 points[] = {start, goal};
   const FreeSpaceGrid coarse(wall, points, 0.3, 1e-4, 10000);

@@ -38,8 +38,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-WIDTH, HEIGHT, DPI = 8.0, 6.0, 100   # 800 x 600 pixels (even, for yuv420p)
-GIF_WIDTH = 640                      # pixels
+WIDTH, HEIGHT = 8.0, 6.0             # inches
+DPI, GIF_DPI = 100, 80               # MP4 800 x 600 pixels (even, for yuv420p), GIF 640 x 480
 
 
 class InputError(Exception):
@@ -149,7 +149,7 @@ def run_ffmpeg(args):
 def animate(run, out, fps, gif):
     summary = run["summary"]
     world = summary.get("world", {})
-    fig = plt.figure(figsize=(WIDTH, HEIGHT), dpi=DPI)
+    fig = plt.figure(figsize=(WIDTH, HEIGHT), dpi=GIF_DPI if gif else DPI)
     ax = fig.add_axes([0.07, 0.08, 0.9, 0.86])
     x0, x1, y0, y1 = extent(run)
     ax.set_xlim(x0, x1)
@@ -184,7 +184,7 @@ def animate(run, out, fps, gif):
     for b in bodies:
         ax.add_patch(b)
     headings = [ax.plot([], [], color="k", lw=1.2, zorder=6, animated=True)[0] for _ in range(n)]
-    active = [Circle(c["center"], c["r_v"], fill=False, edgecolor="tab:orange", lw=1.6, zorder=2, animated=True)
+    active = [Circle(c["center"], c["r_v"], fill=False, edgecolor="crimson", lw=1.6, zorder=2, animated=True)
               for c in circles]
     for a in active:
         ax.add_patch(a)
@@ -194,7 +194,7 @@ def animate(run, out, fps, gif):
     # Legend once, in the static picture.
     ax.plot([], [], "k--", lw=0.9, label="reference")
     ax.plot([], [], ls="--", color="0.6", lw=0.7, label="avoidance circles $r_v$")
-    ax.plot([], [], color="tab:orange", lw=1.6, label="active $r_v$")
+    ax.plot([], [], color="crimson", lw=1.6, label="active $r_v$")
     for i, name in enumerate(run["robots"]):
         ax.plot([], [], color=colours[i % len(colours)], lw=2, label=name)
     ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
@@ -246,12 +246,12 @@ def animate(run, out, fps, gif):
     if gif:
         folder = os.path.dirname(target)
         try:
+            # The palette from every 8th frame (the picture changes little between frames).
             palette = os.path.join(folder, "palette.png")
-            scale = "fps=%d,scale=%d:-1:flags=lanczos" % (fps, GIF_WIDTH)
             run_ffmpeg(["ffmpeg", "-y", "-loglevel", "error", "-threads", "1", "-i", target,
-                        "-vf", scale + ",palettegen=stats_mode=diff", palette])
+                        "-vf", r"select=not(mod(n\,8)),palettegen=stats_mode=diff", palette])
             run_ffmpeg(["ffmpeg", "-y", "-loglevel", "error", "-threads", "1", "-i", target, "-i", palette,
-                        "-lavfi", scale + " [v]; [v][1:v] paletteuse=dither=bayer:bayer_scale=4",
+                        "-lavfi", "[0:v][1:v] paletteuse=dither=bayer:bayer_scale=4",
                         "-loop", "0", "-f", "gif", out])
         finally:
             shutil.rmtree(folder, ignore_errors=True)

@@ -412,6 +412,9 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
     if not pairs:
         pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
     seg_lines, tick_lines = [], []
+    time_labels = []
+    span = max(float(np.ptp(traj["x"])), float(np.ptp(traj["y"])), 1e-9)
+    label_gap = 0.04 * span  # [m] about a label's width at this scale
     for ts in times:
         pos = {}
         for n in names:
@@ -431,9 +434,21 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
             tick_lines.append([(x, y), (x + 1.6 * r * math.cos(th),
                                         y + 1.6 * r * math.sin(th))])
         lx, ly, _ = pos[lead_name] if lead_name in pos else pos[names[0]]
-        ax.annotate("%gs" % round(ts - t0 if abs(t0) > 1e-9 else ts, 2),
-                    (lx, ly), xytext=(6, 6), textcoords="offset points",
-                    fontsize=7, color="0.2", zorder=7)
+        stamp = round(ts - t0 if abs(t0) > 1e-9 else ts, 2)
+        # A leader standing still (stuck, arrived) would stack its time
+        # labels: snapshots closer than a label's size share one, "a-b s".
+        near = [lab for lab in time_labels
+                if math.hypot(lab["x"] - lx, lab["y"] - ly) < label_gap]
+        if near:
+            lab = near[0]
+            lab["last"] = stamp
+            lab["text"].set_text("%g-%gs" % (lab["first"], stamp))
+        else:
+            text = ax.annotate("%gs" % stamp, (lx, ly), xytext=(6, 6),
+                               textcoords="offset points", fontsize=7,
+                               color="0.2", zorder=7)
+            time_labels.append({"x": lx, "y": ly, "first": stamp,
+                                "last": stamp, "text": text})
     ax.add_collection(LineCollection(seg_lines, colors="0.25", linewidths=0.7,
                                      zorder=5,
                                      label="formation snapshot"))

@@ -17,7 +17,9 @@
 // of cells is free and connected and a path that goes round everything is
 // found too. Obstacles are rasterised one by one over their own inflated
 // bounding boxes, so the cost grows with the area they cover, not with the
-// number of obstacles times the cells.
+// number of obstacles times the cells; connected() searches from one point
+// until it meets the other, and the labels of every part are computed only
+// when component() or label() first asks for them.
 // Units: metres.
 #pragma once
 
@@ -40,7 +42,7 @@ class FreeSpaceGrid {
                 std::int64_t max_cells = std::int64_t{1} << 22);
 
   /// The free cell holding p (false outside the grid or on a blocked cell).
-  bool free(Vec2 p) const { return component(p) >= 0; }
+  bool free(Vec2 p) const;
   /// The connected part (8-neighbours) of the free cell holding p; -1 if none.
   int component(Vec2 p) const;
   /// Whether a and b lie in one connected part of the free space.
@@ -50,19 +52,22 @@ class FreeSpaceGrid {
   Vec2 origin() const { return origin_; }  // lower-left corner of cell (0, 0) [m]
   int nx() const { return nx_; }
   int ny() const { return ny_; }
-  int components() const { return components_; }
+  /// How many connected parts the free space has.
+  int components() const;
   /// Centre of cell (ix, iy) [m].
   Vec2 centre(int ix, int iy) const { return {origin_.x + (ix + 0.5) * cell_, origin_.y + (iy + 0.5) * cell_}; }
   /// The part of cell (ix, iy), -1 for a blocked cell.
-  int label(int ix, int iy) const { return labels_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + ix]; }
+  int label(int ix, int iy) const;
 
  private:
   int index_of(Vec2 p) const;  // -1 outside
+  void label_all() const;
   double cell_ = 0.0;
   Vec2 origin_;
   int nx_ = 0, ny_ = 0;
-  int components_ = 0;
-  std::vector<int> labels_;  // per cell, row-major from the lower-left
+  std::vector<char> blocked_;         // per cell, row-major from the lower-left
+  mutable std::vector<int> labels_;   // per cell; empty until first asked for
+  mutable int components_ = 0;
 };
 
 /// Why a disc cannot go from start to goal (none: it can).

@@ -45,8 +45,9 @@ struct PathQuality {
   std::optional<double> danger_time_share;  // share of frames with any robot closer than safety_distance [0, 1]
 };
 
-/// Below this |v| [m/s] a frame does not count as moving (curvature, cusps).
-inline constexpr double kMovingSpeed = 1e-3;
+/// Below this |v| [m/s] a frame does not count as moving (curvature, cusps): a
+/// robot slower than 1 cm/s is taken as turning on the spot.
+inline constexpr double kMovingSpeed = 0.01;
 
 /// The path quality of a recorded run; `safety_distance` [m] bounds the danger zone.
 PathQuality path_quality(const Recorder& recorder, double safety_distance);
