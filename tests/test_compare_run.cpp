@@ -76,6 +76,16 @@ TEST(CompareRun, ResultsDoNotDependOnJobs) {
   const std::string a = without_timing(results_csv(suite, one));
   EXPECT_EQ(a, without_timing(results_csv(suite, two)));
   EXPECT_EQ(a, without_timing(results_csv(suite, three)));
+  // The other outputs too (report.md up to its section on the timing columns).
+  EXPECT_EQ(stats_csv(suite, one), stats_csv(suite, three));
+  EXPECT_EQ(tables_tex(suite, one), tables_tex(suite, three));
+  EXPECT_EQ(formation_errors_csv(suite, one), formation_errors_csv(suite, three));
+  const std::string report = report_markdown(suite, one);
+  const auto timing = report.find("## Compute time");
+  ASSERT_NE(timing, std::string::npos);
+  EXPECT_EQ(report.substr(0, timing), report_markdown(suite, three).substr(0, timing));
+  const auto failures = report.find("## Failures");
+  EXPECT_EQ(report.substr(failures), report_markdown(suite, three).substr(report_markdown(suite, three).find("## Failures")));
   for (std::size_t i = 0; i < one.episodes.size(); ++i) {
     EXPECT_EQ(one.episodes[i].path.size(), two.episodes[i].path.size());
     EXPECT_NE(one.episodes[i].status, RunStatus::invalid) << one.episodes[i].reason;

@@ -101,6 +101,45 @@ TEST(CompareSuite, BadMethodsAreNamed) {
   EXPECT_TRUE(has_issue(issues, "methods", ErrorKind::missing_key)) << dump(issues);
 }
 
+TEST(CompareSuite, TheUsersWorldsAndTheNewKeysAreChecked) {
+  // fixed: the files are read (relative to the suite file), one seed each; a
+  // missing file, `seeds:`, or a malformed file are errors of the suite.
+  auto issues = issues_of(kMethods + "families:\n  - {type: fixed, seeds: 2, scenarios: [../scenarios/paper.yaml, nosuch.yaml]}\n");
+  EXPECT_TRUE(has_issue(issues, "families[0].scenarios[1]", ErrorKind::io)) << dump(issues);
+  EXPECT_TRUE(has_issue(issues, "families[0].seeds", ErrorKind::infeasible)) << dump(issues);
+  issues = issues_of(kMethods + "families:\n  - {type: fixed}\n");
+  EXPECT_TRUE(has_issue(issues, "families[0].scenarios", ErrorKind::missing_key)) << dump(issues);
+  const fs::path dir = fs::path(LCFORM_BINARY_DIR) / "test-output" / "suite-fixed";
+  fs::create_directories(dir);
+  std::ofstream(dir / "typo.yaml") << "name: typo\nsimulaton: {dt: 0.01}\n";
+  issues = issues_of(kMethods + "families:\n  - {type: fixed, scenarios: [" + (dir / "typo.yaml").string() + "]}\n");
+  bool named = false;
+  for (const ScenarioIssue& i : issues)
+    named |= i.key == "families[0].scenarios[0]" && i.reason.find("simulaton") != std::string::npos;
+  EXPECT_TRUE(named) << dump(issues);
+  // perturbed: offsets are ranged; the base defaults to the suite's.
+  issues = issues_of(kMethods + "families:\n  - {type: perturbed, seeds: 2, obstacle_offset: -1, base_scenario: nosuch.yaml}\n");
+  EXPECT_TRUE(has_issue(issues, "families[0].obstacle_offset", ErrorKind::out_of_range)) << dump(issues);
+  EXPECT_TRUE(has_issue(issues, "families[0].base_scenario", ErrorKind::io)) << dump(issues);
+  const Suite ok = load(kMethods + "families:\n  - {type: fixed, scenarios: [../scenarios/paper.yaml, ../scenarios/paper_ccw.yaml]}\n"
+                        "  - {type: perturbed, seeds: 3, difficulty: 0.1}\n");
+  EXPECT_EQ(ok.families[0].seeds, 2);
+  EXPECT_DOUBLE_EQ(ok.families[1].knobs.at("obstacle_offset"), 0.1);
+  EXPECT_EQ(ok.families[1].scenario_texts.at(0), ok.base_yaml);
+  // The suite keys of the world check and the danger zone.
+  issues = issues_of("safety_distance: -0.1\nworld_clearance: x\nworld_redraws: 1.5\n" + kMethods +
+                     "families:\n  - {type: single_obstacle, seeds: 1}\n");
+  EXPECT_TRUE(has_issue(issues, "safety_distance", ErrorKind::out_of_range)) << dump(issues);
+  EXPECT_TRUE(has_issue(issues, "world_clearance", ErrorKind::wrong_type)) << dump(issues);
+  EXPECT_TRUE(has_issue(issues, "world_redraws", ErrorKind::wrong_type)) << dump(issues);
+  const Suite keys = load("safety_distance: 0.2\nworld_clearance: 0\nworld_redraws: 3\nworld_cell: 0.02\n" + kMethods +
+                          "families:\n  - {type: single_obstacle, seeds: 1}\n");
+  EXPECT_DOUBLE_EQ(keys.safety_distance, 0.2);
+  EXPECT_DOUBLE_EQ(keys.world_clearance, 0.0);
+  EXPECT_EQ(keys.world_redraws, 3);
+  EXPECT_DOUBLE_EQ(keys.world_cell, 0.02);
+}
+
 TEST(CompareSuite, ImpossibleFamiliesAndBadYamlAreRefused) {
   auto issues = issues_of(kMethods + "families:\n  - {type: corridor, seeds: 1, gap: 9}\n");
   EXPECT_TRUE(has_issue(issues, "families[0].gap", ErrorKind::infeasible)) << dump(issues);

@@ -128,10 +128,11 @@ def plot_success(rows, methods, families, out):
             k = sum(1 for r in cell if r["reached"] == "1")
             n = len(cell)
             lo, hi = wilson(k, n)
-            rate = k / n if n else 0.0
+            rate = k / n if n else 0.0  # no possible world: an empty bar
             rates.append(rate)
-            low.append(rate - lo)
-            high.append(hi - rate)
+            # Rounding may put the rate a hair outside its interval.
+            low.append(max(0.0, rate - lo) if n else 0.0)
+            high.append(max(0.0, hi - rate) if n else 0.0)
         ax.bar(x + (i - (len(methods) - 1) / 2) * width, rates, width, yerr=[low, high], capsize=3,
                color=colour[m], label=m)
     ax.set_xticks(x)

@@ -159,6 +159,7 @@ std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
   for (const FamilySpec& f : suite.families) {
     out << "family " << f.name << " (" << to_string(f.type) << ", " << f.seeds << " seeds):";
     for (const auto& [knob, value] : f.knobs) out << " " << knob << "=" << num(value);
+    for (const std::string& file : f.scenario_files) out << " " << (f.type == FamilyType::fixed ? "file=" : "base=") << file;
     out << "\n";
   }
   out << "|>>>\n";

@@ -11,7 +11,7 @@ namespace lcform::experiments {
 namespace {
 
 FamilyKnob length_knob() {
-  return {"length", "m", 6.0, Range::closed(2.0, 100.0), "distance from the start to the target along +x"};
+  return {"length", "m", 5.990, Range::closed(1.0, 100.0), "distance from the start to the target along +x", 20.0};
 }
 
 /// A knob whose default is `factor` times the formation radius r_f; `paper`
@@ -35,7 +35,7 @@ std::vector<FamilyInfo> make_infos() {
                    "density",
                    {length_knob(),
                     {"density", "1/m^2", 0.25, Range::closed(0.0, 10.0), "discs asked for per square metre of the band (length x width)"},
-                    {"width", "m", 3.0, Range::positive(), "full width of the band, centred on the line"},
+                    scaled_knob("width", 10.0, 2.995, Range::positive(), "full width of the band, centred on the line"),
                     {"radius_min", "m", 0.1, Range::positive(), "smallest disc radius"},
                     {"radius_max", "m", 0.25, Range::positive(), "largest disc radius"},
                     scaled_knob("min_gap", 2.0, 0.599, Range::non_negative(), "least surface-to-surface gap between two discs"),
@@ -47,9 +47,9 @@ std::vector<FamilyInfo> make_infos() {
                    {length_knob(),
                     scaled_knob("gap", 4.0, 1.198, Range::closed(0.05, 20.0), "width of the gap in the wall"),
                     {"thickness", "m", 0.2, Range::positive(), "thickness of the wall along the line"},
-                    {"half_span", "m", 3.0, Range::positive(), "the wall reaches this far on each side of the line"},
+                    scaled_knob("half_span", 10.0, 2.995, Range::positive(), "the wall reaches this far on each side of the line"),
                     {"wall_jitter", "m", 0.5, Range::non_negative(), "wall offset from the middle of the line, uniform in [-wall_jitter, wall_jitter]"},
-                    {"gap_offset", "m", 1.5, Range::non_negative(), "gap centre offset from the line, uniform in [-gap_offset, gap_offset] (the straight line is mostly blocked)"}}});
+                    scaled_knob("gap_offset", 5.0, 1.497, Range::non_negative(), "gap centre offset from the line, uniform in [-gap_offset, gap_offset] (the straight line is mostly blocked)")}});
   infos.push_back({FamilyType::u_trap,
                    "three boxes forming a U open towards the start, the target behind its base",
                    "depth",
@@ -57,7 +57,7 @@ std::vector<FamilyInfo> make_infos() {
                     {"depth", "m", 1.0, Range::closed(0.1, 20.0), "inner depth of the U along the line"},
                     scaled_knob("width", 4.0, 1.198, Range::closed(0.1, 20.0), "inner width of the U across the line"),
                     {"thickness", "m", 0.2, Range::positive(), "thickness of the three walls"},
-                    {"behind", "m", 1.5, Range::positive(), "distance from the outer face of the base to the target"},
+                    scaled_knob("behind", 5.0, 1.497, Range::positive(), "distance from the outer face of the base to the target"),
                     {"along", "m", 0.3, Range::non_negative(), "U offset along the line, uniform in [-along, along]"},
                     {"lateral", "m", 0.2, Range::non_negative(), "U centre offset from the line, uniform in [-lateral, lateral]"}}});
   FamilyInfo fixed{FamilyType::fixed,

@@ -132,6 +132,12 @@ void success_table(std::ostream& out, const Suite& suite, const SuiteResults& r)
     }
   }
   out << "\n";
+  int timeouts = 0;
+  for (const EpisodeResult& e : r.episodes) timeouts += (!e.world_invalid && e.status == RunStatus::timeout) ? 1 : 0;
+  if (timeouts > 0)
+    out << timeouts << " episode(s) ran out of simulation.duration (the base scenario's, or the suite's `set:`). "
+        << "The built-in families' length is 20 r_f (" << fixed(20.0 * suite.formation_radius, 2)
+        << " m here): a larger formation needs a longer duration, or a time-out counts against the method.\n\n";
 }
 
 /// "median [q1, q3] (n)" of one metric over one cell.
