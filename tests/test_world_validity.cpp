@@ -232,11 +232,12 @@ TEST(WorldValidity, InvalidWorldsAreLeftOutAndRefusalsCountAgainstTheMethod) {
       "name: validity\nseed: 5\nbase_scenario: " + kPaper +
       "\nmethods:\n  - {name: lc, reference: {type: limit_cycle, r_v: 1.0}}\n"
       "  - {name: pf, reference: {type: potential_field}}\n"
+      "  - {name: op, reference: {type: ompl_path, clearance: 0.6, iterations: 500}}\n"
       "families:\n  - {name: mine, type: fixed, scenarios: [ok.yaml, enclosed.yaml, refused.yaml]}\n";
   const Suite suite = load_suite_text(suite_text, (dir / "validity.yaml").string(), dir.string(), strategies());
   ASSERT_EQ(suite.families[0].seeds, 3);
   const SuiteResults r = run_suite(suite, strategies(), 2);
-  ASSERT_EQ(r.episodes.size(), 6u);
+  ASSERT_EQ(r.episodes.size(), 9u);
   // Order: method, family, seed index.
   const EpisodeResult& lc_ok = r.episodes[0];
   const EpisodeResult& lc_enclosed = r.episodes[1];
@@ -256,6 +257,13 @@ TEST(WorldValidity, InvalidWorldsAreLeftOutAndRefusalsCountAgainstTheMethod) {
   EXPECT_FALSE(lc_refused.path_length.has_value());
   EXPECT_FALSE(lc_refused.min_obstacle_clearance.has_value());
   EXPECT_TRUE(pf_refused.ran());
+  // A planner's set-up failure is its own too: with 0.6 m of clearance OMPL
+  // finds the target's disc blocked (0.74 m from the obstacle) and ends no_path.
+  const EpisodeResult& op_refused = r.episodes[8];
+  EXPECT_FALSE(op_refused.world_invalid);
+  EXPECT_EQ(op_refused.status, RunStatus::no_path) << op_refused.reason;
+  EXPECT_FALSE(op_refused.path_length.has_value());
+  EXPECT_TRUE(op_refused.planning_time.has_value());  // measured: the planner ran
 
   // results.csv: world_invalid with nothing measured, the refusal's metrics empty, never 0 or inf.
   const std::string csv = results_csv(suite, r);
@@ -265,7 +273,7 @@ TEST(WorldValidity, InvalidWorldsAreLeftOutAndRefusalsCountAgainstTheMethod) {
   std::getline(lines, header);
   std::vector<std::string> rows;
   while (std::getline(lines, line)) rows.push_back(line);
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 9u);
   EXPECT_EQ(rows[1].rfind("lc,mine,1,", 0), 0u);
   EXPECT_NE(rows[1].find(",world_invalid,,,,,,,"), std::string::npos) << rows[1];
   EXPECT_NE(rows[2].find(",invalid,0,,,,,,"), std::string::npos) << rows[2];
@@ -273,6 +281,7 @@ TEST(WorldValidity, InvalidWorldsAreLeftOutAndRefusalsCountAgainstTheMethod) {
   const std::string report = report_markdown(suite, r);
   EXPECT_NE(report.find("| mine | lc | 2 | 1 | 0.50 |"), std::string::npos) << report;
   EXPECT_NE(report.find("| mine | 3 | 2 | 0 | 1 |"), std::string::npos);
+  EXPECT_NE(report.find("| mine | op | 2 | 1 | 0.50 |"), std::string::npos) << report;
   const std::string stats = stats_csv(suite, r);
   EXPECT_NE(stats.find("mine,reached,lc,pf,2,mcnemar,0,"), std::string::npos) << stats;
   // benchmark.log has no run for the impossible world.

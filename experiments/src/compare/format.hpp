@@ -1,6 +1,7 @@
 // Number formatting shared by the compare outputs (private to src/compare).
 #pragma once
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -8,14 +9,16 @@
 
 namespace lcform::experiments::detail {
 
-/// 10 significant digits: exact enough to compare runs, short enough to read;
-/// "inf", "-inf" and "nan" as the OMPL parser and numpy read them.
+/// The shortest text that reads back as exactly the same double
+/// (std::to_chars), so that the outputs can be rebuilt bit for bit from
+/// results.csv (merged shards); "inf", "-inf" and "nan" as the OMPL parser
+/// and numpy read them.
 inline std::string num(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
 }
 
 /// Empty when absent.
