@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lcform/core/scenario_family.hpp"
+#include "lcform/core/simulator.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/compare_families.hpp"
@@ -169,7 +170,7 @@ TEST(CompareFamilies, ClearZonesAndGapsScaleWithTheFormationRadius) {
   const Suite s = load_suite_text(suite, "big.yaml", ".", strategies());
   LoadOptions o;
   o.overrides = s.sets;
-  const double r_f = start_formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies(), o));
+  const double r_f = formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies(), o));
   EXPECT_DOUBLE_EQ(s.formation_radius, r_f);
   EXPECT_GT(r_f, 0.45);  // the paper's is 0.2995 m
   EXPECT_DOUBLE_EQ(s.families[0].knobs.at("min_gap"), 2.0 * r_f);
@@ -177,7 +178,7 @@ TEST(CompareFamilies, ClearZonesAndGapsScaleWithTheFormationRadius) {
   EXPECT_DOUBLE_EQ(s.families[1].knobs.at("gap"), 4.0 * r_f);
   EXPECT_DOUBLE_EQ(s.families[2].knobs.at("width"), 2.0);
   // The paper's own formation gives the documented defaults.
-  const double paper_r_f = start_formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies()));
+  const double paper_r_f = formation_radius(load_scenario_text(paper_text(), "paper.yaml", strategies()));
   for (const FamilyInfo& info : family_infos()) {
     for (const FamilyKnob& k : info.knobs) {
       if (k.per_formation_radius > 0.0) {

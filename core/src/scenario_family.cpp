@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <initializer_list>
 
-#include "scenario_checks.hpp"
 
 namespace lcform {
 
@@ -96,7 +95,5 @@ std::string perturbed_scenario_yaml(const std::string& base_yaml, const std::str
   }
   return YAML::Dump(root);
 }
-
-double start_formation_radius(const Scenario& scenario) { return detail::formation_radius(scenario); }
 
 }  // namespace lcform

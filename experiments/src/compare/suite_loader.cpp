@@ -13,6 +13,7 @@
 
 #include "lcform/experiments/compare.hpp"
 #include "lcform/core/scenario_family.hpp"
+#include "lcform/core/simulator.hpp"
 #include "lcform/experiments/compare_families.hpp"
 
 namespace lcform::experiments {
@@ -309,7 +310,7 @@ void read_formation_radius(SuiteReader& r, const StrategyRegistry& registry, Sui
   o.overrides = suite->sets;
   o.check_reference = false;
   try {
-    suite->formation_radius = start_formation_radius(load_scenario_text(suite->base_yaml, suite->base_source, registry, o));
+    suite->formation_radius = formation_radius(load_scenario_text(suite->base_yaml, suite->base_source, registry, o));
   } catch (const ScenarioError& e) {
     for (const ScenarioIssue& issue : e.issues())
       r.error(issue.key.empty() ? "base_scenario" : issue.key, issue.kind,

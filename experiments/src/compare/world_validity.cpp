@@ -8,6 +8,7 @@
 
 #include "lcform/core/reachability.hpp"
 #include "lcform/core/scenario_family.hpp"
+#include "lcform/core/simulator.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/compare_families.hpp"
 
@@ -95,7 +96,7 @@ std::string world_problem(const Suite& suite, FamilyWorld& w, const StrategyRegi
     w.requested_obstacles = static_cast<int>(sc.world.obstacles.size());
   }
   if (!sc.world.target) return "";  // no target: nothing to reach
-  const double disc = start_formation_radius(sc) + suite.world_clearance;
+  const double disc = formation_radius(sc) + suite.world_clearance;
   const double cell = suite.world_cell > 0.0 ? suite.world_cell : disc / 8.0;
   const Vec2 start{w.start.x, w.start.y};
   const std::string what = "the formation's disc (r_f + world_clearance = " + metres(disc) + " m)";

@@ -76,8 +76,7 @@ int tune_command(const TuneArgs& args) {
     return 1;
   }
   if (!args.quiet) std::cout << tuning_brief_report(problem, result) << "  wrote " << dir << "/ (tuned.yaml, report.json, history.csv, scenarios/"
-                             << (args.figures ? ", cost." + args.format : std::string()) << ")
-";
+                             << (args.figures ? ", cost." + args.format : std::string()) << ")\n";
   return 0;
 }
 

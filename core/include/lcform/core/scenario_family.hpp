@@ -63,10 +63,4 @@ std::string perturbed_scenario_yaml(const std::string& base_yaml, const std::str
                                     std::uint64_t seed, const StrategyRegistry& registry,
                                     const LoadOptions& load = {});
 
-/// r_r of seed eq. 15 for the whole formation: the radius [m] of the disc
-/// about the leader's centre that covers every robot's footprint at the
-/// start, as the simulator gives it to the reference generator. Families
-/// scale their clear zones and gaps by it.
-double start_formation_radius(const Scenario& scenario);
-
 }  // namespace lcform
