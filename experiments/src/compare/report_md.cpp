@@ -16,7 +16,6 @@ namespace lcform::experiments {
 
 using detail::episode_cell;
 using detail::fixed;
-using detail::num;
 
 namespace {
 
@@ -25,6 +24,13 @@ std::string p_text(const std::optional<double>& p) {
   if (!p) return "n/a";
   char buf[32];
   std::snprintf(buf, sizeof buf, *p < 1e-3 ? "%.2e" : "%.3g", *p);
+  return buf;
+}
+
+/// A knob or setting in prose: four significant digits.
+std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 
@@ -52,8 +58,8 @@ void header(std::ostream& out, const Suite& suite, const SuiteResults& r) {
       << fixed(suite.formation_radius, 4) << " m at the start)\n"
       << "- suite seed " << suite.seed << ", " << (suite.reproducible ? "reproducible" : "wall-clock") << " mode; "
       << r.episodes.size() << " episodes\n"
-      << "- safety_distance " << num(suite.safety_distance) << " m (danger zone), world_clearance "
-      << num(suite.world_clearance) << " m, world_redraws " << suite.world_redraws << "\n";
+      << "- safety_distance " << short_text(suite.safety_distance) << " m (danger zone), world_clearance "
+      << short_text(suite.world_clearance) << " m, world_redraws " << suite.world_redraws << "\n";
   out << "- methods:";
   for (const MethodSpec& m : suite.methods) {
     out << " `" << m.name << "` (" << m.reference_type;
@@ -65,7 +71,7 @@ void header(std::ostream& out, const Suite& suite, const SuiteResults& r) {
   for (const FamilySpec& f : suite.families) {
     const FamilyInfo& info = family_info(f.type);
     out << " `" << f.name << "` (" << to_string(f.type);
-    if (!info.difficulty.empty()) out << ", " << info.difficulty << " " << num(f.knobs.at(info.difficulty));
+    if (!info.difficulty.empty()) out << ", " << info.difficulty << " " << short_text(f.knobs.at(info.difficulty));
     out << ", " << f.seeds << (f.type == FamilyType::fixed ? " files)" : " seeds)");
   }
   out << "\n\n";

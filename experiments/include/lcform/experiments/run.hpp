@@ -21,7 +21,7 @@ struct RunResult {
   std::string resolved_yaml;             // scenario.resolved.yaml
   std::string scenario_hash;             // FNV-1a of resolved_yaml
   std::string trajectory_hash;           // trajectory_hash(*recorder)
-  double p99_step_time = 0.0;            // [s] 99th percentile of the per-step compute time (as mean_step_time)
+  double p99_step_time = 0.0;            // [s] 99th percentile of the per-step compute time (Simulator::timing(), to a quarter octave)
 };
 
 /// FNV-1a 64 (16 hex digits) over the IEEE-754 bit patterns, as little-endian
