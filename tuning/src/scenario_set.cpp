@@ -1,8 +1,6 @@
 // The scenarios of a training or test set: files, or a family of one base
-// scenario perturbed by seeded random offsets. The offsets come from
-// SplitMix64 and a 53-bit uniform, not <random>'s distributions, whose
-// results the standard leaves to the library: the same seed gives the same
-// scenarios everywhere.
+// scenario perturbed by seeded random offsets (perturbed_scenario_yaml in
+// core/scenario_family.hpp, the generator compare's `perturbed` family uses).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -11,40 +9,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "lcform/core/scenario_family.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/tuning/tuning_problem.hpp"
 
 namespace lcform::tuning {
 
 namespace {
-
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [-half_width, half_width].
-  double symmetric(double half_width) {
-    const double u = static_cast<double>(next() >> 11) * 0x1.0p-53;
-    return half_width * (2.0 * u - 1.0);
-  }
-};
-
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-YAML::Node flow_list(std::initializer_list<double> values) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (double v : values) n.push_back(number_text(v));
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
 
 std::string read_file(const std::string& path, const std::string& set_key, const std::string& tuning_file) {
   std::ifstream in(path);
@@ -73,52 +44,14 @@ ScenarioMember family_member(const FamilySpec& f, const std::string& path, const
                              const std::vector<Override>& set, std::uint64_t seed, const std::string& key,
                              const TuningSpec& spec, const StrategyRegistry& registry) {
   const std::string label = std::filesystem::path(path).filename().string() + "#seed=" + std::to_string(seed);
-  YAML::Node root = YAML::Load(text);
-  apply_overrides(root, set, path);
-  const Scenario base = load_scenario_text(YAML::Dump(root), path, registry);
-  SplitMix64 rng{seed};
-  // Obstacles: each centre (or each polygon's vertices) moved by one offset.
-  YAML::Node obstacles = root["world"]["obstacles"];
-  for (std::size_t i = 0; obstacles && i < base.world.obstacles.size(); ++i) {
-    const double dx = rng.symmetric(f.obstacle_offset), dy = rng.symmetric(f.obstacle_offset);
-    YAML::Node o = obstacles[i];
-    const Shape& shape = base.world.obstacles[i].shape;
-    if (const auto* c = std::get_if<Circle>(&shape)) o["center"] = flow_list({c->center.x + dx, c->center.y + dy});
-    else if (const auto* b = std::get_if<Box>(&shape)) o["center"] = flow_list({b->center.x + dx, b->center.y + dy});
-    else {
-      YAML::Node pts(YAML::NodeType::Sequence);
-      for (const Vec2& v : std::get<ConvexPolygon>(shape).vertices) pts.push_back(flow_list({v.x + dx, v.y + dy}));
-      o["points"] = pts;
-    }
-  }
-  // The leader's start.
-  YAML::Node robots = root["robots"];
-  const Pose& p0 = base.robots[0].initial_pose;
-  const double lx = rng.symmetric(f.start_offset), ly = rng.symmetric(f.start_offset);
-  const double lt = deg_to_rad(rng.symmetric(f.start_heading_deg));
-  robots[0].remove("pose_deg");
-  robots[0]["pose"] = flow_list({p0.x + lx, p0.y + ly, wrap_angle(p0.theta + lt)});
-  // Followers: where their set-points put them about the moved leader, then off them.
-  std::string moved_text = YAML::Dump(root);
-  Scenario moved;
-  try {
-    moved = load_scenario_text(moved_text, label, registry);
-  } catch (const ScenarioError& e) {
-    rethrow_under(e, spec.source, key, label);
-  }
-  for (std::size_t j = 1; j < moved.robots.size(); ++j) {
-    const Pose& q = moved.robots[j].initial_pose;
-    const double fx = rng.symmetric(f.follower_offset), fy = rng.symmetric(f.follower_offset);
-    const double ft = deg_to_rad(rng.symmetric(f.follower_heading_deg));
-    robots[j].remove("pose_deg");
-    robots[j].remove("mirror");
-    robots[j]["pose"] = flow_list({q.x + fx, q.y + fy, wrap_angle(q.theta + ft)});
-  }
+  // The one perturbed-scenario generator (core/scenario_family.hpp), as compare's `perturbed` family.
+  const ScenarioPerturbation offsets{f.obstacle_offset, f.start_offset, f.start_heading_deg, f.follower_offset,
+                                     f.follower_heading_deg};
   ScenarioMember m;
   m.label = label;
   m.file_name = label;
-  m.text = YAML::Dump(root);
   try {
+    m.text = perturbed_scenario_yaml(text, path, set, offsets, seed, registry);
     load_scenario_text(m.text, label, registry);
   } catch (const ScenarioError& e) {
     rethrow_under(e, spec.source, key, label + " (the offsets made it infeasible; lower them or pick other seeds)");

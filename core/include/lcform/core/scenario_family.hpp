@@ -1,9 +1,8 @@
 // A family of scenarios made from one base scenario by seeded random
 // offsets: its obstacles, the leader's start and the followers moved by
 // stated amounts. The one generator of such families: `lcform compare`'s
-// `perturbed` family calls it, and the tuner's training and test families
-// are to (today's tuning/src/scenario_set.cpp gives the same text, bit for
-// bit: tests/test_world_validity.cpp).
+// `perturbed` family and the tuner's training and test families
+// (tuning/src/scenario_set.cpp) call it.
 //
 // Contract of perturbed_scenario_yaml (what a caller may rely on):
 // - Input: a scenario as YAML text and the overrides to apply to it first
