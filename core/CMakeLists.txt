@@ -3,6 +3,7 @@
 # strategy by name. (Collision geometry with FCL will be its own target here.)
 add_library(lcform_core
   src/world.cpp
+  src/polygon.cpp
   src/params.cpp
   src/names.cpp
   src/scenario_error.cpp

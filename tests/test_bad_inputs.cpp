@@ -66,6 +66,7 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_zero_robot_radius.yaml", S, "robots[0].radius", K::out_of_range},
     {"scn_negative_head_offset.yaml", S, "robot_defaults.head_offset", K::out_of_range},
     {"scn_zero_box_side.yaml", S, "world.obstacles[0].size", K::out_of_range},
+    {"scn_polygon_self_intersecting.yaml", S, "world.obstacles[0].points", K::infeasible},
     // The start and the target.
     {"scn_robot_in_obstacle.yaml", S, "robots[0].pose", K::infeasible},
     {"scn_robots_overlap.yaml", S, "robots[1].pose", K::infeasible},

@@ -1,5 +1,5 @@
 // Obstacle shapes: exact signed distances, covering circles, and their
-// scenario format (circle, box, convex polygon).
+// scenario format (circle, box, polygon).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,9 +74,11 @@ TEST(WorldShapes, BadShapesAreRejected) {
     }
     return ScenarioIssue{};
   };
-  const ScenarioIssue concave = issue_for("{type: polygon, points: [[0, 3], [2, 3], [1, 3.2], [2, 4], [0, 4]]}");
-  EXPECT_EQ(concave.key, "world.obstacles[1].points");
-  EXPECT_EQ(concave.kind, ErrorKind::infeasible);
+  // A concave polygon is accepted (test_concave_polygons.cpp); a self-intersecting one is not.
+  const ScenarioIssue bow_tie = issue_for("{type: polygon, points: [[0, 3], [1, 4], [1, 3], [0, 4]]}");
+  EXPECT_EQ(bow_tie.key, "world.obstacles[1].points");
+  EXPECT_EQ(bow_tie.kind, ErrorKind::infeasible);
+  EXPECT_NE(bow_tie.reason.find("intersects itself"), std::string::npos) << bow_tie.reason;
   const ScenarioIssue flat = issue_for("{type: box, center: [3, 3], size: [1, 0]}");
   EXPECT_EQ(flat.key, "world.obstacles[1].size");
   EXPECT_EQ(flat.kind, ErrorKind::out_of_range);

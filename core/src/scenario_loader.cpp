@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "lcform/core/polygon.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "scenario_checks.hpp"
 #include "yaml_reader.hpp"
@@ -90,21 +91,6 @@ std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& nod
   cfg.type = *type;
   cfg.params = read_params(r, node, key, entry->params, {"type"});
   return cfg;
-}
-
-/// Empty if `v` is a proper convex polygon (then put in counter-clockwise
-/// order), else why not.
-std::string convex_polygon_problem(std::vector<Vec2>& v) {
-  if (v.size() < 3) return "a polygon needs at least 3 vertices";
-  double area2 = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i) area2 += cross(v[i], v[(i + 1) % v.size()]);
-  if (!(std::abs(area2) > 1e-12)) return "the polygon has no area";
-  if (area2 < 0.0) std::reverse(v.begin(), v.end());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec2 a = v[i], b = v[(i + 1) % v.size()], c = v[(i + 2) % v.size()];
-    if (cross(b - a, c - b) <= 0.0) return "the polygon is not strictly convex at vertex " + std::to_string((i + 1) % v.size());
-  }
-  return {};
 }
 
 /// A robot as read, before followers placed on set-points get their pose.
@@ -258,16 +244,16 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
     r_.check_map(o, key, {"name", "type", "points"});
     const YAML::Node pts = o["points"];
     if (!pts) {
-      r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the vertices [[x, y], ...] of a convex polygon", &o);
+      r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the vertices [[x, y], ...] of a simple polygon (convex or concave)", &o);
       return std::nullopt;
     }
     auto vertices = r_.points(pts, child_key(key, "points"));
     if (!vertices) return std::nullopt;
-    if (const std::string why = convex_polygon_problem(*vertices); !why.empty()) {
+    if (const std::string why = simple_polygon_problem(*vertices); !why.empty()) {
       r_.error(child_key(key, "points"), ErrorKind::infeasible, why, &pts);
       return std::nullopt;
     }
-    obstacle.shape = ConvexPolygon{*vertices};
+    obstacle.shape = Polygon{*vertices};
   } else {
     r_.error(child_key(key, "type"), ErrorKind::out_of_range,
              "obstacle type must be circle, box or polygon, got '" + type + "'", &o);

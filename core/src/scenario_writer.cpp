@@ -103,7 +103,7 @@ std::string write_scenario_yaml(const Scenario& sc) {
       out << YAML::Key << "center" << YAML::Value << YAML::Flow << YAML::BeginSeq << b->center.x << b->center.y
           << YAML::EndSeq << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << b->size.x
           << b->size.y << YAML::EndSeq << YAML::Key << "angle" << YAML::Value << b->angle;
-    } else if (const auto* p = std::get_if<ConvexPolygon>(&o.shape)) {
+    } else if (const auto* p = std::get_if<Polygon>(&o.shape)) {
       out << YAML::Key << "points" << YAML::Value;
       emit_value(out, ParamValue{p->vertices});
     }

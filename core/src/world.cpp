@@ -1,5 +1,7 @@
 #include "lcform/core/world.hpp"
 
+#include "lcform/core/surface_distance.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,23 +28,6 @@ std::vector<Vec2> box_corners(const Box& box) {
 
 namespace {
 
-// Signed distance to a convex counter-clockwise polygon: outside, the
-// distance to the nearest edge; inside, minus the distance to the nearest edge.
-double polygon_signed_distance(const std::vector<Vec2>& v, Vec2 p) {
-  bool inside = true;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const Vec2 a = v[i];
-    const Vec2 b = v[(i + 1) % v.size()];
-    const Vec2 ab = b - a;
-    if (cross(ab, p - a) < 0.0) inside = false;
-    const double len2 = dot(ab, ab);
-    const double u = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-    nearest = std::min(nearest, norm(p - (a + u * ab)));
-  }
-  return inside ? -nearest : nearest;
-}
-
 Circle covering_circle(const std::vector<Vec2>& v) {
   Vec2 c{0.0, 0.0};
   for (const Vec2& p : v) c = c + p;
@@ -55,30 +40,19 @@ Circle covering_circle(const std::vector<Vec2>& v) {
 }  // namespace
 
 double surface_distance(const Obstacle& obstacle, Vec2 point) {
-  return std::visit(Overloaded{[&](const Circle& c) { return norm(point - c.center) - c.radius; },
-                               [&](const Box& b) {
-                                 // In the box frame: the classic box distance.
-                                 const Vec2 d = point - b.center;
-                                 const double ca = std::cos(b.angle), sa = std::sin(b.angle);
-                                 const double qx = std::abs(ca * d.x + sa * d.y) - 0.5 * b.size.x;
-                                 const double qy = std::abs(-sa * d.x + ca * d.y) - 0.5 * b.size.y;
-                                 const double outside = std::hypot(std::max(qx, 0.0), std::max(qy, 0.0));
-                                 return outside + std::min(std::max(qx, qy), 0.0);
-                               },
-                               [&](const ConvexPolygon& p) { return polygon_signed_distance(p.vertices, point); }},
-                    obstacle.shape);
+  return surface_distance_t(obstacle, point.x, point.y);
 }
 
 Circle bounding_circle(const Obstacle& obstacle) {
   return std::visit(Overloaded{[](const Circle& c) { return c; },
                                [](const Box& b) { return Circle{b.center, 0.5 * std::hypot(b.size.x, b.size.y)}; },
-                               [](const ConvexPolygon& p) { return covering_circle(p.vertices); }},
+                               [](const Polygon& p) { return covering_circle(p.vertices); }},
                     obstacle.shape);
 }
 
 const char* shape_name(const Shape& shape) {
   return std::visit(Overloaded{[](const Circle&) { return "circle"; }, [](const Box&) { return "box"; },
-                               [](const ConvexPolygon&) { return "polygon"; }},
+                               [](const Polygon&) { return "polygon"; }},
                     shape);
 }
 

@@ -55,7 +55,7 @@ std::string summary_json(const RunResult& run) {
                             {"avoidance_radius", i < avoidance.size() ? number(avoidance[i]) : nlohmann::json(nullptr)}};
     std::vector<Vec2> vertices;
     if (const auto* b = std::get_if<Box>(&o.shape)) vertices = box_corners(*b);
-    if (const auto* p = std::get_if<ConvexPolygon>(&o.shape)) vertices = p->vertices;
+    if (const auto* p = std::get_if<Polygon>(&o.shape)) vertices = p->vertices;
     if (!vertices.empty()) {
       entry["points"] = nlohmann::json::array();
       for (const Vec2& v : vertices) entry["points"].push_back(point(v));

@@ -2,6 +2,8 @@
 // comparisons (the rule and the exact box formula are in covering_discs.hpp).
 #include "lcform/planners/covering_discs.hpp"
 
+#include "lcform/core/polygon.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,7 +18,7 @@ constexpr double kFewerDiscsSlack = 1.01;
 
 std::vector<Vec2> vertices_of(const Obstacle& obstacle) {
   if (const auto* b = std::get_if<Box>(&obstacle.shape)) return box_corners(*b);
-  if (const auto* p = std::get_if<ConvexPolygon>(&obstacle.shape)) return p->vertices;
+  if (const auto* p = std::get_if<Polygon>(&obstacle.shape)) return p->vertices;
   return {};
 }
 
@@ -111,9 +113,10 @@ double largest_radius(const std::vector<Circle>& discs) {
 
 }  // namespace
 
-std::vector<Circle> covering_discs(const Obstacle& obstacle, const CoveringRule& rule) {
-  if (const auto* c = std::get_if<Circle>(&obstacle.shape)) return {*c};
-  const std::vector<Vec2> v = vertices_of(obstacle);
+namespace {
+
+// The rule of the header on one convex polygon.
+std::vector<Circle> convex_covering_discs(const std::vector<Vec2>& v, const CoveringRule& rule) {
   if (v.empty()) return {};
   const Vec2 axis = long_axis(v);
   const Vec2 across{-axis.y, axis.x};
@@ -136,6 +139,21 @@ std::vector<Circle> covering_discs(const Obstacle& obstacle, const CoveringRule&
   for (int n = 1; n < n_rule; ++n) {
     std::vector<Circle> fewer = slice_discs(v, axis, lo, hi, n);
     if (largest_radius(fewer) <= target_radius) return fewer;
+  }
+  return discs;
+}
+
+}  // namespace
+
+std::vector<Circle> covering_discs(const Obstacle& obstacle, const CoveringRule& rule) {
+  if (const auto* c = std::get_if<Circle>(&obstacle.shape)) return {*c};
+  if (const auto* b = std::get_if<Box>(&obstacle.shape)) return convex_covering_discs(box_corners(*b), rule);
+  // A polygon: each convex piece of its decomposition by the rule (a convex
+  // polygon is one piece), so that no disc spans a concave notch.
+  std::vector<Circle> discs;
+  for (const std::vector<Vec2>& piece : convex_decomposition(std::get<Polygon>(obstacle.shape).vertices)) {
+    const std::vector<Circle> more = convex_covering_discs(piece, rule);
+    discs.insert(discs.end(), more.begin(), more.end());
   }
   return discs;
 }
@@ -194,7 +212,7 @@ GapComparison compare_gaps(const Obstacle& a, const Obstacle& b, const CoveringR
     const Circle& c = ca ? *ca : *cb;
     out.shape_gap = surface_distance(ca ? b : a, c.center) - c.radius;
   } else {
-    // Disjoint convex polygons: the closest pair has a vertex of one of them.
+    // Disjoint polygons (convex or not): the closest pair has a vertex of one of them.
     const std::vector<Vec2> va = vertices_of(a), vb = vertices_of(b);
     double gap = std::numeric_limits<double>::infinity();
     for (const Vec2& p : va) gap = std::min(gap, surface_distance(b, p));

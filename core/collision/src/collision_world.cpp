@@ -3,6 +3,9 @@
 // choices and accuracy: collision_world.hpp).
 #include "lcform/collision/collision_world.hpp"
 
+#include "lcform/core/polygon.hpp"
+#include "lcform/core/surface_distance.hpp"
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -24,13 +27,6 @@ namespace lcform::collision {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
 
 fcl::Transform3d planar_transform(Vec2 position, double angle) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
@@ -62,11 +58,22 @@ std::shared_ptr<fcl::Convexd> polygon_prism(const std::vector<Vec2>& v, Vec2 cen
 }  // namespace
 
 struct CollisionWorld::Impl {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles;
-  std::vector<int> indices;  // userData of each obstacle object points here
-  // Per obstacle, for convex polygons only: the half-planes (as FCL
-  // half-spaces, world frame) whose intersection is the polygon.
-  std::vector<std::vector<fcl::Halfspaced>> polygon_sides;
+  // One FCL object per disc and box, one per convex piece of a polygon
+  // (polygon.hpp's decomposition): the distance to a union of pieces is the
+  // least distance to a piece from outside; inside, see polygon_signed_distance.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  struct ObjectInfo {
+    int obstacle = -1;  // index into World::obstacles
+    int sides = -1;     // polygon pieces: index into piece_sides
+    int boundary = -1;  // pieces of a concave polygon: index into polygon_boundaries
+  };
+  std::vector<ObjectInfo> infos;  // userData of each object points here
+  std::vector<std::vector<int>> objects_of;  // per obstacle: its objects
+  // Per polygon piece: the half-planes (as FCL half-spaces, world frame)
+  // whose intersection is the piece (diagonals of the decomposition included).
+  std::vector<std::vector<fcl::Halfspaced>> piece_sides;
+  // Per concave polygon: its vertices, counter-clockwise (world frame).
+  std::vector<std::vector<Vec2>> polygon_boundaries;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   fcl::detail::GJKSolver_libccd<double> solver;
   // Scratch query shapes: resized per query instead of made anew.
@@ -99,22 +106,31 @@ struct CollisionWorld::Impl {
         return signed_distance(*static_cast<const fcl::Boxd*>(geometry), tf, disc_tf);
       case fcl::GEOM_CONVEX:
         return polygon_signed_distance(*static_cast<const fcl::Convexd*>(geometry), tf, disc_tf,
-                                       polygon_sides[static_cast<std::size_t>(*static_cast<const int*>(obstacle.getUserData()))]);
+                                       *static_cast<const ObjectInfo*>(obstacle.getUserData()));
       default:
         return -kInf;  // cannot happen: the constructor builds only the three shapes above
     }
   }
 
-  // Polygons: libccd's GJK gives the centre's distance to the prism when the
-  // centre is outside (to ~1e-9 m); its MPR penetration depth is only
-  // directional (up to 0.6 m off in a test), so with the centre inside the
-  // depth is the nearest side's, from FCL's half-space distances (exact).
+  // Polygon pieces: libccd's GJK gives the centre's distance to the prism
+  // when the centre is outside (to ~1e-9 m); its MPR penetration depth is
+  // only directional (up to 0.6 m off in a test), so with the centre inside
+  // the depth is exact: for a convex polygon (one piece) the nearest side's,
+  // from FCL's half-space distances; for a piece of a concave polygon the
+  // distance to the polygon's boundary (its edges as segments: a diagonal
+  // between pieces is no surface).
   double polygon_signed_distance(const fcl::Convexd& prism, const fcl::Transform3d& tf,
-                                 const fcl::Transform3d& disc_tf, const std::vector<fcl::Halfspaced>& sides) const {
+                                 const fcl::Transform3d& disc_tf, const ObjectInfo& info) const {
     const fcl::Vector3d centre = disc_tf.translation();
     double deepest_side = -kInf;  // max over sides of n.x - d: < 0 for every side iff inside
-    for (const fcl::Halfspaced& side : sides) deepest_side = std::max(deepest_side, side.signedDistance(centre));
-    if (deepest_side < 0.0) return deepest_side - disc->radius;
+    for (const fcl::Halfspaced& side : piece_sides[static_cast<std::size_t>(info.sides)])
+      deepest_side = std::max(deepest_side, side.signedDistance(centre));
+    if (deepest_side < 0.0) {
+      if (info.boundary < 0) return deepest_side - disc->radius;
+      return lcform::detail::polygon_surface_distance_t(polygon_boundaries[static_cast<std::size_t>(info.boundary)],
+                                                        centre.x(), centre.y()) -
+             disc->radius;
+    }
     double distance = -1.0;
     if (solver.shapeDistance(centre_point, disc_tf, prism, tf, &distance, nullptr, nullptr) && distance >= 0.0)
       return distance - disc->radius;
@@ -152,7 +168,7 @@ struct CollisionWorld::Impl {
     const double d = query->world->signed_distance(*obstacle);
     if (d < query->best.distance) {
       query->best.distance = d;
-      query->best.obstacle = *static_cast<const int*>(obstacle->getUserData());
+      query->best.obstacle = static_cast<const ObjectInfo*>(obstacle->getUserData())->obstacle;
     }
     // The tree visits nodes whose box is nearer than `bound`. In penetration
     // the boxes of every overlapping obstacle are at distance 0, so the bound
@@ -220,39 +236,53 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
   }
   const double half_height = 4.0 * extent;
 
-  im.indices.resize(world.obstacles.size());
-  im.polygon_sides.resize(world.obstacles.size());
-  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
-    im.indices[i] = static_cast<int>(i);
-    const Obstacle& o = world.obstacles[i];
-    auto object = std::visit(
-        Overloaded{[&](const Circle& c) {
-                     return std::make_unique<fcl::CollisionObjectd>(
-                         std::make_shared<fcl::Cylinderd>(c.radius, 2.0 * half_height), planar_transform(c.center, 0.0));
-                   },
-                   [&](const Box& b) {
-                     return std::make_unique<fcl::CollisionObjectd>(
-                         std::make_shared<fcl::Boxd>(b.size.x, b.size.y, 2.0 * half_height),
-                         planar_transform(b.center, b.angle));
-                   },
-                   [&](const ConvexPolygon& p) {
-                     const std::size_t n = p.vertices.size();
-                     for (std::size_t k = 0; k < n; ++k) {
-                       const Vec2 a = p.vertices[k], b = p.vertices[(k + 1) % n];
-                       const fcl::Vector3d outward = fcl::Vector3d(b.y - a.y, a.x - b.x, 0.0).normalized();
-                       im.polygon_sides[i].emplace_back(outward, outward.dot(fcl::Vector3d(a.x, a.y, 0.0)));
-                     }
-                     const Vec2 centre = bounding_circle(o).center;
-                     return std::make_unique<fcl::CollisionObjectd>(polygon_prism(p.vertices, centre, half_height),
-                                                                    planar_transform(centre, 0.0));
-                   }},
-        o.shape);
+  im.objects_of.resize(world.obstacles.size());
+  auto add_object = [&](std::unique_ptr<fcl::CollisionObjectd> object, Impl::ObjectInfo info) {
     object->computeAABB();
-    object->setUserData(&im.indices[i]);
-    im.obstacles.push_back(std::move(object));
+    im.objects_of[static_cast<std::size_t>(info.obstacle)].push_back(static_cast<int>(im.objects.size()));
+    im.objects.push_back(std::move(object));
+    im.infos.push_back(info);
+  };
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const Obstacle& o = world.obstacles[i];
+    const int index = static_cast<int>(i);
+    if (const auto* c = std::get_if<Circle>(&o.shape)) {
+      add_object(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Cylinderd>(c->radius, 2.0 * half_height),
+                                                         planar_transform(c->center, 0.0)),
+                 {index, -1, -1});
+    } else if (const auto* b = std::get_if<Box>(&o.shape)) {
+      add_object(std::make_unique<fcl::CollisionObjectd>(
+                     std::make_shared<fcl::Boxd>(b->size.x, b->size.y, 2.0 * half_height), planar_transform(b->center, b->angle)),
+                 {index, -1, -1});
+    } else {
+      const Polygon& p = std::get<Polygon>(o.shape);
+      const std::vector<std::vector<Vec2>> pieces = convex_decomposition(p.vertices);
+      int boundary = -1;
+      if (pieces.size() > 1) {
+        boundary = static_cast<int>(im.polygon_boundaries.size());
+        im.polygon_boundaries.push_back(p.vertices);
+      }
+      for (const std::vector<Vec2>& piece : pieces) {
+        std::vector<fcl::Halfspaced> sides;
+        const std::size_t n = piece.size();
+        for (std::size_t k = 0; k < n; ++k) {
+          const Vec2 a = piece[k], e = piece[(k + 1) % n];
+          const fcl::Vector3d outward = fcl::Vector3d(e.y - a.y, a.x - e.x, 0.0).normalized();
+          sides.emplace_back(outward, outward.dot(fcl::Vector3d(a.x, a.y, 0.0)));
+        }
+        const int side_index = static_cast<int>(im.piece_sides.size());
+        im.piece_sides.push_back(std::move(sides));
+        const Vec2 centre = bounding_circle(Obstacle{"", Polygon{piece}}).center;
+        add_object(std::make_unique<fcl::CollisionObjectd>(polygon_prism(piece, centre, half_height),
+                                                           planar_transform(centre, 0.0)),
+                   {index, side_index, boundary});
+      }
+    }
   }
+  // userData points into infos, complete from here on.
+  for (std::size_t k = 0; k < im.objects.size(); ++k) im.objects[k]->setUserData(&im.infos[k]);
   std::vector<fcl::CollisionObjectd*> objects;
-  for (auto& o : im.obstacles) objects.push_back(o.get());
+  for (auto& o : im.objects) objects.push_back(o.get());
   // Build the tree by the split that balances the boxes' centres (FCL's
   // topdown_1). The default (topdown_0) splits along the longest extent of
   // the boxes, which for these tall prisms is z, where every centre is 0: the
@@ -266,7 +296,7 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
 
 CollisionWorld::~CollisionWorld() = default;
 
-std::size_t CollisionWorld::num_obstacles() const { return impl_->obstacles.size(); }
+std::size_t CollisionWorld::num_obstacles() const { return impl_->objects_of.size(); }
 
 DistanceResult CollisionWorld::disc_distance(Vec2 centre, double radius) const {
   Impl& im = *impl_;
@@ -308,9 +338,11 @@ bool CollisionWorld::swept_disc_collides(Vec2 from, Vec2 to, double radius) cons
 
 double CollisionWorld::obstacle_distance(std::size_t obstacle, Vec2 centre, double radius) const {
   Impl& im = *impl_;
-  if (obstacle >= im.obstacles.size()) throw std::out_of_range("CollisionWorld::obstacle_distance: no such obstacle");
+  if (obstacle >= im.objects_of.size()) throw std::out_of_range("CollisionWorld::obstacle_distance: no such obstacle");
   im.place_disc(centre, radius);
-  return im.signed_distance(*im.obstacles[obstacle]);
+  double distance = kInf;  // a polygon's pieces: the least (see polygon_signed_distance)
+  for (int k : im.objects_of[obstacle]) distance = std::min(distance, im.signed_distance(*im.objects[static_cast<std::size_t>(k)]));
+  return distance;
 }
 
 }  // namespace lcform::collision

@@ -1,7 +1,7 @@
 // The world a formation moves in: obstacles, a target and an arrival radius.
-// Obstacles hold a shape variant so that boxes and convex polygons can be
-// added next to circles without changing the code that stores or loops over
-// them; every shape answers `surface_distance` and `bounding_circle`.
+// Obstacles hold a shape variant so that boxes and polygons can be added
+// next to circles without changing the code that stores or loops over them;
+// every shape answers `surface_distance` and `bounding_circle`.
 #pragma once
 
 #include <optional>
@@ -27,13 +27,19 @@ struct Box {
   double angle = 0.0;
 };
 
-/// A convex polygon, vertices in counter-clockwise order [m] (the loader
-/// accepts either order and stores them counter-clockwise).
-struct ConvexPolygon {
+/// A simple polygon, convex or concave, vertices in counter-clockwise order
+/// [m] (the loader accepts either order, refuses a self-intersecting one and
+/// stores it counter-clockwise; polygon.hpp has the check and the convex
+/// decomposition that FCL and the covering discs use).
+struct Polygon {
   std::vector<Vec2> vertices;
 };
 
-using Shape = std::variant<Circle, Box, ConvexPolygon>;
+/// The name the shape had while only convex polygons were accepted; kept
+/// while code outside core (tuning/) still spells it. Prefer Polygon.
+using ConvexPolygon = Polygon;
+
+using Shape = std::variant<Circle, Box, Polygon>;
 
 /// The corners of a box, counter-clockwise.
 std::vector<Vec2> box_corners(const Box& box);
@@ -43,7 +49,9 @@ struct Obstacle {
   Shape shape;
 };
 
-/// Signed distance from a point to the obstacle's surface [m] (negative inside).
+/// Signed distance from a point to the obstacle's surface [m] (negative
+/// inside), exact for every shape (concave polygons too): surface_distance_t
+/// of surface_distance.hpp on double.
 double surface_distance(const Obstacle& obstacle, Vec2 point);
 
 /// A circle that covers the obstacle (the obstacle itself for a disc; for a

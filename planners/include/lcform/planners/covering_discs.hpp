@@ -1,5 +1,9 @@
-// Covering a box or convex polygon with a few discs, so that the limit-cycle
+// Covering a box or polygon with a few discs, so that the limit-cycle
 // field (a field about a disc centre; seed eq. 12-17) can go round non-circular obstacles.
+//
+// A concave polygon is first cut into convex pieces (polygon.hpp:
+// ear clipping, then Hertel-Mehlhorn) and each piece is covered by the rule
+// below, with at most max_discs per piece; so no disc bridges a notch.
 //
 // Rule: the shape's long axis is the direction of one of its edges, the edge
 // whose direction gives the smallest extent across (the minimum width of a
@@ -38,7 +42,8 @@ struct CoveringRule {
   int max_discs = 16;   // at most this many discs per obstacle
 };
 
-/// Discs whose union covers the obstacle (see the rule above); the circle itself for a Circle.
+/// Discs whose union covers the obstacle (see the rule above); the circle
+/// itself for a Circle; for a polygon, the discs of its convex pieces in turn.
 std::vector<Circle> covering_discs(const Obstacle& obstacle, const CoveringRule& rule = {});
 
 /// Area of the shape [m^2] (exact).

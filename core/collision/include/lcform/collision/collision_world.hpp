@@ -6,14 +6,19 @@
 // Shapes, chosen so that every robot-obstacle distance is exact: the plane is
 // z = 0; a robot is an fcl::Sphered of its footprint radius centred in it, and
 // obstacles are prisms standing on it, tall enough that their caps are never
-// nearest: a disc is an fcl::Cylinderd, a box an fcl::Boxd, a convex polygon
-// an fcl::Convexd extrusion. The sphere's section in the plane is the disc,
-// so sphere-prism distance = disc-polygon distance. FCL has closed forms for
-// sphere-cylinder and sphere-box (exact to ~1e-15 m, also in penetration).
-// For a polygon, the centre's distance to the prism comes from libccd's GJK
-// with tightened tolerances (~1e-9 m, see the tests), minus the radius; with
-// the centre inside, from the polygon's sides as FCL half-spaces (exact),
-// because libccd's MPR penetration depth is only directional (0.6 m off).
+// nearest: a disc is an fcl::Cylinderd, a box an fcl::Boxd, a polygon one
+// fcl::Convexd extrusion per piece of its convex decomposition (polygon.hpp:
+// ear clipping, then Hertel-Mehlhorn; a convex polygon is one piece). The
+// sphere's section in the plane is the disc, so sphere-prism distance =
+// disc-polygon distance. FCL has closed forms for sphere-cylinder and
+// sphere-box (exact to ~1e-15 m, also in penetration). For a polygon, the
+// centre's distance to each piece's prism comes from libccd's GJK with
+// tightened tolerances (~1e-9 m, see the tests), minus the radius, and the
+// least over the pieces is the polygon's; with the centre inside a piece,
+// the depth is exact: the piece's sides as FCL half-spaces for a convex
+// polygon, the distance to the polygon's own edges for a concave one (a
+// diagonal between pieces is no surface), because libccd's MPR penetration
+// depth is only directional (0.6 m off).
 // Cylinder-cylinder GJK (1.8e-4 m off) is never used: robot-robot distance is
 // analytic, |p_i - p_j| - r_i - r_j, in the safety monitor.
 //
