@@ -4,6 +4,7 @@
 add_library(lcform_planners
   src/analytic_references.cpp
   src/covering_discs.cpp
+  src/cluster_cycles.cpp
   src/limit_cycle_generator.cpp
   src/ompl_path_generator.cpp
   src/potential_field_generator.cpp

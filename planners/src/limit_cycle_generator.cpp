@@ -7,6 +7,9 @@
 #include <sstream>
 #include <utility>
 
+#include "lcform/core/polygon.hpp"
+#include "lcform/planners/cluster_cycles.hpp"
+
 namespace lcform::planners {
 
 const ParamTable<LimitCycleGenerator::Options>& LimitCycleGenerator::param_table() {
@@ -28,7 +31,13 @@ const ParamTable<LimitCycleGenerator::Options>& LimitCycleGenerator::param_table
            "boxes and polygons: covering-disc slice length over width (1: near-square slices)",
            Range::positive());
     t.integer("cover_max_discs", &Options::cover_max_discs,
-              "boxes and polygons: at most this many covering discs per obstacle", Range::closed(1, 256));
+              "boxes and polygons: at most this many covering discs per obstacle (per convex piece of a concave polygon)",
+              Range::closed(1, 256));
+    t.flag("cluster", &Options::cluster,
+           "beyond the paper: obstacles whose avoidance circles overlap, and concave polygons, go round as one "
+           "enclosing cycle with one direction");
+    t.real("cluster_max_radius", &Options::cluster_max_radius, "m",
+           "cluster: no enclosing cycle larger than this; 0: no bound", Range::non_negative());
     return t;
   }();
   return table;
@@ -62,14 +71,19 @@ SetupResult LimitCycleGenerator::setup(const PlanningProblem& problem) {
   target_ = *world.target;
   obstacles_ = world.obstacles;
   circles_.clear();
-  obstacle_centres_.clear();
+  group_centres_.clear();
+  group_members_.clear();
+  obstacle_cycle_radius_.assign(obstacles_.size(), 0.0);
   const CoveringRule rule{options_.cover_aspect, options_.cover_max_discs};
+  std::vector<std::vector<CycleCircle>> per_obstacle(obstacles_.size());
+  std::vector<Vec2> centres;
+  std::vector<bool> concave(obstacles_.size(), false);
   std::ostringstream covers;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    obstacle_centres_.push_back(bounding_circle(obstacles_[i]).center);
+    centres.push_back(bounding_circle(obstacles_[i]).center);
     const std::vector<Circle> discs = covering_discs(obstacles_[i], rule);
     if (discs.empty()) return fail("limit_cycle: obstacle '" + obstacles_[i].name + "' has no covering disc");
-    double largest = 0.0;
+    if (const auto* p = std::get_if<Polygon>(&obstacles_[i].shape)) concave[i] = !is_convex(p->vertices);
     for (const Circle& c : discs) {
       const double r_v =
           options_.r_v > 0.0 ? options_.r_v : problem.formation_radius + c.radius + options_.delta;
@@ -84,17 +98,44 @@ SetupResult LimitCycleGenerator::setup(const PlanningProblem& problem) {
             << obstacles_[i].name << "'; the reference would orbit it forever";
         return fail(why.str());
       }
-      circles_.push_back({c.center, c.radius, r_v, static_cast<int>(i)});
-      result.avoidance_circles.push_back({c.center, c.radius, r_v, static_cast<int>(i)});
-      largest = std::max(largest, r_v);
+      per_obstacle[i].push_back({c.center, c.radius, r_v, static_cast<int>(i)});
+      obstacle_cycle_radius_[i] = std::max(obstacle_cycle_radius_[i], r_v);
     }
-    result.avoidance_radius.push_back(largest);
     if (discs.size() > 1) {
       covers << (covers.tellp() > 0 ? "; " : "") << "'" << obstacles_[i].name << "' as " << discs.size()
              << " discs";
     }
   }
+  // Groups: one per obstacle (the paper), or the clusters of the merge rule.
+  std::vector<CycleGroup> groups;
+  if (options_.cluster) {
+    const ClusterRule cluster_rule{{problem.leader_start.x, problem.leader_start.y}, target_,
+                                   options_.cluster_max_radius};
+    groups = cluster_cycles(per_obstacle, concave, centres, cluster_rule);
+  } else {
+    for (std::size_t i = 0; i < obstacles_.size(); ++i)
+      groups.push_back({{static_cast<int>(i)}, false, centres[i], per_obstacle[i]});
+  }
+  std::ostringstream clusters;
+  for (const CycleGroup& g : groups) {
+    const int index = static_cast<int>(group_centres_.size());
+    group_centres_.push_back(g.centre);
+    group_members_.push_back(g.obstacles);
+    for (const CycleCircle& c : g.cycles) {
+      circles_.push_back({c.center, c.radius, c.r_v, c.obstacle, index});
+      result.avoidance_circles.push_back({c.center, c.radius, c.r_v, c.obstacle});
+    }
+    if (g.merged) {
+      for (int i : g.obstacles) obstacle_cycle_radius_[static_cast<std::size_t>(i)] = g.cycles.front().r_v;
+      clusters << (clusters.tellp() > 0 ? "; " : "") << g.obstacles.size() << " obstacle"
+               << (g.obstacles.size() > 1 ? "s" : "") << " from '" << obstacles_[static_cast<std::size_t>(g.obstacles.front())].name
+               << "' as one cycle of R = " << g.cycles.front().r_v << " m";
+    }
+  }
+  result.avoidance_radius = obstacle_cycle_radius_;
   if (covers.tellp() > 0) result.message = "limit_cycle: covering " + covers.str();
+  if (clusters.tellp() > 0)
+    result.message += (result.message.empty() ? "limit_cycle: " : "; ") + std::string("clusters: ") + clusters.str();
   released_.assign(circles_.size(), 0);  // one flag per covering disc
   released_list_.clear();
   released_list_.reserve(circles_.size());
@@ -136,7 +177,9 @@ void LimitCycleGenerator::advance(double /*t*/, double dt) {
 
 void LimitCycleGenerator::clear() {
   obstacles_.clear();
-  obstacle_centres_.clear();
+  group_centres_.clear();
+  group_members_.clear();
+  obstacle_cycle_radius_.clear();
   circles_.clear();
   released_.clear();
   released_list_.clear();
@@ -158,17 +201,16 @@ void LimitCycleGenerator::clear() {
 }
 
 double LimitCycleGenerator::cycle_radius(int obstacle) const {
-  double largest = 0.0;
-  for (const AvoidanceCircle& c : circles_)
-    if (c.obstacle == obstacle) largest = std::max(largest, c.r_v);
-  return largest;
+  if (obstacle < 0 || obstacle >= static_cast<int>(obstacle_cycle_radius_.size())) return 0.0;
+  return obstacle_cycle_radius_[static_cast<std::size_t>(obstacle)];
 }
 
 bool LimitCycleGenerator::in_sensing_range(int i) const {
-  // What a sensor sees: the obstacle's true surface, not its covering disc.
+  // What a sensor sees: the obstacles' true surfaces (a cluster's nearest member), not the covering discs.
   if (options_.sensing_range <= 0.0) return true;
-  const int owner = circles_[static_cast<std::size_t>(i)].obstacle;
-  return surface_distance(obstacles_[static_cast<std::size_t>(owner)], point_) <= options_.sensing_range;
+  for (int owner : group_members_[static_cast<std::size_t>(circles_[static_cast<std::size_t>(i)].group)])
+    if (surface_distance(obstacles_[static_cast<std::size_t>(owner)], point_) <= options_.sensing_range) return true;
+  return false;
 }
 
 bool LimitCycleGenerator::disturbs(int i) const {
@@ -308,13 +350,12 @@ Vec2 LimitCycleGenerator::radial_hint(int i) const {
 }
 
 void LimitCycleGenerator::activate(int i) {
-  const int owner = circles_[static_cast<std::size_t>(i)].obstacle;
-  // Along the discs of one obstacle the direction stays frozen; a new obstacle
-  // gets the rule about its own centre.
-  const bool same_obstacle = active_ >= 0 && circles_[static_cast<std::size_t>(active_)].obstacle == owner;
+  const int group = circles_[static_cast<std::size_t>(i)].group;
+  // Along the discs of one obstacle (one group) the direction stays frozen; a
+  // new one gets the rule about its own centre.
+  const bool same_group = active_ >= 0 && circles_[static_cast<std::size_t>(active_)].group == group;
   active_ = i;
-  if (!same_obstacle)
-    direction_ = rotation_direction(point_, target_, obstacle_centres_[static_cast<std::size_t>(owner)]);
+  if (!same_group) direction_ = rotation_direction(point_, target_, group_centres_[static_cast<std::size_t>(group)]);
   have_last_misalignment_ = false;
 }
 

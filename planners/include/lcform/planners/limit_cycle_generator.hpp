@@ -39,6 +39,16 @@
 //   far side it may be again;
 // - arrival: a step that would reach the target is clamped to end exactly at
 //   it; afterwards mode `arrived`, v = omega = 0.
+//
+// Option `cluster` (beyond the paper; docs/cluster_limit_cycle.md and
+// cluster_cycles.hpp): obstacles whose avoidance circles overlap, and the
+// covering discs of one concave polygon, become one cluster with one
+// enclosing cycle (centre C, radius R covering every member's r_v circle) and
+// one frozen direction, by the direction rule about C. The rules above then
+// act on the clusters' cycles instead of their members' discs ("obstacle"
+// reads "cluster": the sensing range takes the nearest member's surface,
+// Reference::obstacle names the cluster's lowest-index member). Off (the
+// default), every obstacle is its own group and the generator is the paper's.
 #pragma once
 
 #include <cstdint>
@@ -61,6 +71,8 @@ class LimitCycleGenerator final : public ReferenceGenerator {
     double release_angle = deg_to_rad(2.0);  // [rad]; written `release_angle_deg` in degrees
     double cover_aspect = 1.0;   // slice length / width of the covering discs of boxes and polygons
     int cover_max_discs = 16;    // at most this many covering discs per obstacle
+    bool cluster = false;        // merge overlapping avoidance circles into one enclosing cycle per cluster
+    double cluster_max_radius = 3.0;  // no enclosing cycle larger than this [m]; 0: no bound
     // Not a scenario key: from this many covering discs on, the obstacle
     // search goes through a uniform grid (below, a plain scan). The result is
     // the same either way; tests compare the two.
@@ -80,18 +92,22 @@ class LimitCycleGenerator final : public ReferenceGenerator {
   /// The reference point P [m] and the frozen direction s of the active obstacle (for tests).
   Vec2 point() const { return point_; }
   double direction() const { return direction_; }
-  /// Largest cycle radius among the discs of obstacle i [m] (after setup);
-  /// also what SetupResult::avoidance_radius reports per obstacle.
+  /// Largest cycle radius among the discs of obstacle i, or its cluster's
+  /// enclosing cycle radius [m] (after setup); also what
+  /// SetupResult::avoidance_radius reports per obstacle.
   double cycle_radius(int obstacle) const;
 
   struct AvoidanceCircle {
-    Vec2 center;          // Q_k, centre of the covering disc [m]
-    double radius = 0.0;  // r_k, radius of the covering disc [m]
+    Vec2 center;          // Q_k, centre of the covering disc (of a cluster: C) [m]
+    double radius = 0.0;  // r_k, radius of the covering disc (of a cluster: covers its members' discs) [m]
     double r_v = 0.0;     // cycle radius [m]
-    int obstacle = -1;    // index into World::obstacles
+    int obstacle = -1;    // index into World::obstacles (of a cluster: its lowest-index member)
+    int group = -1;       // the obstacle's group (cluster), which shares one frozen direction
   };
-  /// Every covering disc with its cycle (after setup).
+  /// Every cycle (covering disc, or cluster) after setup.
   const std::vector<AvoidanceCircle>& discs() const { return circles_; }
+  /// The members of every group (one obstacle each unless `cluster` merged some), after setup.
+  const std::vector<std::vector<int>>& groups() const { return group_members_; }
 
  private:
   bool in_sensing_range(int i) const;
@@ -108,8 +124,10 @@ class LimitCycleGenerator final : public ReferenceGenerator {
 
   Options options_;
   std::vector<Obstacle> obstacles_;       // copy of World::obstacles (for surface_distance)
-  std::vector<Vec2> obstacle_centres_;    // per obstacle: bounding_circle centre (direction rule)
-  std::vector<AvoidanceCircle> circles_;  // per covering disc: centre, radius, r_v, obstacle
+  std::vector<Vec2> group_centres_;       // per group: the direction rule's centre (obstacle's bounding circle, or C)
+  std::vector<std::vector<int>> group_members_;  // per group: its obstacles
+  std::vector<double> obstacle_cycle_radius_;    // per obstacle: what cycle_radius reports
+  std::vector<AvoidanceCircle> circles_;  // per cycle: centre, radius, r_v, obstacle, group
   std::vector<char> released_;            // per disc: released, P still on the target's side
   std::vector<int> released_list_;        // the discs whose flag is set (capacity: every disc)
 
