@@ -31,6 +31,15 @@ if(NOT TARGET lcform_ompl)
   target_link_libraries(lcform_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
 endif()
 
+# Debian's libstb (stb_image, stb_image_write): occupancy-map images, map.png.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+if(NOT TARGET lcform_stb)
+  add_library(lcform_stb INTERFACE)
+  target_include_directories(lcform_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
+  target_link_libraries(lcform_stb INTERFACE ${STB_LIBRARY})
+endif()
+
 # Warnings for lcform's own code only (not for third-party headers).
 add_library(lcform_warnings INTERFACE)
 target_compile_options(lcform_warnings INTERFACE -Wall -Wextra -Werror)

@@ -16,7 +16,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libceres-dev libnlopt-cxx-dev libompl-dev libfcl-dev
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  libgtest-dev libbenchmark-dev
+  libgtest-dev libbenchmark-dev libstb-dev
   python3-matplotlib python3-numpy python3-scipy ffmpeg ompl-demos
   clang libclang-rt-14-dev
 )

@@ -4,6 +4,8 @@
 add_library(lcform_core
   src/world.cpp
   src/polygon.cpp
+  src/occupancy_map.cpp
+  src/occupancy_map_reader.cpp
   src/params.cpp
   src/names.cpp
   src/scenario_error.cpp
@@ -21,5 +23,5 @@ add_library(lcform_core
   src/reachability.cpp
 )
 target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_warnings)
+target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_stb lcform_warnings)
 add_subdirectory(collision)

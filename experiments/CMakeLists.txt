@@ -21,7 +21,7 @@ target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${LCFORM_BUILD_INFO_DIR})
 target_link_libraries(lcform_experiments
   PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_collision lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE lcform_warnings)
+  PRIVATE lcform_stb lcform_warnings)
 target_compile_definitions(lcform_experiments PRIVATE
   LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LCFORM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"

@@ -7,7 +7,7 @@ foreach(source ${LCFORM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE lcform_experiments lcform_controllers lcform_planners lcform_collision lcform_core
-                        lcform_testing GTest::gtest_main lcform_warnings)
+                        lcform_testing GTest::gtest_main lcform_stb lcform_warnings)
   target_compile_definitions(${name} PRIVATE
     LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     LCFORM_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -32,6 +32,9 @@ struct BadInput {
   Loader loader;
   const char* key;   // of the first issue
   ErrorKind kind;
+  // The file the first issue is in when it is not `file` itself (a map
+  // file that the scenario's world.map names); its message still names `file`.
+  const char* in_file = nullptr;
 };
 
 using K = ErrorKind;
@@ -67,6 +70,10 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_negative_head_offset.yaml", S, "robot_defaults.head_offset", K::out_of_range},
     {"scn_zero_box_side.yaml", S, "world.obstacles[0].size", K::out_of_range},
     {"scn_polygon_self_intersecting.yaml", S, "world.obstacles[0].points", K::infeasible},
+    // Maps (world.map): the file, its image, its keys.
+    {"scn_map_missing.yaml", S, "world.map", K::io},
+    {"scn_map_not_an_image.yaml", S, "image", K::io, "maps/not_an_image.yaml"},
+    {"scn_map_zero_resolution.yaml", S, "resolution", K::out_of_range, "maps/zero_resolution.yaml"},
     // The start and the target.
     {"scn_robot_in_obstacle.yaml", S, "robots[0].pose", K::infeasible},
     {"scn_robots_overlap.yaml", S, "robots[1].pose", K::infeasible},
@@ -150,8 +157,13 @@ TEST(BadInputs, EveryFileGetsItsErrorWithFileKeyAndKind) {
     const ScenarioIssue& first = issues.front();
     EXPECT_EQ(first.key, c.key) << first.message();
     EXPECT_EQ(first.kind, c.kind) << first.message();
+    if (c.in_file != nullptr) {
+      EXPECT_NE(first.file.find(c.in_file), std::string::npos) << first.message();
+    }
     for (const ScenarioIssue& i : issues) {
-      EXPECT_NE(i.file.find(c.file), std::string::npos) << i.message();
+      const bool in_named_file = i.file.find(c.file) != std::string::npos ||
+                                 (c.in_file != nullptr && i.file.find(c.in_file) != std::string::npos);
+      EXPECT_TRUE(in_named_file) << i.message();
       EXPECT_FALSE(i.reason.empty()) << i.message();
       const std::string m = i.message();
       EXPECT_NE(m.find(c.file), std::string::npos) << m;
@@ -186,6 +198,10 @@ TEST(BadInputs, MessagesSayWhy) {
   EXPECT_NE(reason("scn_target_in_rv.yaml").find("r_v"), std::string::npos);
   EXPECT_NE(reason("scn_gain_kdt_law.yaml").find("k dt"), std::string::npos);
   EXPECT_NE(reason("scn_ll_unreachable.yaml").find("d = 0.05"), std::string::npos);
+  EXPECT_NE(reason("scn_polygon_self_intersecting.yaml").find("intersects itself"), std::string::npos);
+  EXPECT_NE(reason("scn_map_missing.yaml").find("no such file"), std::string::npos);
+  EXPECT_NE(reason("scn_map_not_an_image.yaml").find("not a PNG or binary PGM image"), std::string::npos);
+  EXPECT_NE(reason("scn_map_zero_resolution.yaml").find("must be > 0"), std::string::npos);
 }
 
 fs::path fresh_dir(const std::string& name) {

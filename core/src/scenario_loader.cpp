@@ -5,14 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <sstream>
 
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/polygon.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "occupancy_map_reader.hpp"
 #include "scenario_checks.hpp"
 #include "yaml_reader.hpp"
 
@@ -104,14 +107,15 @@ struct RobotDraft {
 
 class Loader {
  public:
-  Loader(YamlReader& reader, const StrategyRegistry& registry, std::set<std::string> overridden)
-      : r_(reader), registry_(registry), overridden_(std::move(overridden)) {}
+  Loader(YamlReader& reader, const StrategyRegistry& registry, std::set<std::string> overridden, std::string file_name)
+      : r_(reader), registry_(registry), overridden_(std::move(overridden)), file_name_(std::move(file_name)) {}
 
   Scenario load(const YAML::Node& root, const LoadOptions& options);
 
  private:
   void read_simulation(const YAML::Node& node);
   void read_world(const YAML::Node& node);
+  void read_map(const YAML::Node& node);
   std::optional<Obstacle> read_obstacle(const YAML::Node& node, const std::string& key, std::size_t index);
   void read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec);
   void read_robots(const YAML::Node& node, const YAML::Node& defaults);
@@ -125,6 +129,7 @@ class Loader {
   YamlReader& r_;
   const StrategyRegistry& registry_;
   std::set<std::string> overridden_;
+  std::string file_name_;  // the scenario file: world.map is relative to it
   Scenario sc_;
   std::vector<RobotDraft> drafts_;
   bool formation_is_preset_ = false;
@@ -178,20 +183,43 @@ void Loader::read_world(const YAML::Node& node) {
     r_.error("world", ErrorKind::missing_key, "required: the world's target and obstacles");
     return;
   }
-  if (!r_.check_map(node, "world", {"target", "arrival_radius", "obstacles"})) return;
+  if (!r_.check_map(node, "world", {"target", "arrival_radius", "obstacles", "map"})) return;
   World& w = sc_.world;
   if (const YAML::Node t = node["target"]) {
     if (!t.IsNull()) w.target = r_.point(t, "world.target");
   }
   r_.optional_number(node, "world", "arrival_radius", Range::positive(), &w.arrival_radius);
   const YAML::Node obstacles = node["obstacles"];
-  if (!obstacles || obstacles.IsNull()) return;
-  if (!r_.check_sequence(obstacles, "world.obstacles")) return;
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const YAML::Node o = obstacles[i];
-    const std::string key = index_key("world.obstacles", i);
-    if (const auto obstacle = read_obstacle(o, key, i)) w.obstacles.push_back(*obstacle);
+  if (obstacles && !obstacles.IsNull() && r_.check_sequence(obstacles, "world.obstacles")) {
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const YAML::Node o = obstacles[i];
+      const std::string key = index_key("world.obstacles", i);
+      if (const auto obstacle = read_obstacle(o, key, i)) w.obstacles.push_back(*obstacle);
+    }
   }
+  if (const YAML::Node m = node["map"]; m && !m.IsNull()) read_map(m);
+}
+
+// `world.map`: a ROS map_server map file, relative to the scenario file
+// (occupancy_map.hpp); its blocked cells become box obstacles after the
+// scenario's own, named map_1, map_2, ...
+void Loader::read_map(const YAML::Node& node) {
+  const auto file = r_.text(node, "world.map");
+  if (!file) return;
+  namespace fs = std::filesystem;
+  fs::path path(*file);
+  if (path.is_relative()) path = fs::path(file_name_).parent_path() / path;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    r_.error("world.map", ErrorKind::io, "cannot open the map file " + path.string() + (fs::exists(path, ec) ? " (not a regular file)" : " (no such file)"), &node);
+    return;
+  }
+  auto map = detail::read_map(path.string(), " (the map of " + file_name_ + ", key world.map)", &r_.issues());
+  if (!map) return;
+  World& w = sc_.world;
+  w.map_first_obstacle = w.obstacles.size();
+  for (std::size_t k = 0; k < map->boxes.size(); ++k) w.obstacles.push_back({"map_" + std::to_string(k + 1), map->boxes[k]});
+  w.map = std::make_shared<const OccupancyMap>(std::move(*map));
 }
 
 std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::string& key, std::size_t index) {
@@ -714,7 +742,7 @@ Scenario load_scenario_text(const std::string& text, const std::string& file_nam
   Scenario scenario;
   try {
     apply_overrides(root, options.overrides, file_name);
-    Loader loader(reader, registry, overridden);
+    Loader loader(reader, registry, overridden, file_name);
     scenario = loader.load(root, options);
   } catch (const YAML::Exception& e) {
     // yaml-cpp's other exceptions (a subscript or conversion the loader did

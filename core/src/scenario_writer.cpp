@@ -5,6 +5,7 @@
 
 #include <limits>
 
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/scenario_io.hpp"
 
 namespace lcform {
@@ -92,8 +93,11 @@ std::string write_scenario_yaml(const Scenario& sc) {
     out << YAML::Null;
   }
   out << YAML::Key << "arrival_radius" << YAML::Value << sc.world.arrival_radius;
+  if (sc.world.map) out << YAML::Key << "map" << YAML::Value << sc.world.map->yaml_path;  // absolute: reruns from anywhere
   out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
-  for (const Obstacle& o : sc.world.obstacles) {
+  for (std::size_t i = 0; i < sc.world.obstacles.size(); ++i) {
+    if (sc.world.from_map(i)) break;  // the map's boxes come from world.map again
+    const Obstacle& o = sc.world.obstacles[i];
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << o.name << YAML::Key << "type"
         << YAML::Value << shape_name(o.shape);
     if (const auto* c = std::get_if<Circle>(&o.shape)) {

@@ -35,8 +35,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.transforms import Affine2D  # noqa: E402
 
 DPI = 150
 FORMAT = "png"             # --format: png, pdf or svg
@@ -199,6 +200,19 @@ def read_summary(path):
                           "center": c, "radius": rad, "avoidance_radius": rv,
                           "points": points})
 
+    # world.map (a ROS map_server map): its cells as map.png beside summary.json;
+    # obstacles from first_obstacle on are its boxes (the image shows them).
+    omap = world.get("map")
+    if omap is not None:
+        try:
+            omap = {"image": os.path.join(os.path.dirname(path), str(omap["image"])),
+                    "width": int(omap["width"]), "height": int(omap["height"]),
+                    "resolution": float(omap["resolution"]),
+                    "origin": [float(v) for v in omap["origin"]][:3],
+                    "first_obstacle": int(omap["first_obstacle"])}
+        except (TypeError, ValueError, IndexError, KeyError):
+            bad("world.map needs image, width, height, resolution, origin "
+                "[x, y, yaw] and first_obstacle")
     circles = []
     for i, c in enumerate(world.get("avoidance_circles") or []):
         try:
@@ -220,6 +234,7 @@ def read_summary(path):
         "target": target,
         "arrival_radius": arrival,
         "obstacles": obstacles,
+        "map": omap,
         "avoidance_circles": circles,
         "status": str(outcome.get("status", "?")),
         "time_to_target": ttt,
@@ -315,8 +330,33 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
 
     fig, ax = plt.subplots(figsize=(9, 7))
 
-    # obstacles
+    # the map under everything: its cells, as the run read them
+    omap = summary.get("map")
+    first_map = None
+    if omap is not None:
+        first_map = omap["first_obstacle"]
+        try:
+            cells = plt.imread(omap["image"])
+        except (OSError, ValueError) as exc:
+            cells = None
+            print("note: cannot read %s (%s); map not drawn" % (omap["image"], exc))
+        if cells is not None:
+            x0, y0, yaw = omap["origin"]
+            res = omap["resolution"]
+            w, h = omap["width"] * res, omap["height"] * res
+            im = ax.imshow(cells, cmap="gray", vmin=0.0, vmax=1.0, zorder=0,
+                           extent=(0.0, w, 0.0, h), interpolation="nearest")
+            im.set_transform(Affine2D().rotate(yaw).translate(x0, y0) + ax.transData)
+            ax.update_datalim([(x0 + math.cos(yaw) * u - math.sin(yaw) * v,
+                                y0 + math.sin(yaw) * u + math.cos(yaw) * v)
+                               for u, v in ((0, 0), (w, 0), (0, h), (w, h))])
+            ax.add_patch(Rectangle((x0, y0), 0.0, 0.0, facecolor="0.0",
+                                   edgecolor="0.0",
+                                   label="map: occupied (grey: unknown)"))
+    # obstacles (a map's boxes are in the image)
     for k, o in enumerate(summary["obstacles"]):
+        if first_map is not None and k >= first_map:
+            break
         style = dict(facecolor="0.55", edgecolor="0.3", alpha=0.8, zorder=1,
                      label="obstacle" if k == 0 else None)
         if o.get("points"):
@@ -336,10 +376,12 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
     # the circles the generator really avoids: r_v about every covering disc
     for k, c in enumerate(summary["avoidance_circles"]):
         ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.35",
-                            linestyle="--", lw=0.9, zorder=1,
+                            linestyle="--", lw=0.9 if first_map is None else 0.5,
+                            zorder=1,
                             label=r"avoidance circles $r_v$ (per covering disc)"
                             if k == 0 else None))
-        if len(summary["avoidance_circles"]) > len(summary["obstacles"]):
+        # (on a map, hundreds of covering discs: the image shows the cells)
+        if first_map is None and len(summary["avoidance_circles"]) > len(summary["obstacles"]):
             ax.add_patch(Circle(c["center"], c["radius"], fill=False,
                                 edgecolor="0.55", linestyle=":", lw=0.7,
                                 zorder=1,

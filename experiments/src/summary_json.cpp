@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/experiments/provenance.hpp"
 #include "lcform/experiments/run.hpp"
 
@@ -61,6 +62,20 @@ std::string summary_json(const RunResult& run) {
       for (const Vec2& v : vertices) entry["points"].push_back(point(v));
     }
     world["obstacles"].push_back(entry);
+  }
+  // world.map: the map whose boxes are obstacles[first_obstacle..], and map.png (its cells) beside this file.
+  if (const auto& map = sc.world.map) {
+    world["map"] = {{"file", map->yaml_path},
+                    {"image", "map.png"},
+                    {"source_image", map->image_path},
+                    {"width", map->width},
+                    {"height", map->height},
+                    {"resolution", map->resolution},
+                    {"origin", nlohmann::json::array({map->origin.x, map->origin.y, map->origin.theta})},
+                    {"first_obstacle", sc.world.map_first_obstacle},
+                    {"boxes", map->boxes.size()}};
+  } else {
+    world["map"] = nullptr;
   }
   // The circles the reference generator really keeps out of (the limit
   // cycle: one r_v circle per covering disc of each obstacle).

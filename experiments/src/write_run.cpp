@@ -1,10 +1,27 @@
 // Writing a run's outputs all or nothing (see output_folder.hpp): the CSV
 // files, the resolved scenario, the summary and the figures.
+#include <stb_image_write.h>
+
+#include <stdexcept>
+
 #include "csv_writers.hpp"
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/run.hpp"
 
 namespace lcform::experiments {
+
+namespace {
+
+// map.png: the cells the run used (free, occupied, unknown), for the figures
+// to draw under the paths; summary.json's world.map says where it lies.
+void write_map_png(const std::filesystem::path& path, const OccupancyMap& map) {
+  const std::vector<std::uint8_t> pixels = map_image(map);
+  if (!stbi_write_png(path.c_str(), map.width, map.height, 1, pixels.data(), map.width))
+    throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
 
 void draw_figures(const std::filesystem::path& run_dir, const std::string& format) {
   run_figure_script("plot_run.py", "LCFORM_PLOT_SCRIPT", run_dir, {"--format", format});
@@ -30,6 +47,7 @@ void write_run(const std::filesystem::path& dir, const RunResult& run, const Wri
     write_formation_csv(staging / "formation.csv", run);
     write_text_file(staging / "scenario.resolved.yaml", run.resolved_yaml);
     write_text_file(staging / "summary.json", summary_json(run));
+    if (const auto& map = run.simulator->scenario().world.map) write_map_png(staging / "map.png", *map);
     if (options.figures) draw_figures(staging, options.format);
     if (options.animate) draw_animation(staging, staging / (options.gif ? "animation.gif" : "animation.mp4"), options.gif);
   });

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <utility>
 
+#include "lcform/core/occupancy_map.hpp"
+
 namespace lcform::planners {
 
 const ParamTable<PotentialFieldGenerator::Options>& PotentialFieldGenerator::param_table() {
@@ -61,7 +63,13 @@ SetupResult PotentialFieldGenerator::setup(const PlanningProblem& problem) {
   if (problem.world == nullptr) return fail("potential_field: no world given");
   if (!problem.world->target) return fail("potential_field: the world has no target");
   if (!(problem.dt > 0.0)) return fail("potential_field: the control period must be > 0");
-  obstacles_ = problem.world->obstacles;
+  // A map's boxes repel through its distance field instead, as one obstacle.
+  obstacles_.assign(problem.world->obstacles.begin(),
+                    problem.world->obstacles.begin() +
+                        static_cast<std::ptrdiff_t>(problem.world->map ? problem.world->map_first_obstacle
+                                                                       : problem.world->obstacles.size()));
+  map_ = problem.world->map;
+  map_obstacle_ = map_ != nullptr ? static_cast<int>(problem.world->map_first_obstacle) : -1;
   formation_radius_ = problem.formation_radius;
   target_ = *problem.world->target;
   point_ = {problem.leader_start.x, problem.leader_start.y};
@@ -88,24 +96,29 @@ Vec2 PotentialFieldGenerator::gradient(Vec2 p, int* dominant) const {
   int best = -1;
   double best_magnitude = 0.0;
   const double h = options_.fd_step;
-  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    const Obstacle& o = obstacles_[i];
-    const double surface = surface_distance(o, p) - formation_radius_;
-    if (surface >= options_.rho0) continue;
+  // One repulsive term per obstacle (index `index`, distance function `distance`).
+  auto repel = [&](int index, const auto& distance) {
+    const double surface = distance(p) - formation_radius_;
+    if (surface >= options_.rho0) return;
     const double rho = std::max(surface, options_.rho_min);
     // d rho / dp by central differences of the surface distance.
-    const Vec2 grad_rho{(surface_distance(o, {p.x + h, p.y}) - surface_distance(o, {p.x - h, p.y})) / (2.0 * h),
-                        (surface_distance(o, {p.x, p.y + h}) - surface_distance(o, {p.x, p.y - h})) / (2.0 * h)};
+    const Vec2 grad_rho{(distance(Vec2{p.x + h, p.y}) - distance(Vec2{p.x - h, p.y})) / (2.0 * h),
+                        (distance(Vec2{p.x, p.y + h}) - distance(Vec2{p.x, p.y - h})) / (2.0 * h)};
     // dU_rep / dp = -k_rep (1/rho - 1/rho0) / rho^2 * d rho / dp.
     const double factor = -options_.k_rep * (1.0 / rho - 1.0 / options_.rho0) / (rho * rho);
     const Vec2 rep = factor * grad_rho;
     g = g + rep;
     const double magnitude = norm(rep);
     if (best < 0 || magnitude > best_magnitude) {
-      best = static_cast<int>(i);
+      best = index;
       best_magnitude = magnitude;
     }
+  };
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+    const Obstacle& o = obstacles_[i];
+    repel(static_cast<int>(i), [&o](Vec2 q) { return surface_distance(o, q); });
   }
+  if (map_ != nullptr) repel(map_obstacle_, [this](Vec2 q) { return map_->distance(q); });
   if (dominant != nullptr) *dominant = best;
   return g;
 }
@@ -140,6 +153,8 @@ void PotentialFieldGenerator::advance(double /*t*/, double dt) {
 
 void PotentialFieldGenerator::clear() {
   obstacles_.clear();
+  map_.reset();
+  map_obstacle_ = -1;
   formation_radius_ = 0.0;
   target_ = {};
   point_ = {};

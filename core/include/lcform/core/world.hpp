@@ -4,6 +4,8 @@
 // every shape answers `surface_distance` and `bounding_circle`.
 #pragma once
 
+#include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -61,12 +63,21 @@ Circle bounding_circle(const Obstacle& obstacle);
 /// "circle", "box" or "polygon".
 const char* shape_name(const Shape& shape);
 
+struct OccupancyMap;  // occupancy_map.hpp
+
 struct World {
+  /// The scenario's obstacles, then (with a map) the map's boxes.
   std::vector<Obstacle> obstacles;
   /// Where the leader is sent; absent for runs that only track an analytic
   /// reference (they end after their duration with status `completed`).
   std::optional<Vec2> target;
   double arrival_radius = 0.05;  // [m] leader centre within this of the target: reached
+  /// `world.map`: an occupancy map whose blocked cells are the boxes
+  /// obstacles[map_first_obstacle..] (occupancy_map.hpp); null without one.
+  std::shared_ptr<const OccupancyMap> map;
+  std::size_t map_first_obstacle = 0;
+  /// Obstacle i is one of the map's boxes.
+  bool from_map(std::size_t i) const { return map != nullptr && i >= map_first_obstacle; }
 };
 
 }  // namespace lcform

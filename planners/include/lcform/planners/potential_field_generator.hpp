@@ -25,6 +25,12 @@
 // reference stops and turns in place. The last step that would reach the
 // target is clamped to end on it (mode `arrived`, v = omega = 0).
 //
+// A map (World::map): its boxes do not repel one by one; the map repels as
+// one obstacle, through its signed distance field (occupancy_map.hpp: within
+// a cell of the exact distance to the blocked cells, bilinear between cell
+// centres), in place of surface_distance; Reference::obstacle then names the
+// map's first box.
+//
 // Local minima: the run ends as `stuck` (ReferenceMode::stuck, which the
 // simulator turns into RunStatus::stuck) when |grad U| < min_gradient away
 // from the target, or when P's net displacement over the last stuck_window
@@ -33,9 +39,11 @@
 // Reference::obstacle the obstacle of the largest repulsive gradient.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "lcform/core/params.hpp"
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/reference_generator.hpp"
 
 namespace lcform::planners {
@@ -81,7 +89,9 @@ class PotentialFieldGenerator final : public ReferenceGenerator {
   double v_ = 0.0;      // speed of the next step [m/s]
 
   Options options_;
-  std::vector<Obstacle> obstacles_;  // copy of World::obstacles
+  std::vector<Obstacle> obstacles_;  // copy of World::obstacles, without a map's boxes
+  std::shared_ptr<const OccupancyMap> map_;  // World::map, shared
+  int map_obstacle_ = -1;              // the map's first box, reported as the dominant obstacle
   double formation_radius_ = 0.0;    // [m]
   Vec2 target_;
   Vec2 point_;                  // P [m]

@@ -1,0 +1,7 @@
+# A map file whose image is not an image (scn_map_not_an_image.yaml).
+image: not_an_image.pgm
+resolution: 0.05
+origin: [-1.0, -1.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
