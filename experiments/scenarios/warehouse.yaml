@@ -3,9 +3,9 @@
 # and up into the aisle between the third and fourth rack rows. The map's
 # blocked cells are box obstacles (docs/maps.md). The limit cycle (clusters
 # on; nothing here merges: no two avoidance circles overlap across a 2.6 m
-# aisle) reaches the target in 69 s; the potential field stops at the aisle's
-# mouth, and ompl_path's RRTConnect path leads away south for more than the
-# 30 s stuck window.
+# aisle) reaches the target in 69 s; the potential field turns into the first
+# aisle and stops in it (a local minimum), and ompl_path's RRTConnect path
+# leads away south for more than the 30 s stuck window.
 name: warehouse
 description: The paper's formation from the cross aisle into a rack aisle of the warehouse (ROS map_server map)
 seed: 1
