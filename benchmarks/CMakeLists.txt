@@ -10,8 +10,9 @@ add_executable(lcform_bench
   bench_run.cpp
   bench_tuning.cpp
   bench_compare.cpp
+  bench_map.cpp
   scale_scenarios.cpp)
-target_link_libraries(lcform_bench PRIVATE lcform_experiments benchmark::benchmark lcform_warnings)
+target_link_libraries(lcform_bench PRIVATE lcform_experiments benchmark::benchmark lcform_stb lcform_warnings)
 target_compile_definitions(lcform_bench PRIVATE LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(lcform_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
