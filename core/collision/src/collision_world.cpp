@@ -4,7 +4,7 @@
 #include "lcform/collision/collision_world.hpp"
 
 #include "lcform/core/polygon.hpp"
-#include "lcform/core/surface_distance.hpp"
+#include "lcform/core/shape_distance.hpp"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
@@ -127,8 +127,7 @@ struct CollisionWorld::Impl {
       deepest_side = std::max(deepest_side, side.signedDistance(centre));
     if (deepest_side < 0.0) {
       if (info.boundary < 0) return deepest_side - disc->radius;
-      return lcform::detail::polygon_surface_distance_t(polygon_boundaries[static_cast<std::size_t>(info.boundary)],
-                                                        centre.x(), centre.y()) -
+      return polygon_distance(polygon_boundaries[static_cast<std::size_t>(info.boundary)], centre.x(), centre.y()) -
              disc->radius;
     }
     double distance = -1.0;

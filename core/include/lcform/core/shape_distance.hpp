@@ -38,22 +38,19 @@ inline ObstacleOutline outline_of(const Obstacle& o) {
   return out;
 }
 
-/// Signed distance from (px, py) to the outline's surface [m], negative inside.
+/// Signed distance from (px, py) to a simple polygon's surface (vertices in
+/// either order) [m], negative inside. Also what surface_distance_t
+/// (surface_distance.hpp) and FCL's concave-polygon depth use: one polygon distance.
 template <class T>
-T outline_distance(const ObstacleOutline& s, const T& px, const T& py) {
+T polygon_distance(const std::vector<Vec2>& vertices, const T& px, const T& py) {
   using std::sqrt;
-  if (s.is_circle) {
-    const T dx = px - s.center.x;
-    const T dy = py - s.center.y;
-    return sqrt(dx * dx + dy * dy) - s.radius;
-  }
   bool inside = false;
   T nearest_sq = T(std::numeric_limits<double>::infinity());
-  const std::size_t n = s.vertices.size();
+  const std::size_t n = vertices.size();
   const double x = value_of(px), y = value_of(py);
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2 a = s.vertices[j];
-    const Vec2 b = s.vertices[i];
+    const Vec2 a = vertices[j];
+    const Vec2 b = vertices[i];
     // Even-odd rule on the values: does the edge cross the ray to +x?
     if ((b.y > y) != (a.y > y) && x < (a.x - b.x) * (y - b.y) / (a.y - b.y) + b.x) inside = !inside;
     const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
@@ -67,6 +64,18 @@ T outline_distance(const ObstacleOutline& s, const T& px, const T& py) {
   }
   const T d = sqrt(nearest_sq);
   return inside ? T(-d) : d;
+}
+
+/// Signed distance from (px, py) to the outline's surface [m], negative inside.
+template <class T>
+T outline_distance(const ObstacleOutline& s, const T& px, const T& py) {
+  using std::sqrt;
+  if (s.is_circle) {
+    const T dx = px - s.center.x;
+    const T dy = py - s.center.y;
+    return sqrt(dx * dx + dy * dy) - s.radius;
+  }
+  return polygon_distance(s.vertices, px, py);
 }
 
 }  // namespace lcform

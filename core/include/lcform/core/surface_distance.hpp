@@ -1,7 +1,9 @@
 // The signed distance from a point to an obstacle's surface, templated on the
 // scalar (double, or ceres::Jet for the tuner's clearance term), exact for
 // every shape: discs, boxes and simple polygons, convex or concave.
-// world.cpp's surface_distance is this on double: one implementation.
+// world.cpp's surface_distance is this on double; the polygon case is
+// shape_distance.hpp's polygon_distance (the tuner's outline_distance uses
+// the same): one implementation.
 //
 //   disc:    |p - c| - r
 //   box:     in the box frame q = |p_local| - size / 2 per axis:
@@ -20,37 +22,10 @@
 #include <variant>
 #include <vector>
 
+#include "lcform/core/shape_distance.hpp"
 #include "lcform/core/world.hpp"
 
 namespace lcform {
-
-namespace detail {
-
-template <class T>
-T polygon_surface_distance_t(const std::vector<Vec2>& v, const T& px, const T& py) {
-  using std::sqrt;
-  bool inside = false;
-  T nearest_sq = T(std::numeric_limits<double>::infinity());
-  const std::size_t n = v.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2 a = v[j];
-    const Vec2 b = v[i];
-    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
-    const T rx = px - a.x, ry = py - a.y;
-    T u = len2 > 0.0 ? (rx * ex + ry * ey) / len2 : T(0.0);
-    if (u < 0.0) u = T(0.0);
-    if (u > 1.0) u = T(1.0);
-    const T qx = rx - u * ex, qy = ry - u * ey;
-    const T d2 = qx * qx + qy * qy;
-    if (d2 < nearest_sq) nearest_sq = d2;
-    // Crossing number of a ray towards +x.
-    if ((a.y > py) != (b.y > py) && px < a.x + (py - a.y) * (ex / ey)) inside = !inside;
-  }
-  const T d = sqrt(nearest_sq);
-  return inside ? T(-d) : d;
-}
-
-}  // namespace detail
 
 /// Signed distance from (px, py) to the obstacle's surface [m] (negative inside).
 template <class T>
@@ -69,7 +44,7 @@ T surface_distance_t(const Obstacle& obstacle, const T& px, const T& py) {
     if (qx > 0.0 && qy > 0.0) return sqrt(qx * qx + qy * qy);
     return qx > qy ? qx : qy;
   }
-  return detail::polygon_surface_distance_t(std::get<Polygon>(obstacle.shape).vertices, px, py);
+  return polygon_distance(std::get<Polygon>(obstacle.shape).vertices, px, py);
 }
 
 }  // namespace lcform
