@@ -139,7 +139,7 @@ namespace {
 
 void print_params(std::ostream& out, const std::vector<ParamInfo>& params) {
   for (const ParamInfo& p : params) {
-    out << "    " << std::left << std::setw(18) << p.name << std::setw(9) << (p.unit.empty() ? "-" : p.unit)
+    out << "    " << std::left << std::setw(18) << p.name << " " << std::setw(9) << (p.unit.empty() ? "-" : p.unit)
         << "default " << std::setw(10) << format_value(p.default_value);
     if (p.kind == ParamKind::real || p.kind == ParamKind::integer) out << " range " << std::setw(14) << p.range.describe();
     else if (!p.choices.empty()) {
