@@ -133,6 +133,37 @@ TEST(ClusterLimitCycle, AClusterTakesInWhatReachesIntoItsCycleOrDoesNotForm) {
   EXPECT_EQ(cluster_cycles(per, {false, false, false}, centres, {{0, 0}, target, 0.0}).size(), 3u);
 }
 
+// A crowd of 3000 overlapping discs (a map of noise): the merge ends within its
+// budget, and whatever it formed keeps the rule: no cluster above
+// kMaxClusterDiscs, every cycle covers its members' circles and is admissible.
+TEST(ClusterLimitCycle, ACrowdEndsWithinTheBoundsAndKeepsTheRule) {
+  std::mt19937_64 rng(17);
+  auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<std::vector<CycleCircle>> per;
+  std::vector<Vec2> centres;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec2 c{uniform(0.0, 20.0), uniform(0.0, 20.0)};
+    per.push_back(disc(c, 0.03, 0.08, i));
+    centres.push_back(c);
+  }
+  const ClusterRule rule{{-1.0, -1.0}, {21.0, 21.0}, 3.0};
+  const std::vector<CycleGroup> groups = cluster_cycles(per, std::vector<bool>(3000, false), centres, rule);
+  std::size_t members = 0, merged = 0;
+  for (const CycleGroup& g : groups) {
+    members += g.obstacles.size();
+    if (!g.merged) continue;
+    ++merged;
+    EXPECT_LE(static_cast<int>(g.obstacles.size()), kMaxClusterDiscs);
+    const CycleCircle& e = g.cycles[0];
+    EXPECT_LE(e.r_v, rule.max_radius);
+    EXPECT_GT(norm(rule.start - e.center), e.r_v);
+    EXPECT_GE(norm(rule.target - e.center), e.r_v);
+    for (int i : g.obstacles) EXPECT_TRUE(encloses({e.center, e.r_v}, {per[static_cast<std::size_t>(i)][0].center, 0.08}));
+  }
+  EXPECT_EQ(members, 3000u);  // every obstacle in exactly one group
+  EXPECT_GT(merged, 10u);
+}
+
 World u_world(bool as_polygon) {
   World w;
   if (as_polygon) {

@@ -25,8 +25,13 @@
 // (several convex pieces) is likewise merged alone, with its closure, when
 // that is admissible; else it keeps its chain of covering discs (one
 // direction for all of them, as in the paper's variant). Merging repeats
-// until nothing merges; groups are scanned in order of their lowest obstacle
-// index, so the result depends on the world alone.
+// until nothing merges: a worklist of the groups, first in index order, in
+// which a group tries its overlapping neighbours in index order and is tried
+// again when it grows; so the result depends on the world alone. A cluster has
+// at most kMaxClusterDiscs covering discs (a closure that would take more
+// does not form), and a uniform grid finds the neighbours, so that crowded
+// maps set up in time; a work budget (kClusterWorkPerObstacle) bounds it
+// on maps of noise.
 //
 // Enclosing circle of a set of circles (Q_k, rho_k): centre C = the minimum
 // enclosing circle of the centres Q_k (Welzl 1991, exact, with a fixed
@@ -38,6 +43,7 @@
 // Units: metres.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "lcform/core/types.hpp"
@@ -52,6 +58,15 @@ struct CycleCircle {
   double r_v = 0.0;     // cycle radius [m]
   int obstacle = -1;    // index into World::obstacles
 };
+
+/// A cluster has at most this many covering discs (members'); a closure that
+/// would take more does not form. Bounds the set-up's work on crowded maps.
+inline constexpr int kMaxClusterDiscs = 256;
+/// The set-up's work budget, in circles and candidate groups visited: this
+/// many per obstacle, plus 10^6, in all. Once spent, nothing more merges (the
+/// clusters found so far stay), so that a map of noise sets up in bounded
+/// time; the shipped maps, the families and the tests use a small part of it.
+inline constexpr std::int64_t kClusterWorkPerObstacle = 2000;
 
 struct ClusterRule {
   Vec2 start;               // the leader's (reference's) start [m]
