@@ -112,6 +112,7 @@ const std::vector<BadInput> kCatalogue = {
     {"suite_bad_scenario_set.yaml", U, "simulation.dt", K::out_of_range},
     {"suite_map_key_list.yaml", U, "", K::wrong_type},
     {"suite_missing_base.yaml", U, "base_scenario", K::io},
+    {"suite_map_missing.yaml", U, "families[0].map", K::io},
     // Tuning files.
     {"tune_malformed.yaml", T, "", K::syntax},
     {"tune_unknown_key.yaml", T, "paramters", K::unknown_key},

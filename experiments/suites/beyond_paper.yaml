@@ -1,9 +1,12 @@
 # Beyond the paper: the cluster limit cycle (docs/cluster_limit_cycle.md)
 # beside the paper's limit cycle, Khatib's potential field and OMPL
-# RRTConnect, on the four families of baselines.yaml with the same
-# parameters (same suite seed, so the same worlds and episode seeds).
+# RRTConnect, on the four families of baselines.yaml with the same parameters
+# (same suite seed, so the same worlds and episode seeds), and on start-target
+# pairs drawn on the two shipped occupancy maps (experiments/maps/, the map
+# family: free and connected for a disc of 1.25 r_f, 3 to 9 m apart in a
+# straight line, the leader facing the target; docs/maps.md).
 name: beyond_paper
-description: Paper's limit cycle vs the cluster limit cycle vs potential field vs OMPL RRTConnect, four families, 50 seeds each
+description: Paper's limit cycle vs the cluster limit cycle vs potential field vs OMPL RRTConnect, four families and two maps, 50 seeds each
 seed: 20240601
 reproducible: true
 base_scenario: ../scenarios/paper.yaml
@@ -29,5 +32,7 @@ methods:
 families:
   - {type: single_obstacle, seeds: 50, radius: 0.3}
   - {type: disc_field, seeds: 50, density: 0.25}
-  - {type: corridor, seeds: 50, gap: 1.2}
+  - {type: corridor, seeds: 50}          # gap: 4 r_f = 1.198 m (the default)
   - {type: u_trap, seeds: 50, depth: 1.0}
+  - {name: office, type: map, map: ../maps/office.yaml, seeds: 50, min_distance: 3, max_distance: 9}
+  - {name: warehouse, type: map, map: ../maps/warehouse.yaml, seeds: 50, min_distance: 3, max_distance: 9}

@@ -77,6 +77,17 @@ std::vector<FamilyInfo> make_infos() {
        {"follower_heading_deg", "deg", 0.0, Range::closed(0.0, 180.0), "each follower's start heading turned by uniform [-w, w]"}},
       false};
   infos.push_back(perturbed);
+  infos.push_back({FamilyType::map,
+                   "start-target pairs on an occupancy map (`map: FILE.yaml`, relative to the suite file), as "
+                   "MovingAI's scenarios: both free and connected for a disc, a straight-line distance apart in "
+                   "[min_distance, max_distance]; the leader starts facing the target",
+                   "min_distance",
+                   {{"min_distance", "m", 3.0, Range::non_negative(), "least straight-line distance from the start to the target"},
+                    {"max_distance", "m", 9.0, Range::positive(), "largest straight-line distance from the start to the target"},
+                    scaled_knob("disc_radius", 1.25, 0.374, Range::positive(),
+                                "radius of the disc that must be free at the start and the target and have a path between them"),
+                    {"max_attempts", "", 2000.0, Range::closed(1.0, 1e6), "draws of a start and of a target before the world is drawn again"}},
+                   false});  // needs its map file besides the knobs
   return infos;
 }
 
@@ -111,6 +122,7 @@ const char* to_string(FamilyType type) {
     case FamilyType::u_trap: return "u_trap";
     case FamilyType::fixed: return "fixed";
     case FamilyType::perturbed: return "perturbed";
+    case FamilyType::map: return "map";
   }
   return "?";
 }
@@ -170,6 +182,9 @@ std::vector<std::pair<std::string, std::string>> family_knob_problems(const Fami
                                             " of the base: need behind - along >= " + room_text);
       break;
     }
+    case FamilyType::map:
+      if (k("min_distance") > k("max_distance")) problems.emplace_back("min_distance", "must not exceed max_distance");
+      break;
     case FamilyType::fixed:
     case FamilyType::perturbed:
       break;
@@ -187,6 +202,7 @@ FamilyWorld generate_family(const FamilySpec& family, std::uint64_t seed) {
     case FamilyType::disc_field: return disc_field_world(family.knobs, seed);
     case FamilyType::corridor: return corridor_world(family.knobs, seed);
     case FamilyType::u_trap: return u_trap_world(family.knobs, seed);
+    case FamilyType::map: return map_world(family.map_file, family.knobs, seed);
     case FamilyType::fixed:
     case FamilyType::perturbed: break;
   }
@@ -195,6 +211,18 @@ FamilyWorld generate_family(const FamilySpec& family, std::uint64_t seed) {
 
 std::vector<Override> world_overrides(const FamilyWorld& world) {
   if (!world.scenario_yaml.empty()) return {};
+  const std::vector<Override> placed = {
+      {"world.target", "[" + num(world.target.x) + ", " + num(world.target.y) + "]"},
+      {"robots[0].pose", "[" + num(world.start.x) + ", " + num(world.start.y) + ", " + num(world.start.theta) + "]"},
+  };
+  if (!world.map_file.empty()) {  // the map's boxes come from world.map; no obstacles of the base's own
+    std::string quoted = "'";  // a YAML single-quoted scalar: ' is written twice
+    for (const char ch : world.map_file) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
+    quoted += "'";
+    std::vector<Override> out = {{"world.map", quoted}, {"world.obstacles", "[]"}};
+    out.insert(out.end(), placed.begin(), placed.end());
+    return out;
+  }
   std::string obstacles = "[";
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const Obstacle& o = world.obstacles[i];
@@ -211,11 +239,9 @@ std::vector<Override> world_overrides(const FamilyWorld& world) {
     }
   }
   obstacles += "]";
-  return {
-      {"world.obstacles", obstacles},
-      {"world.target", "[" + num(world.target.x) + ", " + num(world.target.y) + "]"},
-      {"robots[0].pose", "[" + num(world.start.x) + ", " + num(world.start.y) + ", " + num(world.start.theta) + "]"},
-  };
+  std::vector<Override> out = {{"world.obstacles", obstacles}};
+  out.insert(out.end(), placed.begin(), placed.end());
+  return out;
 }
 
 FamilyWorld single_obstacle_world(const std::map<std::string, double>& knobs, std::uint64_t seed) {

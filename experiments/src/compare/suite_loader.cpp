@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "lcform/experiments/compare.hpp"
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/scenario_family.hpp"
 #include "lcform/core/simulator.hpp"
 #include "lcform/experiments/compare_families.hpp"
@@ -218,6 +219,26 @@ void read_family_files(SuiteReader& r, const YAML::Node& node, const std::string
     f->seeds = static_cast<int>(f->scenario_files.size());
     return;
   }
+  if (f->type == FamilyType::map) {
+    // map: the occupancy map the pairs are drawn on; read here, so that a bad
+    // one is the suite's error (named at families[i].map) before anything runs.
+    const YAML::Node n = node["map"];
+    if (!n) {
+      r.error(key + ".map", ErrorKind::missing_key, "required: the occupancy map file (ROS map_server YAML), relative to the suite file", &node);
+      return;
+    }
+    const auto file = r.text(n, key + ".map");
+    if (!file) return;
+    // Absolute: the episode's scenario names it as world.map, which a scenario reads relative to itself.
+    const fs::path path = fs::absolute(resolve(*file, base_dir)).lexically_normal();
+    try {
+      (void)load_map_file(path.string());
+      f->map_file = path.string();
+    } catch (const ScenarioError& e) {
+      for (const ScenarioIssue& issue : e.issues()) r.error(key + ".map", issue.kind, issue.message(), &n);
+    }
+    return;
+  }
   if (f->type == FamilyType::perturbed) {
     if (const YAML::Node n = node["base_scenario"]) {
       const auto file = r.text(n, key + ".base_scenario");
@@ -265,6 +286,7 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
   if (!info.difficulty.empty()) allowed.emplace_back("difficulty");
   if (f.type == FamilyType::fixed) allowed.emplace_back("scenarios");
   if (f.type == FamilyType::perturbed) allowed.emplace_back("base_scenario");
+  if (f.type == FamilyType::map) allowed.emplace_back("map");
   for (const FamilyKnob& k : info.knobs) {
     allowed.push_back(k.name);
     f.knobs[k.name] = knob_default(k, suite->formation_radius);

@@ -22,6 +22,10 @@
 //   perturbed        one base scenario whose obstacles, leader start and
 //                    followers are moved by seeded offsets (core's
 //                    perturbed_scenario_yaml, the tuner's generator too)
+//   map              start-target pairs on an occupancy map (`map: FILE.yaml`,
+//                    world.map; families_map.cpp), as MovingAI's scenarios:
+//                    both free for a disc, connected for it, a straight-line
+//                    distance apart in [min_distance, max_distance]
 //
 // Adding a family type (e.g. a map family): a FamilyType value, its FamilyInfo
 // entry in families.cpp (description, difficulty knob, knobs with units,
@@ -91,6 +95,9 @@ struct FamilyWorld {
   /// replaces the base (empty: the base with world_overrides(world)).
   std::string scenario_yaml;
   std::string scenario_source;     // its name in messages
+  /// map: the map file, which world_overrides puts in as world.map (its
+  /// boxes are `obstacles`, for the figures) instead of an obstacle list.
+  std::string map_file;
   bool includes_suite_sets = false;  // scenario_yaml has the suite's `set:` applied already (perturbed)
   // Set by the world check (episode_world):
   std::uint64_t world_seed = 0;    // the seed this world was drawn from
@@ -156,5 +163,6 @@ FamilyWorld single_obstacle_world(const std::map<std::string, double>& knobs, st
 FamilyWorld disc_field_world(const std::map<std::string, double>& knobs, std::uint64_t seed);
 FamilyWorld corridor_world(const std::map<std::string, double>& knobs, std::uint64_t seed);
 FamilyWorld u_trap_world(const std::map<std::string, double>& knobs, std::uint64_t seed);
+FamilyWorld map_world(const std::string& map_file, const std::map<std::string, double>& knobs, std::uint64_t seed);
 
 }  // namespace lcform::experiments

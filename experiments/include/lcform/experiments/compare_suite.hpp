@@ -29,7 +29,7 @@ struct MethodSpec {
 /// The family types. To add one: a value here, its entry (description,
 /// knobs, defaults) in families.cpp's table, a case in generate_family, and
 /// its world function in a families_*.cpp file of its own (README of the suites).
-enum class FamilyType { single_obstacle, disc_field, corridor, u_trap, fixed, perturbed };
+enum class FamilyType { single_obstacle, disc_field, corridor, u_trap, fixed, perturbed, map };
 
 /// One scenario family: a generator of worlds from a seed, its knobs and how
 /// many seeds it draws.
@@ -43,6 +43,7 @@ struct FamilySpec {
   /// from the suite file's folder, and the files' texts.
   std::vector<std::string> scenario_files;
   std::vector<std::string> scenario_texts;
+  std::string map_file;              // map: the occupancy map (`map:`, resolved from the suite file's folder)
 };
 
 struct Suite {
