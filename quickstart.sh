@@ -3,8 +3,9 @@
 #   ./quickstart.sh paper   installs what is missing, builds, runs the paper's scenario with its figures
 #   ./quickstart.sh test    installs what is missing, builds, runs the whole test suite; then the same
 #                           suite built with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan),
-#                           then the scenario loader's fuzzer for a bounded time (build-fuzz, 60 s)
-#   ./quickstart.sh fuzz [SECONDS]   a longer fuzzing run of the scenario loader (default 600 s)
+#                           then the fuzzers of the loaders and writers for a bounded time (build-fuzz,
+#                           60 s in all, split across the targets)
+#   ./quickstart.sh fuzz [SECONDS]   a longer fuzzing run of every target (default 600 s in all)
 # All are idempotent; .ci/run calls `./quickstart.sh test`.
 # Knobs: LCFORM_BUILD_DIR, LCFORM_JOBS, LCFORM_ASAN_DIR, LCFORM_FUZZ_DIR, LCFORM_FUZZ_SECONDS (the bounded run
 # inside `test`; 0 skips it), LCFORM_SANITIZE=0 (skips the sanitized suite).
@@ -69,21 +70,37 @@ sanitized_tests() {
   LSAN_OPTIONS=suppressions="$PWD/$ASAN_DIR/lsan.supp" ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS"
 }
 
-# libFuzzer on the scenario loader for $1 seconds; the seed corpus is the
-# shipped scenarios and the bad-input catalogue. Crashes are written to
-# $FUZZ_DIR/crashes/ (make each a tests/bad_inputs/fuzz_*.yaml regression case).
+# libFuzzer on the loaders and writers for $1 seconds in all, split evenly
+# across the targets (tests/fuzz/README.md): the scenario, suite and tuning
+# loaders, the --set grammar and the CSV/JSON writers with arbitrary names.
+# Seed corpora: the shipped files, the bad-input catalogue, tests/fuzz/corpus_*.
+# Crashes are written to $FUZZ_DIR/crashes/ (make each a tests/bad_inputs/fuzz_*
+# regression case).
+FUZZ_TARGETS=(fuzz_scenario_loader fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers)
 fuzz() {
   local seconds=$1
-  echo "== building the scenario loader's fuzzer in $FUZZ_DIR (clang, $JOBS jobs)"
+  local each=$(( seconds / ${#FUZZ_TARGETS[@]} ))
+  [ "$each" -lt 1 ] && each=1
+  echo "== building the fuzzers in $FUZZ_DIR (clang, $JOBS jobs)"
   cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ -DLCFORM_BUILD_FUZZERS=ON \
     -DLCFORM_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
-  cmake --build "$FUZZ_DIR" -j "$JOBS" --target fuzz_scenario_loader
-  mkdir -p "$FUZZ_DIR/corpus" "$FUZZ_DIR/crashes"
-  cp experiments/scenarios/*.yaml tests/bad_inputs/*.yaml "$FUZZ_DIR/corpus/"
-  echo "== fuzzing the scenario loader for $seconds s"
-  "$FUZZ_DIR/tests/fuzz/fuzz_scenario_loader" "$FUZZ_DIR/corpus" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=4096 -max_len=8192 -dict=tests/fuzz/scenario.dict -artifact_prefix="$FUZZ_DIR/crashes/" \
-    -print_final_stats=1
+  cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${FUZZ_TARGETS[@]}"
+  mkdir -p "$FUZZ_DIR/crashes"
+  for target in "${FUZZ_TARGETS[@]}"; do
+    local corpus="$FUZZ_DIR/corpus/$target" dict=""
+    mkdir -p "$corpus"
+    case $target in
+      fuzz_scenario_loader) cp experiments/scenarios/*.yaml tests/scenarios/*.yaml tests/bad_inputs/scn_*.yaml "$corpus/"
+                            dict=tests/fuzz/scenario.dict ;;
+      fuzz_suite_loader)    cp experiments/suites/*.yaml tests/bad_inputs/suite_*.yaml "$corpus/"; dict=tests/fuzz/suite.dict ;;
+      fuzz_tuning_loader)   cp experiments/tuning/*.yaml tests/bad_inputs/tune_*.yaml "$corpus/"; dict=tests/fuzz/tuning.dict ;;
+      fuzz_overrides)       cp tests/fuzz/corpus_overrides/* "$corpus/"; dict=tests/fuzz/scenario.dict ;;
+      fuzz_writers)         cp tests/fuzz/corpus_writers/* "$corpus/" ;;
+    esac
+    echo "== fuzzing $target for $each s"
+    "$FUZZ_DIR/tests/fuzz/$target" "$corpus" -max_total_time="$each" -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
+      ${dict:+-dict=$dict} -artifact_prefix="$FUZZ_DIR/crashes/$target-" -print_final_stats=1
+  done
 }
 
 case "${1:-paper}" in

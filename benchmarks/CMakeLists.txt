@@ -11,6 +11,7 @@ add_executable(lcform_bench
   bench_tuning.cpp
   bench_compare.cpp
   bench_map.cpp
+  bench_validate.cpp
   scale_scenarios.cpp)
 target_link_libraries(lcform_bench PRIVATE lcform_experiments benchmark::benchmark lcform_stb lcform_warnings)
 target_compile_definitions(lcform_bench PRIVATE LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -18,7 +18,7 @@ void whole_run(benchmark::State& state, const Scenario& scenario) {
     const experiments::RunResult run = experiments::simulate(scenario, experiments::strategies());
     steps += run.simulator->step_index() + 1;
     simulated += run.simulator->time();
-    benchmark::DoNotOptimize(run.recorder->robots().data());
+    benchmark::DoNotOptimize(&run.recorder->robots().back());
   }
   state.counters["steps"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);

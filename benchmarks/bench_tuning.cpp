@@ -62,7 +62,7 @@ void BM_TuneLcformRunOfTheSameScenario(benchmark::State& state) {
   const Scenario s = p.train->members()[0].scenario;
   for (auto _ : state) {
     const experiments::RunResult run = experiments::simulate(s, experiments::strategies());
-    benchmark::DoNotOptimize(run.recorder->robots().data());
+    benchmark::DoNotOptimize(&run.recorder->robots().back());
   }
   state.SetLabel(state.range(0) == 0 ? "paper" : "wedge5");
 }

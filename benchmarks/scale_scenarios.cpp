@@ -18,7 +18,9 @@ const char* to_string(Topology t) {
 
 namespace {
 
-const char* kCommon = R"(simulation: {dt: 0.01, duration: 5000, integrator: rk4, record_every: 1, settling_time: 2.0}
+// record_every: the benchmarks step without a recorder; 10000 keeps the run's estimated
+// recording (loader, run_size.hpp) under the output cap for 10^5 robots x 5e5 steps.
+const char* kCommon = R"(simulation: {dt: 0.01, duration: 5000, integrator: rk4, record_every: 10000, settling_time: 2.0}
 robot_defaults:
   radius: 0.05
   head_offset: 0.05

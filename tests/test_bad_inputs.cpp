@@ -5,6 +5,8 @@
 // command that would run it: each exits non-zero and writes nothing.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -35,6 +37,7 @@ struct BadInput {
   // The file the first issue is in when it is not `file` itself (a map
   // file that the scenario's world.map names); its message still names `file`.
   const char* in_file = nullptr;
+  const char* reason = "";  // a part of the first issue's reason (issue 9's cases)
 };
 
 using K = ErrorKind;
@@ -124,6 +127,45 @@ const std::vector<BadInput> kCatalogue = {
     {"tune_negative_weight.yaml", T, "cost", K::out_of_range},
     {"tune_map_key_list.yaml", T, "", K::wrong_type},
     {"tune_initial_outside.yaml", T, "parameters[0].initial", K::out_of_range},
+    // Issue 9: strict reading (one document, no duplicate keys, numbers are numbers).
+    {"scn_duplicate_key.yaml", S, "simulation.dt", K::syntax, nullptr, "given twice"},
+    {"scn_two_documents.yaml", S, "", K::syntax, nullptr, "more than one YAML document"},
+    {"scn_quoted_number.yaml", S, "simulation.settling_time", K::wrong_type, nullptr, "quoted"},
+    {"scn_str_tag_number.yaml", S, "simulation.settling_time", K::wrong_type, nullptr, "!!str"},
+    {"scn_number_beyond_double.yaml", S, "simulation.stuck_window", K::out_of_range, nullptr, "beyond the range of a double"},
+    {"scn_seed_negative.yaml", S, "seed", K::wrong_type, nullptr, "2^64 - 1"},
+    {"scn_seed_beyond_uint64.yaml", S, "seed", K::wrong_type, nullptr, "2^64 - 1"},
+    {"suite_duplicate_key.yaml", U, "seed", K::syntax, nullptr, "given twice"},
+    {"suite_two_documents.yaml", U, "", K::syntax, nullptr, "more than one YAML document"},
+    {"suite_quoted_seeds.yaml", U, "families[0].seeds", K::wrong_type, nullptr, "quoted"},
+    {"suite_seed_negative.yaml", U, "seed", K::wrong_type, nullptr, "2^64 - 1"},
+    {"tune_duplicate_key.yaml", T, "cost.tracking", K::syntax, nullptr, "given twice"},
+    {"tune_two_documents.yaml", T, "", K::syntax, nullptr, "more than one YAML document"},
+    {"tune_quoted_number.yaml", T, "parameters[0].min", K::wrong_type, nullptr, "quoted"},
+    // Issue 9: uncaught exceptions (a --set index beyond a long).
+    {"suite_set_huge_index.yaml", U, "set[0]", K::out_of_range, nullptr, "too large"},
+    {"tune_set_huge_index.yaml", T, "train.set[0]", K::out_of_range, nullptr, "too large"},
+    // Issue 9: names that become paths, robot names.
+    {"scn_name_escapes_out.yaml", S, "name", K::out_of_range, nullptr, "output folder"},
+    {"suite_name_unsafe.yaml", U, "name", K::out_of_range, nullptr, "output folder"},
+    {"tune_name_unsafe.yaml", T, "name", K::out_of_range, nullptr, "output folder"},
+    {"scn_robot_name_empty.yaml", S, "robots[0].name", K::out_of_range, nullptr, "empty or blank"},
+    {"scn_robot_name_blank.yaml", S, "robots[0].name", K::out_of_range, nullptr, "empty or blank"},
+    {"scn_robot_name_newline.yaml", S, "robots[0].name", K::out_of_range, nullptr, "control characters"},
+    // Issue 9: files that are not regular files; caps.
+    {"suite_base_is_directory.yaml", U, "base_scenario", K::io, nullptr, "is a directory"},
+    {"tune_scenario_is_directory.yaml", T, "train.scenarios[0]", K::io, nullptr, "is a directory"},
+    {"suite_too_many_episodes.yaml", U, "families", K::out_of_range, nullptr, "episodes"},
+    {"scn_record_too_large.yaml", S, "simulation.record_every", K::out_of_range, nullptr, "record_every"},
+    {"scn_pose_huge.yaml", S, "robots[0].pose[0]", K::out_of_range, nullptr, "1000000"},
+    {"scn_reference_speed_huge.yaml", S, "leader.reference.speed", K::out_of_range, nullptr, "1000 m/s"},
+    {"scn_pose_noise_huge_list.yaml", S, "faults.sensing.pose_noise_std", K::infeasible, nullptr, "1 km"},
+    // Issue 9: results that would look like the best.
+    {"scn_settling_beyond_duration.yaml", S, "simulation.settling_time", K::out_of_range, nullptr, "longer than the duration"},
+    {"scn_arrival_radius_1e308.yaml", S, "world.arrival_radius", K::out_of_range, nullptr, "1000000"},
+    {"scn_arrival_radius_world.yaml", S, "world.arrival_radius", K::out_of_range, nullptr, "larger than the whole world"},
+    {"scn_target_at_start.yaml", S, "world.target", K::infeasible, nullptr, "within the arrival radius"},
+    {"scn_rv_inside_obstacle.yaml", S, "leader.reference", K::infeasible, nullptr, "not larger than obstacle 'o1's radius"},
 };
 
 fs::path bad_dir() { return fs::path(LCFORM_SOURCE_DIR) / "tests/bad_inputs"; }
@@ -161,6 +203,7 @@ TEST(BadInputs, EveryFileGetsItsErrorWithFileKeyAndKind) {
     if (c.in_file != nullptr) {
       EXPECT_NE(first.file.find(c.in_file), std::string::npos) << first.message();
     }
+    EXPECT_NE(first.reason.find(c.reason), std::string::npos) << first.message();
     for (const ScenarioIssue& i : issues) {
       const bool in_named_file = i.file.find(c.file) != std::string::npos ||
                                  (c.in_file != nullptr && i.file.find(c.in_file) != std::string::npos);
@@ -203,6 +246,11 @@ TEST(BadInputs, MessagesSayWhy) {
   EXPECT_NE(reason("scn_map_missing.yaml").find("no such file"), std::string::npos);
   EXPECT_NE(reason("scn_map_not_an_image.yaml").find("not a PNG or binary PGM image"), std::string::npos);
   EXPECT_NE(reason("scn_map_zero_resolution.yaml").find("must be > 0"), std::string::npos);
+  // One message for a base scenario that is a directory, not one per method and family.
+  for (const BadInput& c : kCatalogue)
+    if (std::string(c.file) == "suite_base_is_directory.yaml") {
+      EXPECT_EQ(issues_of(c).size(), 1u);
+    }
 }
 
 fs::path fresh_dir(const std::string& name) {
@@ -246,7 +294,8 @@ TEST(BadInputs, CompareAndTuneOnBadFilesExitNonZeroAndWriteNothing) {
     const std::string command = lcform.string() + (c.loader == Loader::suite ? " compare " : " tune ") + "'" +
                                 (bad_dir() / c.file).string() + "' --out '" + out.string() + "' --quiet >/dev/null 2>&1";
     const int status = std::system(command.c_str());
-    EXPECT_NE(status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2);  // bad input: 2, never CLI11's codes or an abort
     EXPECT_FALSE(fs::exists(out)) << out;
   }
   EXPECT_TRUE(fs::is_empty(parent));

@@ -151,7 +151,7 @@ TEST(CoveringDiscs, LimitCycleGoesRoundAWallSeenAsAChain) {
   EXPECT_LT(run.simulator->setup_result().avoidance_radius.at(0), 0.7);
   for (const ConstraintMetrics& c : run.summary.constraints) {
     if (c.label.kind == ConstraintKind::distance) {
-      EXPECT_LT(c.max_error, 0.05);
+      EXPECT_LT(c.max_error.value(), 0.05);
     }
   }
   std::printf("wall: t = %.2f s, min clearance %.3f m, %s\n", run.summary.time_to_target.value_or(-1.0),

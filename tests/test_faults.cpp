@@ -193,7 +193,7 @@ TEST(Faults, LostCommandsAtTheirProbabilityHoldOrEstimate) {
     EXPECT_NEAR(static_cast<double>(lost) / static_cast<double>(r2.size()), 0.5, 0.04) << mode;
     for (const ConstraintMetrics& c : run.summary.constraints)
       if (c.label.kind == ConstraintKind::distance) {
-        EXPECT_LT(c.max_error, 0.01) << mode;
+        EXPECT_LT(c.max_error.value(), 0.01) << mode;
       }
   }
 }
@@ -205,7 +205,7 @@ TEST(Faults, CommandLatencyAndLossAsTheFollowerHearsIt) {
     std::string faults = std::string(mode) == "latency" ? "{communication: {latency: 0.03}}"
                          : std::string(mode) == "hold"  ? "{communication: {drop_probability: 1}}"
                                                         : "{communication: {drop_probability: 1, on_loss: estimate}}";
-    const std::string text = "name: c\nsimulation: {dt: 0.01, duration: 1}\nworld: {target: null}\nrobots:\n"
+    const std::string text = "name: c\nsimulation: {dt: 0.01, duration: 1, settling_time: 0.5}\nworld: {target: null}\nrobots:\n"
                              "  - {name: r1, pose: [0, 0, 0]}\n  - {name: r2, pose: [-0.3, 0, 0]}\nleader:\n"
                              "  reference: {type: line, speed: 0.2}\n  tracking: {type: kanayama}\nformation:\n"
                              "  followers: [{robot: r2, leaders: [r1], law: {type: separation_bearing, l: 0.25, psi_deg: 180}}]\n"
@@ -323,8 +323,8 @@ TEST(Faults, StatedFaultLevelOnThePaperRun) {
   EXPECT_EQ(run.summary.status, RunStatus::reached);
   double max_l = 0.0, max_psi = 0.0;
   for (const ConstraintMetrics& c : run.summary.constraints) {
-    if (c.label.kind == ConstraintKind::distance) max_l = std::max(max_l, c.max_error);
-    else max_psi = std::max(max_psi, c.max_error);
+    if (c.label.kind == ConstraintKind::distance) max_l = std::max(max_l, c.max_error.value());
+    else max_psi = std::max(max_psi, c.max_error.value());
   }
   EXPECT_LT(max_l, 0.02);
   EXPECT_LT(max_psi, deg_to_rad(5.0));

@@ -212,7 +212,7 @@ world:
 robots:
   - {name: r1, pose: [1.62, -1.37, 0.0], radius: 0.05}
 leader:
-  reference: {type: limit_cycle, r_v: 0.1}
+  reference: {type: line, speed: 0.2}
   tracking: {type: kanayama}
 )";
 

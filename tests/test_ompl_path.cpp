@@ -152,7 +152,7 @@ TEST(OmplPath, RunReachesTheTargetWithTheFormationKept) {
     EXPECT_GT(measured_clearance(r), 0.0) << type;
     double worst_l = 0.0;
     for (const ConstraintMetrics& c : r.summary.constraints)
-      if (c.label.kind == ConstraintKind::distance) worst_l = std::max(worst_l, c.max_error);
+      if (c.label.kind == ConstraintKind::distance) worst_l = std::max(worst_l, c.max_error.value());
     EXPECT_LT(worst_l, 0.05) << type;
     std::printf("%s: t = %.2f s, planning %.4f s, min clearance %.3f m, worst l error %.4f m\n  %s\n", type,
                 r.summary.time_to_target.value_or(-1.0), r.summary.planning_time,

@@ -66,7 +66,7 @@ int limit_cycle_steps(const experiments::RunResult& run) {
 double max_error(const experiments::RunResult& run, ConstraintKind kind) {
   double e = 0.0;
   for (const ConstraintMetrics& c : run.summary.constraints)
-    if (c.label.kind == kind) e = std::max(e, c.max_error);
+    if (c.label.kind == kind) e = std::max(e, c.max_error.value());
   return e;
 }
 
@@ -122,8 +122,8 @@ TEST_F(PaperScenario, FormationHoldsItsSetPoints) {
 }
 
 TEST_F(PaperScenario, LeaderErrorsFallToZero) {
-  EXPECT_LT(std::abs(cw_->summary.tracking.final_error.e1), 1e-3);
-  EXPECT_LT(std::abs(cw_->summary.tracking.final_error.e2), 1e-3);
+  EXPECT_LT(std::abs(cw_->summary.tracking.final_error.value().e1), 1e-3);
+  EXPECT_LT(std::abs(cw_->summary.tracking.final_error.value().e2), 1e-3);
 }
 
 TEST_F(PaperScenario, MirrorPassesCounterClockwiseWithTheSameFigures) {

@@ -87,7 +87,7 @@ TEST(PotentialField, PassesAnObstacleAndKeepsTheFormation) {
   EXPECT_GT(measured_clearance(r), 0.0);
   double worst_l = 0.0;
   for (const ConstraintMetrics& c : r.summary.constraints)
-    if (c.label.kind == ConstraintKind::distance) worst_l = std::max(worst_l, c.max_error);
+    if (c.label.kind == ConstraintKind::distance) worst_l = std::max(worst_l, c.max_error.value());
   EXPECT_LT(worst_l, 0.05);
   bool saw_obstacle = false;
   for (const LeaderRow& row : r.recorder->leader()) saw_obstacle |= row.frame.reference.obstacle >= 0;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <sstream>
@@ -110,7 +111,7 @@ bool not_nan(double v) { return !std::isnan(v); }
 
 TEST(Properties, RandomScenariosEndWithAStatusAndNoNaN) {
   Gen g{std::mt19937_64(20240611)};
-  int runs = 0, rejected = 0, with_faults = 0;
+  int runs = 0, rejected = 0, with_faults = 0, diverged = 0;
   std::map<RunStatus, int> statuses;
   while (runs < 50) {
     const std::string text = random_scenario(g, runs);
@@ -129,7 +130,13 @@ TEST(Properties, RandomScenariosEndWithAStatusAndNoNaN) {
     SCOPED_TRACE(text);
     EXPECT_NE(s.status, RunStatus::running);
     ++statuses[s.status];
-    if (s.status == RunStatus::invalid) ADD_FAILURE() << s.reason;
+    // invalid only as a run that left the physical envelope (divergence.hpp),
+    // never one that went non-finite: that is caught a step earlier.
+    if (s.status == RunStatus::invalid) {
+      ++diverged;
+      EXPECT_EQ(s.reason.rfind("diverged: ", 0), 0u) << s.reason;
+      EXPECT_EQ(s.reason.find("non-finite"), std::string::npos) << s.reason;
+    }
     for (const RobotRow& row : run.recorder->robots()) {
       ASSERT_TRUE(finite(row.frame.pose) && finite(row.frame.sensed)) << row.t;
       ASSERT_TRUE(finite(row.frame.command) && finite(row.frame.applied) && finite(row.frame.limited)) << row.t;
@@ -143,19 +150,25 @@ TEST(Properties, RandomScenariosEndWithAStatusAndNoNaN) {
     }
     for (const ConstraintRow& row : run.recorder->constraints())
       ASSERT_TRUE(std::isfinite(row.sample.value) && std::isfinite(row.sample.setpoint));
-    EXPECT_TRUE(std::isfinite(s.tracking.rms_position_error) && std::isfinite(s.tracking.max_position_error));
+    // A figure is measured (and finite) or absent, never NaN.
+    const auto finite_or_absent = [](const std::optional<double>& v) { return !v || std::isfinite(*v); };
+    EXPECT_TRUE(finite_or_absent(s.tracking.rms_position_error) && finite_or_absent(s.tracking.max_position_error));
     for (const ConstraintMetrics& c : s.constraints)
-      EXPECT_TRUE(std::isfinite(c.rms_error) && std::isfinite(c.max_error) && std::isfinite(c.final_error));
+      EXPECT_TRUE(finite_or_absent(c.rms_error) && finite_or_absent(c.max_error) && finite_or_absent(c.final_error));
     for (const RobotMetrics& r : s.robots)
       EXPECT_TRUE(std::isfinite(r.path_length) && not_nan(r.min_obstacle_clearance) && not_nan(r.min_robot_clearance));
     for (const FallbackMetrics& f : s.faults.fallbacks)
-      EXPECT_TRUE(std::isfinite(f.max_l_error) && std::isfinite(f.max_psi_error) && std::isfinite(f.event.l));
+      EXPECT_TRUE(finite_or_absent(f.max_l_error) && finite_or_absent(f.max_psi_error) && std::isfinite(f.event.l));
     const std::string json = experiments::summary_json(run);
     EXPECT_EQ(json.find("NaN"), std::string::npos);
     EXPECT_EQ(json.find(": nan"), std::string::npos) << json.substr(json.find("nan") - 40, 80);
   }
   EXPECT_GE(with_faults, 15);
   EXPECT_GE(statuses.size(), 2u);  // the draw covers more than one outcome
+  // Unlimited random gains with faults do blow up at times (one run of the
+  // 50 with this seed, 1.4e3 m/s); most runs must stay in the envelope.
+  EXPECT_LE(diverged, 3);
+  std::printf("%d runs, %d rejected, %d with faults, %d diverged\n", runs, rejected, with_faults, diverged);
 }
 
 /// Every formation law's command and samples at a geometry.

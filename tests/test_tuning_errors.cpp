@@ -56,7 +56,7 @@ TEST(TuningErrors, EachProblemNamesFileKeyAndKind) {
       {replaced(kGood, "seeds: [2]", "seeds: [1]"), "test.family.seeds", ErrorKind::infeasible},
       {replaced(kGood, "cost: {tracking: 1, formation: 1}", "cost: {tracking: 0, formation: 0}"), "cost", ErrorKind::out_of_range},
       {replaced(kGood, "paper.yaml, seeds: [1]", "nowhere.yaml, seeds: [1]"), "train.family.base", ErrorKind::io},
-      {replaced(kGood, "cost: {", "cost: {tracking: x, "), "cost.tracking", ErrorKind::wrong_type},
+      {replaced(kGood, "cost: {tracking: 1", "cost: {tracking: x"), "cost.tracking", ErrorKind::wrong_type},
   };
   for (const Case& c : cases) {
     const ScenarioIssue i = first_issue(c.text);

@@ -13,7 +13,7 @@
 #include <memory>
 #include <sstream>
 
-#include "yaml_reader.hpp"
+#include "lcform/core/yaml_reader.hpp"
 
 namespace lcform::detail {
 
@@ -72,13 +72,10 @@ std::optional<OccupancyMap> read_map(const std::string& yaml_path, const std::st
   }
   YAML::Node root;
   try {
-    std::ifstream in(path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    root = YAML::Load(text.str());
-  } catch (const YAML::ParserException& e) {
-    ScenarioIssue issue{path.string(), "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1};
-    r.issues().push_back(issue);
+    // The one YAML reader, strict as for every file (yaml_reader.hpp).
+    root = parse_yaml(read_input_file(path.string(), kMaxMapFileBytes), path.string());
+  } catch (const ScenarioError& e) {
+    for (const ScenarioIssue& issue : e.issues()) r.issues().push_back(issue);
     return finish();
   } catch (const YAML::Exception& e) {
     r.error("", ErrorKind::syntax, "cannot read the map file as YAML: " + e.msg);

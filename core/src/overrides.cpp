@@ -8,10 +8,13 @@
 #include <sstream>
 
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/core/yaml_reader.hpp"
 
 namespace lcform {
 
 namespace {
+
+constexpr std::uint64_t kMaxListIndex = 1000000000;
 
 struct PathStep {
   std::string key;     // map key, or empty for a list item
@@ -47,8 +50,13 @@ std::vector<PathStep> parse_path(const std::string& path) {
       if (close == std::string::npos) throw fail("unclosed '['");
       const std::string inside = path.substr(i + 1, close - i - 1);
       if (!inside.empty() && std::all_of(inside.begin(), inside.end(), [](unsigned char c) { return std::isdigit(c); })) {
-        if (inside.size() > 9) throw fail("list index " + inside + " is too large");
-        steps.push_back({"", std::stol(inside), ""});
+        // No list of a file is longer than the caps (README "Caps"): an index
+        // beyond 10^9 is refused here, before any number overflows.
+        const std::optional<std::uint64_t> index = parse_uint64(inside);
+        if (!index || *index > kMaxListIndex)
+          throw set_error(path, ErrorKind::out_of_range,
+                          "list index " + inside + " is too large (at most " + std::to_string(kMaxListIndex) + ")");
+        steps.push_back({"", static_cast<long>(*index), ""});
       } else if (!inside.empty() && std::all_of(inside.begin(), inside.end(), is_name_char)) {
         steps.push_back({"", -1, inside});  // the item whose name (or robot) is `inside`
       } else {
@@ -80,9 +88,9 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, c
   for (const Override& o : overrides) {
     YAML::Node value;
     try {
-      value = YAML::Load(o.value);
-    } catch (const YAML::Exception& e) {
-      throw set_error(o.path, ErrorKind::syntax, "value '" + o.value + "' is not valid YAML: " + e.msg);
+      value = parse_yaml(o.value, "--set " + o.path);
+    } catch (const ScenarioError& e) {
+      throw set_error(o.path, ErrorKind::syntax, "value '" + o.value + "' is not valid YAML: " + e.issues().front().reason);
     }
     const std::vector<PathStep> steps = parse_path(o.path);
     YAML::Node cur = root;
@@ -155,16 +163,8 @@ std::vector<Override> load_params_file(const std::string& path) {
   auto fail = [&](const std::string& key, ErrorKind kind, const std::string& reason, int line = -1, int column = -1) {
     return ScenarioError({ScenarioIssue{path, key, kind, reason, line, column}});
   };
-  std::ifstream in(path);
-  if (!in) throw fail("", ErrorKind::io, "cannot open the parameter file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::ParserException& e) {
-    throw fail("", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1);
-  }
+  // The one reader: a regular file of bounded size, one document, no key twice.
+  const YAML::Node root = parse_yaml(read_input_file(path), path);
   if (root.IsNull()) return {};
   if (!root.IsMap())
     throw fail("", ErrorKind::wrong_type, "a parameter file is a map of scenario keys to values (key.path: value), as tuned.yaml");
@@ -172,10 +172,8 @@ std::vector<Override> load_params_file(const std::string& path) {
   for (const auto& item : root) {
     if (!item.first.IsScalar()) throw fail("", ErrorKind::wrong_type, "a key of the map is not a key path", item.first.Mark().line + 1);
     const std::string key = item.first.Scalar();
-    YAML::Emitter value;
-    value << YAML::Flow << item.second;
     try {
-      out.push_back(parse_override(key + "=" + value.c_str()));
+      out.push_back(parse_override(key + "=" + dump_yaml(item.second, true)));  // quoted text stays quoted
     } catch (const ScenarioError& e) {
       throw fail(key, e.issues().front().kind, e.issues().front().reason, item.first.Mark().line + 1,
                  item.first.Mark().column + 1);

@@ -11,7 +11,7 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       robots_(simulator.scenario().robots.size()),
       last_pose_(simulator.scenario().robots.size()),
       constraint_acc_(simulator.constraint_labels().size()),
-      final_error_(simulator.constraint_labels().size(), 0.0),
+      final_error_(simulator.constraint_labels().size()),
       setpoint_(simulator.constraint_labels().size(), 0.0),
       constraint_ended_(simulator.constraint_labels().size()),
       fault_steps_(simulator.scenario().robots.size(), 0) {
@@ -131,6 +131,8 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     s.reason = line;
     if (s.end_without_collision != RunStatus::running)
       s.reason += "; without it the run would have ended as " + std::string(to_string(s.end_without_collision));
+  } else if (s.status == RunStatus::invalid && simulator.divergence().robot >= 0) {
+    s.reason = format_divergence(simulator.divergence(), simulator.scenario(), simulator.envelope());
   } else {
     s.reason = simulator.end_reason();
   }
@@ -140,9 +142,10 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   s.max_step_time = simulator.timing().max;
   s.safety.measured = simulator.safety_probe() != nullptr;
   s.tracking.rms_position_error = position_.rms();
-  s.tracking.max_position_error = position_.max_abs;
+  s.tracking.max_position_error = position_.max();
   s.tracking.rms_heading_error = heading_.rms();
   s.tracking.final_error = final_tracking_;
+  s.tracking.settled_samples = position_.count;
   s.robots = robots_;
   for (const RobotMetrics& r : robots_) {
     s.singular_steps += r.singular_steps;
@@ -154,7 +157,7 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     m.label = labels[c];
     m.setpoint = setpoint_[c];
     m.rms_error = constraint_acc_[c].rms();
-    m.max_error = constraint_acc_[c].max_abs;
+    m.max_error = constraint_acc_[c].max();
     m.final_error = final_error_[c];
     m.ended = constraint_ended_[c];
     s.constraints.push_back(m);
@@ -170,9 +173,9 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
       f.event = events[e];
       if (e < fallback_l_.size()) {
         f.rms_l_error = fallback_l_[e].rms();
-        f.max_l_error = fallback_l_[e].max_abs;
+        f.max_l_error = fallback_l_[e].max();
         f.rms_psi_error = fallback_psi_[e].rms();
-        f.max_psi_error = fallback_psi_[e].max_abs;
+        f.max_psi_error = fallback_psi_[e].max();
       }
       s.faults.fallbacks.push_back(f);
     }
@@ -181,6 +184,18 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   }
   return s;
 }
+
+namespace {
+
+/// "%.3g" of scale * v, or "n/a" when the figure was not measured.
+std::string figure(const std::optional<double>& v, double scale = 1.0) {
+  if (!v) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", scale * *v);
+  return text;
+}
+
+}  // namespace
 
 std::string RunSummary::brief_report(const Scenario& scenario) const {
   std::ostringstream o;
@@ -193,24 +208,29 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
   if (!reason.empty()) o << " (" << reason << ")";
   o << "\n";
   if (!robots.empty()) {
-    std::snprintf(line, sizeof line, "  leader path %.3f m; tracking error after %.1f s: RMS %.3g m, max %.3g m\n",
-                  robots[0].path_length, settling_time, tracking.rms_position_error, tracking.max_position_error);
+    std::snprintf(line, sizeof line, "  leader path %.3f m; tracking error after %.1f s: ", robots[0].path_length,
+                  settling_time);
     o << line;
+    if (tracking.rms_position_error)
+      o << "RMS " << figure(tracking.rms_position_error) << " m, max " << figure(tracking.max_position_error) << " m\n";
+    else
+      o << "n/a (no sample after the settling time)\n";
   }
   for (const ConstraintMetrics& c : constraints) {
     const std::string& f = scenario.robots[static_cast<std::size_t>(c.label.follower)].name;
     const std::string& l = scenario.robots[static_cast<std::size_t>(c.label.leader)].name;
     if (c.label.kind == ConstraintKind::distance) {
-      std::snprintf(line, sizeof line, "  l(%s,%s)   set-point %.4f m: RMS error %.3g mm, max %.3g mm\n", l.c_str(),
-                    f.c_str(), c.setpoint, 1e3 * c.rms_error, 1e3 * c.max_error);
+      std::snprintf(line, sizeof line, "set-point %.4f m: ", c.setpoint);
+      o << "  l(" << l << "," << f << ")   " << line << "RMS error " << figure(c.rms_error, 1e3) << " mm, max "
+        << figure(c.max_error, 1e3) << " mm\n";
     } else {
       // Set-points are printed in [0, 360) as scenario files give them (psi12 = 260, not -100).
       double setpoint_deg = rad_to_deg(c.setpoint);
       if (setpoint_deg < 0.0) setpoint_deg += 360.0;
-      std::snprintf(line, sizeof line, "  psi(%s,%s) set-point %.2f deg: RMS error %.3g deg, max %.3g deg\n",
-                    l.c_str(), f.c_str(), setpoint_deg, rad_to_deg(c.rms_error), rad_to_deg(c.max_error));
+      std::snprintf(line, sizeof line, "set-point %.2f deg: ", setpoint_deg);
+      o << "  psi(" << l << "," << f << ") " << line << "RMS error " << figure(c.rms_error, rad_to_deg(1.0))
+        << " deg, max " << figure(c.max_error, rad_to_deg(1.0)) << " deg\n";
     }
-    o << line;
   }
   double min_obstacle = std::numeric_limits<double>::infinity();
   double min_robot = std::numeric_limits<double>::infinity();
@@ -242,12 +262,11 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
   }
   for (const FallbackMetrics& f : faults.fallbacks) {
     std::snprintf(line, sizeof line,
-                  "  fallback: '%s' lost '%s' at t = %.3f s, keeps (l %.4f m, psi %.2f deg) to '%s': max error %.3g mm, %.3g deg\n",
+                  "  fallback: '%s' lost '%s' at t = %.3f s, keeps (l %.4f m, psi %.2f deg) to '%s': max error ",
                   scenario.robots[static_cast<std::size_t>(f.event.follower)].name.c_str(),
                   scenario.robots[static_cast<std::size_t>(f.event.lost)].name.c_str(), f.event.time, f.event.l,
-                  rad_to_deg(f.event.psi), scenario.robots[static_cast<std::size_t>(f.event.leader)].name.c_str(),
-                  1e3 * f.max_l_error, rad_to_deg(f.max_psi_error));
-    o << line;
+                  rad_to_deg(f.event.psi), scenario.robots[static_cast<std::size_t>(f.event.leader)].name.c_str());
+    o << line << figure(f.max_l_error, 1e3) << " mm, " << figure(f.max_psi_error, rad_to_deg(1.0)) << " deg\n";
   }
   std::snprintf(line, sizeof line,
                 "  singular steps %lld, limited steps %lld; %lld steps in %.3f s wall (step %.2f us mean, %.2f us max)\n",

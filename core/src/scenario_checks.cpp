@@ -66,10 +66,82 @@ const std::string& robot_name(const Scenario& sc, int i) { return sc.robots[stat
 
 /// The entry of robot `robot` in Scenario::followers (robot order: robot - 1).
 std::optional<std::size_t> entry_of(const Scenario& sc, int robot) {
+  const auto guess = static_cast<std::size_t>(robot - 1);
+  if (robot >= 1 && guess < sc.followers.size() && sc.followers[guess].robot == robot) return guess;
   for (std::size_t e = 0; e < sc.followers.size(); ++e)
     if (sc.followers[e].robot == robot) return e;
   return std::nullopt;
 }
+
+/// Discs indexed for "which discs come within `reach` of a point": a grid per
+/// size class (cells of 2^k m for discs of diameter up to 2^k), so a query
+/// costs the discs near the point, whatever the mix of sizes, and building it
+/// is a sort (O(n log n)). Replaces the pairwise loops of the start checks.
+class DiscIndex {
+ public:
+  explicit DiscIndex(const std::vector<Circle>& discs) : discs_(discs) {
+    items_.reserve(discs.size());
+    for (std::size_t i = 0; i < discs.size(); ++i) {
+      const Circle& c = discs[i];
+      if (!std::isfinite(c.center.x) || !std::isfinite(c.center.y) || !(c.radius >= 0.0)) continue;
+      const int level = std::clamp(static_cast<int>(std::ceil(std::log2(std::max(2.0 * c.radius, 1e-12)))), -40, 40);
+      const double cell = std::ldexp(1.0, level);
+      items_.push_back({level, cell_of(c.center.x, cell), cell_of(c.center.y, cell), static_cast<int>(i)});
+    }
+    std::sort(items_.begin(), items_.end());
+  }
+
+  /// Indices (ascending) of the discs whose circle comes within `reach` of `p`:
+  /// |p - c| <= reach + radius.
+  std::vector<int> near(Vec2 p, double reach) const {
+    std::vector<int> out;
+    auto level_begin = items_.begin();
+    while (level_begin != items_.end()) {
+      const int level = level_begin->level;
+      const auto level_end = std::upper_bound(level_begin, items_.end(), Item{level, INT64_MAX, INT64_MAX, INT32_MAX});
+      const double cell = std::ldexp(1.0, level);
+      const double r = reach + 0.5 * cell;  // a disc of this level has radius <= cell / 2
+      const std::int64_t x0 = cell_of(p.x - r, cell), x1 = cell_of(p.x + r, cell);
+      const std::int64_t y0 = cell_of(p.y - r, cell), y1 = cell_of(p.y + r, cell);
+      auto consider = [&](int i) {
+        const Circle& c = discs_[static_cast<std::size_t>(i)];
+        if (std::hypot(p.x - c.center.x, p.y - c.center.y) <= reach + c.radius) out.push_back(i);
+      };
+      if (x1 - x0 <= 64) {
+        for (std::int64_t x = x0; x <= x1; ++x) {
+          auto it = std::lower_bound(level_begin, level_end, Item{level, x, y0, INT32_MIN});
+          for (; it != level_end && it->x == x && it->y <= y1; ++it) consider(it->index);
+        }
+      } else {  // a reach of many cells: the strip of columns x0..x1
+        auto it = std::lower_bound(level_begin, level_end, Item{level, x0, INT64_MIN, INT32_MIN});
+        for (; it != level_end && it->x <= x1; ++it)
+          if (it->y >= y0 && it->y <= y1) consider(it->index);
+      }
+      level_begin = level_end;
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  struct Item {
+    int level;
+    std::int64_t x, y;
+    int index;
+    bool operator<(const Item& o) const {
+      if (level != o.level) return level < o.level;
+      if (x != o.x) return x < o.x;
+      if (y != o.y) return y < o.y;
+      return index < o.index;
+    }
+  };
+  static std::int64_t cell_of(double v, double cell) {
+    const double c = std::floor(v / cell);
+    return static_cast<std::int64_t>(std::clamp(c, -4e18, 4e18));
+  }
+  const std::vector<Circle>& discs_;
+  std::vector<Item> items_;
+};
 
 /// The interval that |p_a p_b| is held in by a distance set-point between a
 /// and b (either one following the other): l runs from the leader's centre to
@@ -136,16 +208,25 @@ void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckConte
 
 void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   const int n = static_cast<int>(sc.robots.size());
+  // Spatial indexes of the obstacles' covering circles and of the robots'
+  // footprints: each robot is checked against what is near it only.
+  std::vector<Circle> obstacle_circles, footprints;
+  obstacle_circles.reserve(sc.world.obstacles.size());
+  for (const Obstacle& o : sc.world.obstacles) obstacle_circles.push_back(bounding_circle(o));
+  for (const RobotSpec& a : sc.robots) footprints.push_back({{a.initial_pose.x, a.initial_pose.y}, a.radius});
+  const DiscIndex obstacles(obstacle_circles), robots(footprints);
   for (int i = 0; i < n; ++i) {
     const RobotSpec& a = sc.robots[static_cast<std::size_t>(i)];
     const Vec2 pa{a.initial_pose.x, a.initial_pose.y};
-    for (const Obstacle& o : sc.world.obstacles) {
+    for (int k : obstacles.near(pa, a.radius)) {
+      const Obstacle& o = sc.world.obstacles[static_cast<std::size_t>(k)];
       if (surface_distance(o, pa) <= a.radius)
         r.error(robot_key(i), ErrorKind::infeasible,
                 "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'" +
                     (ctx.on_setpoints[static_cast<std::size_t>(i)] ? " (placed on its set-points)" : ""));
     }
-    for (int j = 0; j < i; ++j) {
+    for (int j : robots.near(pa, a.radius)) {
+      if (j >= i) break;
       const RobotSpec& b = sc.robots[static_cast<std::size_t>(j)];
       const double gap = norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y});
       if (gap > a.radius + b.radius) continue;
@@ -216,7 +297,8 @@ void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   }
 }
 
-void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx,
+                           std::vector<ScenarioIssue>* warnings) {
   // Only a reactive generator's failed set-up is a property of the scenario's
   // geometry (the limit cycle: the target inside an r_v circle). A planner's
   // (or a trajectory's) failure is a run outcome, no_path, and its set-up may
@@ -230,9 +312,33 @@ void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext
   PlanningProblem problem = planning_problem(sc);
   problem.world = &sc.world;
   const SetupResult setup = generator->setup(problem);
-  if (!setup.ok)
+  if (!setup.ok) {
     r.error("leader.reference", ErrorKind::infeasible,
             setup.message + " (formation radius r_r = " + num(problem.formation_radius) + " m at the start)");
+    return;
+  }
+  // The circle the generator keeps the reference outside of (the limit
+  // cycle's r_v, seed eq. 15) against the obstacle: one that lies within the
+  // obstacle leads the formation into it; one that leaves less room than the
+  // formation's radius beside it is allowed, with a warning.
+  const auto& avoidance = setup.avoidance_radius;
+  for (std::size_t i = 0; i < avoidance.size() && i < sc.world.obstacles.size(); ++i) {
+    const Obstacle& o = sc.world.obstacles[i];
+    const Circle c = bounding_circle(o);
+    const double depth = -surface_distance(o, c.center);  // the circle's radius for a disc; half the short side of a box
+    const double r_v = avoidance[i];
+    if (!(r_v > depth)) {
+      r.error("leader.reference", ErrorKind::infeasible,
+              "r_v = " + num(r_v) + " m is not larger than obstacle '" + o.name + "'s radius " + num(depth) +
+                  " m: its cycle lies inside the obstacle (give r_v > " + num(depth) +
+                  " m, or r_v: 0 for r_r + r_o + delta)");
+    } else if (warnings != nullptr && r_v - c.radius < problem.formation_radius) {
+      warnings->push_back(r.issue("leader.reference", ErrorKind::infeasible,
+                                  "r_v = " + num(r_v) + " m leaves " + num(r_v - c.radius) + " m between the cycle and obstacle '" +
+                                      o.name + "' (radius " + num(c.radius) + " m), less than the formation's radius r_r = " +
+                                      num(problem.formation_radius) + " m: followers may touch it"));
+    }
+  }
 }
 
 }  // namespace lcform::detail

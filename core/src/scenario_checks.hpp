@@ -11,7 +11,7 @@
 #include "lcform/core/registry.hpp"
 #include "lcform/core/scenario.hpp"
 #include "lcform/core/simulator.hpp"
-#include "yaml_reader.hpp"
+#include "lcform/core/yaml_reader.hpp"
 
 namespace lcform::detail {
 
@@ -46,7 +46,10 @@ void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 
 /// Calls the set-up of a reactive generator that can fail (the limit cycle:
 /// target inside an r_v circle) on the run's PlanningProblem and turns a
-/// failure into an infeasible issue at `leader.reference`.
-void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+/// failure into an infeasible issue at `leader.reference`; so is an
+/// avoidance radius (r_v) not larger than its obstacle, and one that leaves
+/// less than the formation's radius beside it goes to `warnings` (if given).
+void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext& ctx,
+                           std::vector<ScenarioIssue>* warnings);
 
 }  // namespace lcform::detail

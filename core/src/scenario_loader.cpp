@@ -11,25 +11,46 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 
+#include "lcform/core/divergence.hpp"
 #include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/polygon.hpp"
+#include "lcform/core/run_size.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/core/yaml_reader.hpp"
 #include "occupancy_map_reader.hpp"
 #include "scenario_checks.hpp"
-#include "yaml_reader.hpp"
 
 namespace lcform {
 
 namespace {
 
-using detail::child_key;
-using detail::index_key;
-using detail::YamlReader;
-
 
 const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
                                            "robots", "robot_defaults", "leader", "formation", "faults"};
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Positions within +-kMaxCoordinate, lengths in (0, kMaxCoordinate] [m] (README "Caps").
+const Range kCoordinate = Range::closed(-kMaxCoordinate, kMaxCoordinate);
+const Range kLength = {0.0, kMaxCoordinate, true, false};
+
+/// Empty if `name` may name a robot: not empty or blank, no control
+/// characters (it is printed in messages and written into CSV and JSON,
+/// where it is quoted by each format's rules). Else why not.
+std::string robot_name_problem(const std::string& name) {
+  if (name.find_first_not_of(" \t") == std::string::npos) return "a robot's name must not be empty or blank";
+  for (unsigned char c : name)
+    if (c < 0x20 || c == 0x7f) return "a robot's name must not hold control characters (newlines, tabs, ...)";
+  if (name.size() > 200) return "a robot's name has at most 200 characters";
+  return {};
+}
+
 const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel_separation", "limits"};
 const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
                                              "wheel_speed_max"};
@@ -46,7 +67,15 @@ ParamValues read_params(YamlReader& r, const YAML::Node& node, const std::string
     if (!value) {
       values[p.name] = p.default_value;
     } else if (const auto v = r.param(value, child_key(key, p.name), p)) {
-      values[p.name] = *v;
+      // A speed beyond the physical envelope (divergence.hpp) is no speed a
+      // robot can be asked for: refused here rather than ending the run invalid.
+      if (p.kind == ParamKind::real && p.unit == "m/s" && std::abs(std::get<double>(*v)) > kDivergenceSpeed)
+        r.error(child_key(key, p.name), ErrorKind::out_of_range,
+                "a speed of at most " + std::to_string(static_cast<int>(kDivergenceSpeed)) +
+                    " m/s (the physical envelope of a run), got " + value.Scalar(),
+                &value);
+      else
+        values[p.name] = *v;
     }
   }
   return values;
@@ -86,7 +115,7 @@ std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& nod
     std::string known;
     for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
     std::string reason = "no " + std::string(what) + " named '" + *type + "'";
-    if (const auto guess = detail::closest_match(*type, names)) reason += " (did you mean '" + *guess + "'?)";
+    if (const auto guess = closest_match(*type, names)) reason += " (did you mean '" + *guess + "'?)";
     r.error(child_key(key, "type"), ErrorKind::unknown_strategy, reason + "; known: " + known, &type_node);
     return std::nullopt;
   }
@@ -125,6 +154,8 @@ class Loader {
   std::optional<int> robot_index(const YAML::Node& node, const std::string& key);
   bool check_graph(std::vector<int>* entry_of);
   void place_and_check();
+  void check_arrival();
+  void check_size(const LoadOptions& options);
 
   YamlReader& r_;
   const StrategyRegistry& registry_;
@@ -132,6 +163,8 @@ class Loader {
   std::string file_name_;  // the scenario file: world.map is relative to it
   Scenario sc_;
   std::vector<RobotDraft> drafts_;
+  std::unordered_map<std::string, int> robot_of_name_;  // name -> index into drafts_ (first of a name)
+  int unknown_names_ = 0;
   bool formation_is_preset_ = false;
   detail::CheckContext checks_;  // keys of the laws, the preset's values: for the physical checks
 };
@@ -156,11 +189,7 @@ void Loader::read_simulation(const YAML::Node& node) {
     if (const auto v = r_.boolean(n, "simulation.stop_at_target")) sim.stop_at_target = *v;
   }
   if (const YAML::Node n = node["record_every"]) {
-    if (const auto v = r_.number(n, "simulation.record_every", Range::closed(1, 1e9))) {
-      if (std::floor(*v) != *v)
-        r_.error("simulation.record_every", ErrorKind::wrong_type, "expected a whole number", &n);
-      sim.record_every = static_cast<int>(*v);
-    }
+    if (const auto v = r_.integer(n, "simulation.record_every", Range::closed(1, 1e9))) sim.record_every = static_cast<int>(*v);
   }
   if (const YAML::Node n = node["integrator"]) {
     if (const auto v = r_.text(n, "simulation.integrator")) {
@@ -176,6 +205,12 @@ void Loader::read_simulation(const YAML::Node& node) {
              "shorter than one time step: give at least dt, or 0 to disable the stuck check", &node);
   if (sim.duration / sim.dt > 5e7)
     r_.error("simulation.duration", ErrorKind::out_of_range, "more than 5e7 steps: raise dt or shorten the run", &node);
+  // Metrics are taken after the settling time: one beyond the run would leave nothing to measure.
+  if (sim.settling_time > sim.duration)
+    r_.error("simulation.settling_time", ErrorKind::out_of_range,
+             "the settling time " + num(sim.settling_time) + " s is longer than the duration " + num(sim.duration) +
+                 " s: no error would ever be measured",
+             &node);
 }
 
 void Loader::read_world(const YAML::Node& node) {
@@ -186,11 +221,12 @@ void Loader::read_world(const YAML::Node& node) {
   if (!r_.check_map(node, "world", {"target", "arrival_radius", "obstacles", "map"})) return;
   World& w = sc_.world;
   if (const YAML::Node t = node["target"]) {
-    if (!t.IsNull()) w.target = r_.point(t, "world.target");
+    if (!t.IsNull()) w.target = r_.point(t, "world.target", kCoordinate);
   }
-  r_.optional_number(node, "world", "arrival_radius", Range::positive(), &w.arrival_radius);
+  r_.optional_number(node, "world", "arrival_radius", kLength, &w.arrival_radius);
   const YAML::Node obstacles = node["obstacles"];
-  if (obstacles && !obstacles.IsNull() && r_.check_sequence(obstacles, "world.obstacles")) {
+  if (obstacles && !obstacles.IsNull() && r_.check_sequence(obstacles, "world.obstacles", kMaxObstacles)) {
+    w.obstacles.reserve(obstacles.size());
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const YAML::Node o = obstacles[i];
       const std::string key = index_key("world.obstacles", i);
@@ -218,6 +254,13 @@ void Loader::read_map(const YAML::Node& node) {
   if (!map) return;
   World& w = sc_.world;
   w.map_first_obstacle = w.obstacles.size();
+  if (w.obstacles.size() + map->boxes.size() > kMaxObstacles) {
+    r_.error("world.map", ErrorKind::out_of_range,
+             "the map gives " + std::to_string(map->boxes.size()) + " box obstacles, which with the file's " +
+                 std::to_string(w.obstacles.size()) + " are more than the " + std::to_string(kMaxObstacles) + " accepted",
+             &node);
+    return;
+  }
   for (std::size_t k = 0; k < map->boxes.size(); ++k) w.obstacles.push_back({"map_" + std::to_string(k + 1), map->boxes[k]});
   w.map = std::make_shared<const OccupancyMap>(std::move(*map));
 }
@@ -237,14 +280,14 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
     if (const auto v = r_.text(n, child_key(key, "name"))) obstacle.name = *v;
   }
   auto required_point = [&](const char* name) -> std::optional<Vec2> {
-    if (const YAML::Node n = o[name]) return r_.point(n, child_key(key, name));
+    if (const YAML::Node n = o[name]) return r_.point(n, child_key(key, name), kCoordinate);
     r_.error(child_key(key, name), ErrorKind::missing_key, "required: [x, y] in metres", &o);
     return std::nullopt;
   };
   if (type == "circle") {
     r_.check_map(o, key, {"name", "type", "center", "radius"});
     const auto center = required_point("center");
-    const auto radius = r_.required_number(o, key, "radius", Range::positive());
+    const auto radius = r_.required_number(o, key, "radius", kLength);
     if (!center || !radius) return std::nullopt;
     obstacle.shape = Circle{*center, *radius};
   } else if (type == "box") {
@@ -275,7 +318,7 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
       r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the vertices [[x, y], ...] of a simple polygon (convex or concave)", &o);
       return std::nullopt;
     }
-    auto vertices = r_.points(pts, child_key(key, "points"));
+    auto vertices = r_.points(pts, child_key(key, "points"), kCoordinate, 10000);
     if (!vertices) return std::nullopt;
     if (const std::string why = simple_polygon_problem(*vertices); !why.empty()) {
       r_.error(child_key(key, "points"), ErrorKind::infeasible, why, &pts);
@@ -291,9 +334,9 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
 }
 
 void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec) {
-  r_.optional_number(node, key, "radius", Range::positive(), &spec->radius);
-  r_.optional_number(node, key, "head_offset", Range::positive(), &spec->head_offset);
-  r_.optional_number(node, key, "wheel_separation", Range::positive(), &spec->wheel_separation);
+  r_.optional_number(node, key, "radius", kLength, &spec->radius);
+  r_.optional_number(node, key, "head_offset", kLength, &spec->head_offset);
+  r_.optional_number(node, key, "wheel_separation", kLength, &spec->wheel_separation);
   if (const YAML::Node lim = node["limits"]) {
     const std::string lkey = child_key(key, "limits");
     if (r_.check_map(lim, lkey, kLimitKeys)) {
@@ -314,13 +357,14 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
     r_.error("robots", ErrorKind::missing_key, "required: a list of robots, the leader first");
     return;
   }
-  if (!r_.check_sequence(node, "robots")) return;
+  if (!r_.check_sequence(node, "robots", kMaxRobots)) return;
   if (node.size() == 0) {
     r_.error("robots", ErrorKind::out_of_range, "at least one robot (the leader) is needed", &node);
     return;
   }
   std::vector<std::string> allowed = {"name", "pose", "pose_deg", "mirror"};
   allowed.insert(allowed.end(), kRobotBodyKeys.begin(), kRobotBodyKeys.end());
+  drafts_.reserve(node.size());
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node n = node[i];
     const std::string key = index_key("robots", i);
@@ -333,13 +377,16 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
       continue;
     }
     if (const YAML::Node v = n["name"]) {
-      if (const auto name = r_.text(v, child_key(key, "name"))) d.spec.name = *name;
+      if (const auto name = r_.text(v, child_key(key, "name"))) {
+        if (const std::string why = robot_name_problem(*name); !why.empty())
+          r_.error(child_key(key, "name"), ErrorKind::out_of_range, why, &v);
+        else
+          d.spec.name = *name;
+      }
     }
-    for (std::size_t j = 0; j < drafts_.size(); ++j) {
-      if (drafts_[j].spec.name == d.spec.name)
-        r_.error(child_key(key, "name"), ErrorKind::infeasible,
-                 "robot name '" + d.spec.name + "' is already used by robots[" + std::to_string(j) + "]", &n);
-    }
+    if (const auto [it, fresh] = robot_of_name_.emplace(d.spec.name, static_cast<int>(i)); !fresh)
+      r_.error(child_key(key, "name"), ErrorKind::infeasible,
+               "robot name '" + d.spec.name + "' is already used by robots[" + std::to_string(it->second) + "]", &n);
     read_body(n, key, &d.spec);
     YAML::Node pose = n["pose"];
     YAML::Node pose_deg = n["pose_deg"];
@@ -349,6 +396,12 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
     if (pose && pose_deg && pose_set != pose_deg_set) {
       (pose_set ? pose_deg : pose).reset(YAML::Node(YAML::NodeType::Undefined));
     }
+    YAML::Node mirror = n["mirror"];
+    // An explicit pose set on the command line wins over the file's `mirror:`
+    // as it does over the file's other pose form.
+    const bool explicit_pose_set = (pose_set && !(pose && pose.IsScalar() && pose.Scalar() == "setpoints")) || pose_deg_set;
+    if (mirror && explicit_pose_set && overridden_.count(child_key(key, "mirror")) == 0)
+      mirror.reset(YAML::Node(YAML::NodeType::Undefined));
     if (pose && pose_deg) {
       r_.error(child_key(key, "pose_deg"), ErrorKind::infeasible, "give either pose (radians) or pose_deg, not both", &n);
     } else if (pose && pose.IsScalar() && pose.Scalar() == "setpoints") {
@@ -359,7 +412,7 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
     } else if (pose || pose_deg) {
       const bool degrees = static_cast<bool>(pose_deg);
       const std::string pkey = child_key(key, degrees ? "pose_deg" : "pose");
-      if (const auto v = r_.numbers(degrees ? pose_deg : pose, pkey, 3)) {
+      if (const auto v = r_.numbers(degrees ? pose_deg : pose, pkey, 3, kCoordinate)) {
         // An angle already in (-pi, pi] is kept bit for bit, so a resolved file reloads exactly.
         const double theta = degrees ? deg_to_rad((*v)[2]) : (*v)[2];
         d.spec.initial_pose = {(*v)[0], (*v)[1], (theta > -kPi && theta <= kPi) ? theta : wrap_angle(theta)};
@@ -369,10 +422,14 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
       r_.error(child_key(key, "pose"), ErrorKind::missing_key,
                "required: [x, y, theta] (radians), pose_deg: [x, y, theta_deg], or pose: setpoints for a follower", &n);
     }
-    if (const YAML::Node m = n["mirror"]) {
-      if (const auto v = r_.boolean(m, child_key(key, "mirror"))) d.mirror = *v;
-      if (!d.on_setpoints)
-        r_.error(child_key(key, "mirror"), ErrorKind::infeasible, "mirror only applies with pose: setpoints", &m);
+    if (mirror) {
+      if (const auto v = r_.boolean(mirror, child_key(key, "mirror"))) d.mirror = *v;
+      // mirror: false says nothing; mirror: true only means something with set-points.
+      if (!d.on_setpoints && d.mirror)
+        r_.error(child_key(key, "mirror"), ErrorKind::infeasible,
+                 "mirror only applies with pose: setpoints (with --set, robots[i].mirror=false, or a --set pose, "
+                 "overrides it)",
+                 &mirror);
     }
     drafts_.push_back(d);
   }
@@ -381,12 +438,14 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
 std::optional<int> Loader::robot_index(const YAML::Node& node, const std::string& key) {
   const auto name = r_.text(node, key);
   if (!name) return std::nullopt;
-  for (std::size_t i = 0; i < drafts_.size(); ++i)
-    if (drafts_[i].spec.name == *name) return static_cast<int>(i);
-  std::vector<std::string> names;
-  for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+  if (const auto it = robot_of_name_.find(*name); it != robot_of_name_.end()) return it->second;
   std::string reason = "no robot named '" + *name + "'";
-  if (const auto guess = detail::closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
+  // A guess costs a pass over every name: for the first few unknown names only.
+  if (++unknown_names_ <= 20) {
+    std::vector<std::string> names;
+    for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+    if (const auto guess = closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
+  }
   r_.error(key, ErrorKind::infeasible, reason, &node);
   return std::nullopt;
 }
@@ -438,7 +497,7 @@ void Loader::read_preset(const YAML::Node& node, const std::string& key) {
       known += (known.empty() ? "" : ", ") + n;
     }
     std::string reason = "no formation preset named '" + *name + "'";
-    if (const auto guess = detail::closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
+    if (const auto guess = closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
     r_.error(child_key(key, "preset"), ErrorKind::unknown_strategy, reason + "; known: " + known, &preset_node);
     return;
   }
@@ -518,19 +577,34 @@ bool Loader::check_graph(std::vector<int>* entry_of) {
   for (int robot = 1; robot < n; ++robot)
     if (const int e = (*entry_of)[static_cast<std::size_t>(robot)]; e >= 0)
       leaders_of[static_cast<std::size_t>(robot)] = sc_.followers[static_cast<std::size_t>(e)].leaders;
-  // A path from `from` along "follows" to `to`, as robot names (depth-first).
-  std::function<bool(int, int, std::vector<int>&, std::vector<char>&)> path =
-      [&](int from, int to, std::vector<int>& trail, std::vector<char>& seen) {
-        trail.push_back(from);
-        if (from == to) return true;
-        if (!seen[static_cast<std::size_t>(from)]) {
-          seen[static_cast<std::size_t>(from)] = 1;
-          for (int next : leaders_of[static_cast<std::size_t>(from)])
-            if (path(next, to, trail, seen)) return true;
-        }
-        trail.pop_back();
-        return false;
-      };
+  // A path from `from` along "follows" to `to`, appended to `trail`:
+  // depth-first with an explicit stack (a chain of 10^5 robots would
+  // overflow the call stack by recursion).
+  auto path = [&](int from, int to, std::vector<int>& trail) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    std::vector<std::pair<int, std::size_t>> stack{{from, 0}};  // robot, its next leader to try
+    seen[static_cast<std::size_t>(from)] = 1;
+    while (!stack.empty()) {
+      const int robot = stack.back().first;
+      if (robot == to) {
+        for (const auto& entry : stack) trail.push_back(entry.first);
+        return true;
+      }
+      const std::vector<int>& leaders = leaders_of[static_cast<std::size_t>(robot)];
+      const std::size_t next = stack.back().second++;
+      if (next >= leaders.size()) {
+        stack.pop_back();
+        continue;
+      }
+      const int leader = leaders[next];
+      if (leader >= 0 && leader < n && !seen[static_cast<std::size_t>(leader)]) {
+        seen[static_cast<std::size_t>(leader)] = 1;
+        stack.push_back({leader, 0});
+      }
+    }
+    return false;
+  };
+  int searched = 0;  // each search is O(n): the cycle is named for the first few entries only
   for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
     const FollowerConfig& f = sc_.followers[i];
     if (f.robot <= 0) continue;
@@ -538,11 +612,10 @@ bool Loader::check_graph(std::vector<int>* entry_of) {
       if (leader < f.robot) continue;
       const std::string key = index_key(fkey, i) + ".leaders";
       std::vector<int> trail{f.robot};
-      std::vector<char> seen(static_cast<std::size_t>(n), 0);
       if (leader == f.robot) {
         r_.error(key, ErrorKind::infeasible,
                  "robot " + name(f.robot) + " follows itself: a loop in the formation graph (a follower's leaders are other robots, before it in `robots`)");
-      } else if (path(leader, f.robot, trail, seen)) {
+      } else if (++searched <= 20 && path(leader, f.robot, trail)) {
         std::string cycle;
         for (std::size_t k = 0; k + 1 < trail.size(); ++k)
           cycle += name(trail[k]) + " follows " + name(trail[k + 1]) + (k + 2 < trail.size() ? ", " : "");
@@ -610,6 +683,63 @@ void Loader::place_and_check() {
   detail::check_start(r_, sc_, checks_);
 }
 
+/// A target the leader starts at, or an arrival radius the size of the world,
+/// makes "reached" mean nothing: reached in 0 s.
+void Loader::check_arrival() {
+  const World& w = sc_.world;
+  if (!w.target) return;
+  const Pose& p0 = sc_.robots[0].initial_pose;
+  const double distance = std::hypot(p0.x - w.target->x, p0.y - w.target->y);
+  const double world_size = world_extent(sc_).diagonal();
+  if (w.arrival_radius > world_size) {
+    r_.error("world.arrival_radius", ErrorKind::out_of_range,
+             "the arrival radius " + num((w.arrival_radius)) +
+                 " m is larger than the whole world (the box of the start, the obstacles and the target is " +
+                 num((world_size)) + " m across): every position would count as reached");
+  } else if (distance <= w.arrival_radius) {
+    r_.error("world.target", ErrorKind::infeasible,
+             "the leader starts " + num((distance)) + " m from the target, within the arrival radius " +
+                 num((w.arrival_radius)) + " m: the run would be reached in 0 s");
+  }
+}
+
+/// Memory and output estimated before the run (run_size.hpp), against the cap.
+void Loader::check_size(const LoadOptions& options) {
+  double constraints = 0.0;
+  for (const FollowerConfig& f : sc_.followers) {
+    if (const auto* entry = registry_.formations.find(f.law.type))
+      constraints += entry->create(f.law.params)->num_constraints();
+  }
+  bool dropouts = false;
+  for (const StrategyConfig& f : sc_.faults)
+    if (const auto* entry = registry_.faults.find(f.type)) dropouts = dropouts || entry->create(f.params)->has_dropouts();
+  const RunSizeEstimate e = estimate_run_size(sc_, constraints, dropouts);
+  const double worst = std::max(e.memory_bytes(), e.output_bytes);
+  if (worst <= options.max_output_bytes) return;
+  auto gb = [](double bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g GB", bytes / 1e9);
+    return std::string(text);
+  };
+  char frames[32];
+  std::snprintf(frames, sizeof frames, "%.4g", e.recorded_frames);
+  std::string reason = "the run would hold about " + gb(e.memory_bytes()) + " in memory (" +
+                       std::to_string(sc_.robots.size()) + " robots x " + frames + " recorded steps x " +
+                       std::to_string(sizeof(RobotRow)) + " bytes a row, plus the leader's and " +
+                       num((constraints)) + " constraints' rows" +
+                       (e.setup_bytes > 0.0 ? ", and " + gb(e.setup_bytes) + " of fault buffers" : std::string()) +
+                       ") and write about " + gb(e.output_bytes) + " of CSV, above the cap of " +
+                       gb(options.max_output_bytes) + ": raise simulation.record_every (now " +
+                       std::to_string(sc_.simulation.record_every) + "), shorten simulation.duration (now " +
+                       num((sc_.simulation.duration)) + " s) or raise simulation.dt (now " +
+                       num((sc_.simulation.dt)) + " s); or raise the cap (lcform run --max-output SIZE)";
+  if (e.setup_bytes > options.max_output_bytes)
+    r_.error("faults", ErrorKind::out_of_range,
+             reason + "; with faults the simulator keeps room for robots x robots fallback events: fewer robots");
+  else
+    r_.error("simulation.record_every", ErrorKind::out_of_range, reason);
+}
+
 /// The `faults:` section (README "Faults in the loop"): a map from a
 /// registered fault's name to its options, in the file's order; none by
 /// default. `name: [...]` is short for `name: {name: [...]}` (a fault whose
@@ -633,7 +763,7 @@ void read_faults(YamlReader& r, const YAML::Node& node, const StrategyRegistry& 
       std::string known;
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
       std::string reason = "no fault named '" + type + "'";
-      if (const auto guess = detail::closest_match(type, names)) reason += " (did you mean '" + *guess + "'?)";
+      if (const auto guess = closest_match(type, names)) reason += " (did you mean '" + *guess + "'?)";
       r.error(key, ErrorKind::unknown_key, reason + "; known: " + known, &item.first);
       continue;
     }
@@ -666,17 +796,13 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
   r_.check_map(root, "", kTopKeys);
   sc_.name = "scenario";
   if (const YAML::Node n = root["name"]) {
-    if (const auto v = r_.text(n, "name")) sc_.name = *v;
+    if (const auto v = r_.path_name(n, "name")) sc_.name = *v;
   }
   if (const YAML::Node n = root["description"]) {
     if (const auto v = r_.text(n, "description")) sc_.description = *v;
   }
   if (const YAML::Node n = root["seed"]) {
-    std::uint64_t seed = 0;
-    if (!n.IsScalar() || !YAML::convert<std::uint64_t>::decode(n, seed) || n.Scalar().find_first_of("-.eE") != std::string::npos)
-      r_.error("seed", ErrorKind::wrong_type, "expected a whole number >= 0", &n);
-    else
-      sc_.seed = seed;
+    if (const auto seed = r_.seed(n, "seed")) sc_.seed = *seed;
   }
   if (options.seed) sc_.seed = *options.seed;
   read_simulation(root["simulation"]);
@@ -721,7 +847,10 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
     if (generator->specs().needs_target && !sc_.world.target)
       r_.error("world.target", ErrorKind::missing_key, "reference '" + sc_.reference.type + "' needs a target");
   }
-  if (options.check_reference && !sc_.reference.type.empty() && r_.ok()) detail::check_reference_setup(r_, sc_, checks_);
+  if (r_.ok()) check_arrival();
+  if (options.check_reference && !sc_.reference.type.empty() && r_.ok())
+    detail::check_reference_setup(r_, sc_, checks_, options.warnings);
+  if (r_.ok()) check_size(options);
   return sc_;
 }
 
@@ -729,13 +858,7 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
 
 Scenario load_scenario_text(const std::string& text, const std::string& file_name, const StrategyRegistry& registry,
                             const LoadOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    ScenarioIssue issue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1};
-    throw ScenarioError({issue});
-  }
+  YAML::Node root = parse_yaml(text, file_name);
   std::set<std::string> overridden;
   for (const Override& o : options.overrides) overridden.insert(o.path);
   YamlReader reader(file_name, overridden);
@@ -760,11 +883,7 @@ Scenario load_scenario_text(const std::string& text, const std::string& file_nam
 }
 
 Scenario load_scenario_file(const std::string& path, const StrategyRegistry& registry, const LoadOptions& options) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot open the file", -1, -1}});
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_scenario_text(text.str(), path, registry, options);
+  return load_scenario_text(read_input_file(path), path, registry, options);
 }
 
 }  // namespace lcform

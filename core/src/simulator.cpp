@@ -127,7 +127,7 @@ double in_file_units(const ParamInfo& p, double si) { return p.unit == "deg" ? r
 
 template <class T>
 BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegistry& registry, const ScalarSeeds& seeds)
-    : scenario_(scenario), registry_(registry), dt_(scenario.simulation.dt) {
+    : scenario_(scenario), registry_(registry), dt_(scenario.simulation.dt), envelope_(divergence_envelope(scenario)) {
   max_steps_ = static_cast<std::int64_t>(std::llround(scenario_.simulation.duration / dt_));
   const std::size_t n = scenario_.robots.size();
   poses_.resize(n);
@@ -516,13 +516,11 @@ bool BasicSimulator<T>::remove_left_robots(bool any_collision) {
 template <class T>
 void BasicSimulator<T>::conclude_step() {
   const double t = time();
-  for (const RobotFrame_<T>& rf : frame_.robots) {
-    const bool finite = std::isfinite(value_of(rf.pose.x)) && std::isfinite(value_of(rf.pose.y)) &&
-                        std::isfinite(value_of(rf.pose.theta)) && std::isfinite(value_of(rf.applied.v)) &&
-                        std::isfinite(value_of(rf.applied.omega));
-    if (!finite && status_ == RunStatus::running) {
+  if (status_ == RunStatus::running) {
+    divergence_ = first_divergence(frame_.robots, envelope_, t);  // divergence.hpp: no allocation, no text
+    if (divergence_.robot >= 0) {
       status_ = RunStatus::invalid;
-      end_reason_ = "a robot's pose or command became non-finite";
+      end_reason_ = "diverged";  // the full reason: format_divergence, in the summary
       return;  // nothing to measure
     }
   }

@@ -1,10 +1,22 @@
-#include "yaml_reader.hpp"
+#include "lcform/core/yaml_reader.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <sstream>
 
-namespace lcform::detail {
+#include "lcform/core/scenario_io.hpp"
+
+namespace lcform {
 
 std::string child_key(const std::string& parent, std::string_view name) {
   return parent.empty() ? std::string(name) : parent + "." + std::string(name);
@@ -15,6 +27,7 @@ std::string index_key(const std::string& parent, std::size_t index) {
 }
 
 namespace {
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -30,20 +43,328 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::string type_name(const YAML::Node& n) {
+std::string size_text(std::uint64_t bytes) {
+  char buf[48];
+  if (bytes >= (1ull << 20)) std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  else std::snprintf(buf, sizeof buf, "%llu bytes", static_cast<unsigned long long>(bytes));
+  return buf;
+}
+
+std::string kind_problem(const struct stat& st, std::uint64_t max_bytes) {
+  if (S_ISDIR(st.st_mode)) return "is a directory, not a file";
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return "is a device, not a regular file";
+  if (S_ISFIFO(st.st_mode)) return "is a pipe (FIFO), not a regular file";
+  if (S_ISSOCK(st.st_mode)) return "is a socket, not a regular file";
+  if (!S_ISREG(st.st_mode)) return "is not a regular file";
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    return "is " + size_text(static_cast<std::uint64_t>(st.st_size)) + ", larger than the " + size_text(max_bytes) +
+           " an input file may have";
+  return {};
+}
+
+ScenarioError io_error(const std::string& path, const std::string& reason) {
+  return ScenarioError({ScenarioIssue{path, "", ErrorKind::io, reason, -1, -1}});
+}
+
+/// A plain YAML number (the core schema's decimal float and int forms):
+/// [-+]? ( \.[0-9]+ | [0-9]+ ( \.[0-9]* )? ) ( [eE] [-+]? [0-9]+ )?
+/// (by hand: std::regex costs microseconds per number, and a file may hold millions).
+bool number_syntax(std::string_view s) {
+  std::size_t i = 0;
+  auto digits = [&] {
+    const std::size_t start = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    if (digits() == 0) return false;
+  } else {
+    if (digits() == 0) return false;
+    if (i < s.size() && s[i] == '.') {
+      ++i;
+      digits();
+    }
+  }
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
+enum class NumberParse { ok, not_a_number, not_finite, beyond_double };
+
+NumberParse parse_number(const std::string& s, double* out) {
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") return NumberParse::not_finite;
+  for (const char* inf : {".inf", ".Inf", ".INF"}) {
+    if (s == inf || s == std::string("+") + inf || s == std::string("-") + inf) return NumberParse::not_finite;
+  }
+  if (s.size() > 400 || !number_syntax(s)) return NumberParse::not_a_number;
+  const char* first = s.data() + (s[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(first, s.data() + s.size(), *out);
+  if (ec == std::errc::result_out_of_range) return NumberParse::beyond_double;
+  if (ec != std::errc() || end != s.data() + s.size()) return NumberParse::not_a_number;
+  return NumberParse::ok;
+}
+
+/// Quoted scalars carry the non-specific tag "!"; an explicit tag other than
+/// !!int / !!float (e.g. !!str) also says "this is not a number".
+bool tagged_as_text(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  return !(tag.empty() || tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int" ||
+           tag == "tag:yaml.org,2002:bool");
+}
+
+/// Every map of the tree, iteratively (no recursion on deep input): a key
+/// given twice is an error at its second place.
+void check_duplicate_keys(const YAML::Node& root, const std::string& file) {
+  std::vector<std::pair<YAML::Node, std::string>> todo{{root, ""}};  // node, its key path
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back().first;
+    const std::string path = std::move(todo.back().second);
+    todo.pop_back();
+    if (n.IsSequence()) {
+      std::size_t i = 0;
+      for (const YAML::Node& item : n) todo.emplace_back(item, index_key(path, i++));
+    } else if (n.IsMap()) {
+      std::map<std::string, int> seen;  // scalar key -> line
+      for (const auto& kv : n) {
+        if (kv.first.IsScalar()) {
+          const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+          if (!fresh) {
+            const YAML::Mark m = kv.first.Mark();
+            throw ScenarioError({ScenarioIssue{file, child_key(path, kv.first.Scalar()), ErrorKind::syntax,
+                                               "the key '" + kv.first.Scalar() + "' is given twice in one map (first on line " +
+                                                   std::to_string(it->second) + "): give each key once",
+                                               m.line + 1, m.column + 1}});
+          }
+          todo.emplace_back(kv.second, child_key(path, kv.first.Scalar()));
+        } else {
+          todo.emplace_back(kv.first, path);
+          todo.emplace_back(kv.second, path);
+        }
+      }
+    }
+  }
+}
+
+/// Counts documents without building them.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  std::vector<YAML::Mark> starts;
+};
+
+/// Where a second YAML document starts, if `text` has one. Only a text with a
+/// line that begins with a document marker (--- or ...) can have one, so only
+/// such a text is parsed again here. (Not YAML::LoadAll: yaml-cpp 0.7 loops
+/// forever, allocating, on a stray ',' at the top level.)
+std::optional<YAML::Mark> second_document(const std::string& text) {
+  bool marker = false;
+  for (std::size_t pos = 0; pos < text.size() && !marker;) {
+    if ((text.compare(pos, 3, "---") == 0 || text.compare(pos, 3, "...") == 0) &&
+        (pos + 3 == text.size() || text[pos + 3] == ' ' || text[pos + 3] == '\n' || text[pos + 3] == '\r' ||
+         text[pos + 3] == '\t'))
+      marker = true;
+    const std::size_t nl = text.find('\n', pos);
+    pos = nl == std::string::npos ? text.size() : nl + 1;
+  }
+  if (!marker) return std::nullopt;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  try {
+    // Two documents are enough to know; the bound also stops a parser that
+    // would not advance.
+    for (int k = 0; k < 2 && parser.HandleNextDocument(counter); ++k) {
+    }
+  } catch (const YAML::Exception& e) {
+    if (counter.starts.size() >= 1) return e.mark;  // an error in a later document: one is too many
+    return std::nullopt;  // YAML::Load saw the same text and reported nothing: nothing more to say
+  }
+  if (counter.starts.size() >= 2) return counter.starts[1];
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string describe_node(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Map: return "a map";
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Scalar: {
+      std::string s = n.Scalar();
+      if (s.size() > 60) s = s.substr(0, 57) + "...";
+      if (n.Tag() == "!") return "the quoted text '" + s + "'";
+      if (!n.Tag().empty() && n.Tag() != "?") return "'" + s + "' tagged " + n.Tag();
+      return "'" + s + "'";
+    }
     default: return "undefined";
   }
 }
+
+std::string input_file_problem(const std::string& path, std::uint64_t max_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return "does not exist";
+    return std::string("cannot be read: ") + std::strerror(errno);
+  }
+  return kind_problem(st, max_bytes);
+}
+
+std::string read_input_file(const std::string& path, std::uint64_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO does not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) throw io_error(path, "does not exist");
+    throw io_error(path, std::string("cannot be opened: ") + std::strerror(errno));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw io_error(path, std::string("cannot read the file: ") + std::strerror(errno));
+  if (const std::string why = kind_problem(st, max_bytes); !why.empty()) throw io_error(path, why);
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t got = 0;
+  while (true) {
+    if (got == text.size()) {
+      // The file grew while read: take what fits the cap, refuse more.
+      if (text.size() >= max_bytes) {
+        char probe;
+        const ssize_t extra = ::read(fd, &probe, 1);
+        if (extra > 0) throw io_error(path, "grew beyond the " + size_text(max_bytes) + " an input file may have");
+        break;
+      }
+      text.resize(std::min<std::uint64_t>(max_bytes, text.size() + 65536));
+    }
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw io_error(path, std::string("cannot read the file: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  text.resize(got);
+  return text;
+}
+
+YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  // An upper bound of the items before yaml-cpp builds them: every item but
+  // the first follows one of these (a flow separator, a key's colon, a
+  // block entry's dash, a line break).
+  std::uint64_t items = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    items += c == ',' || c == ':' || c == '[' || c == '{' || c == '\n' ||
+             (c == '-' && (i + 1 == text.size() || text[i + 1] == ' ' || text[i + 1] == '\n'));
+  }
+  if (items > kMaxYamlItems)
+    throw ScenarioError({ScenarioIssue{file, "", ErrorKind::out_of_range,
+                                       "holds about " + std::to_string(items) + " YAML items, more than the " +
+                                           std::to_string(kMaxYamlItems) + " accepted (10^6 obstacles are about 10^7)",
+                                       -1, -1}});
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError({ScenarioIssue{file, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1}});
+  }
+  if (const std::optional<YAML::Mark> second = second_document(text)) {
+    ScenarioIssue issue{file, "", ErrorKind::syntax,
+                        "more than one YAML document (a second one starts after '---'): a file holds one document",
+                        -1, -1};
+    if (second->line >= 0) {
+      issue.line = second->line + 1;
+      issue.column = second->column + 1;
+    }
+    throw ScenarioError({issue});
+  }
+  check_duplicate_keys(root, file);
+  return root;
+}
+
+namespace {
+
+void emit(YAML::Emitter& out, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      out << YAML::BeginMap;
+      for (const auto& kv : n) {
+        out << YAML::Key;
+        emit(out, kv.first);
+        out << YAML::Value;
+        emit(out, kv.second);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Sequence:
+      out << YAML::BeginSeq;
+      for (const YAML::Node& item : n) emit(out, item);
+      out << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Scalar:
+      if (n.Tag() == "!") out << YAML::DoubleQuoted << n.Scalar();
+      else if (!n.Tag().empty() && n.Tag() != "?") out << YAML::VerbatimTag(n.Tag()) << n.Scalar();
+      else out << n.Scalar();
+      break;
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      out << YAML::Null;
+      break;
+  }
+}
+
 }  // namespace
+
+std::string dump_yaml(const YAML::Node& node, bool flow) {
+  YAML::Emitter out;
+  if (flow) out << YAML::Flow;
+  emit(out, node);
+  return out.c_str();
+}
+
+std::optional<std::uint64_t> parse_uint64(std::string_view text) {
+  if (text.empty() || text.size() > 20) return std::nullopt;
+  for (char c : text)
+    if (c < '0' || c > '9') return std::nullopt;
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+std::string path_name_problem(std::string_view name) {
+  if (name.empty()) return "a name is needed (it names the output folder)";
+  if (name.size() > 100) return "at most 100 characters (it names the output folder)";
+  if (name[0] == '.' || name[0] == '-') return "must not start with '.' or '-' (it names the output folder)";
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '.' || c == '+' || c == '-';
+    if (!ok) return "letters, digits and _ . + - only (it names the output folder)";
+  }
+  return {};
+}
 
 std::optional<std::string> closest_match(std::string_view word, const std::vector<std::string>& candidates) {
   std::optional<std::string> best;
   std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  if (word.size() > 200) return best;  // not a misspelling; and keeps the edit distance cheap
   for (const std::string& c : candidates) {
     const std::size_t d = edit_distance(word, c);
     if (d < best_distance) {
@@ -64,26 +385,32 @@ std::string YamlReader::file_for(const std::string& key) const {
 }
 
 void YamlReader::error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at) {
+  issues_.push_back(issue(key, kind, reason, at));
+}
+
+ScenarioIssue YamlReader::issue(const std::string& key, ErrorKind kind, const std::string& reason,
+                                const YAML::Node* at) const {
   ScenarioIssue issue;
   issue.file = file_for(key);
   issue.key = key;
   issue.kind = kind;
   issue.reason = reason;
-  if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
+  // A key set with --set has no line in the file (its node's mark is in the --set value).
+  if (at != nullptr && at->IsDefined() && at->Mark().line >= 0 && issue.file == file_) {
     issue.line = at->Mark().line + 1;
     issue.column = at->Mark().column + 1;
   }
-  issues_.push_back(std::move(issue));
+  return issue;
 }
 
 bool YamlReader::check_map(const YAML::Node& node, const std::string& key, const std::vector<std::string>& allowed) {
   if (!node.IsMap()) {
-    error(key, ErrorKind::wrong_type, "expected a map, got " + type_name(node), &node);
+    error(key, ErrorKind::wrong_type, "expected a map, got " + describe_node(node), &node);
     return false;
   }
   for (const auto& item : node) {
     if (!item.first.IsScalar()) {
-      error(key, ErrorKind::wrong_type, "a key of this map is " + type_name(item.first) + ", not a name", &item.first);
+      error(key, ErrorKind::wrong_type, "a key of this map is " + describe_node(item.first) + ", not a name", &item.first);
       continue;
     }
     const std::string name = item.first.Scalar();
@@ -99,78 +426,154 @@ bool YamlReader::check_map(const YAML::Node& node, const std::string& key, const
   return true;
 }
 
-bool YamlReader::check_sequence(const YAML::Node& node, const std::string& key) {
+bool YamlReader::check_sequence(const YAML::Node& node, const std::string& key, std::size_t max_size) {
   if (!node.IsSequence()) {
-    error(key, ErrorKind::wrong_type, "expected a list, got " + type_name(node), &node);
+    error(key, ErrorKind::wrong_type, "expected a list, got " + describe_node(node), &node);
+    return false;
+  }
+  if (node.size() > max_size) {
+    error(key, ErrorKind::out_of_range,
+          "a list of " + std::to_string(node.size()) + " items; at most " + std::to_string(max_size) + " are accepted",
+          &node);
     return false;
   }
   return true;
 }
 
 std::optional<double> YamlReader::number(const YAML::Node& node, const std::string& key, Range range) {
-  double value = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
-    error(key, ErrorKind::wrong_type, "expected a number, got " + type_name(node), &node);
+  if (!node.IsScalar()) {
+    error(key, ErrorKind::wrong_type, "expected a number, got " + describe_node(node), &node);
     return std::nullopt;
   }
-  if (!std::isfinite(value)) {
-    error(key, ErrorKind::out_of_range, "must be a finite number, got " + node.Scalar(), &node);
+  const std::string& s = node.Scalar();
+  if (tagged_as_text(node)) {
+    error(key, ErrorKind::wrong_type,
+          "expected a number, got " + describe_node(node) + " (a quoted or !!str value is text: write the number plainly)",
+          &node);
     return std::nullopt;
+  }
+  double value = 0.0;
+  switch (parse_number(s, &value)) {
+    case NumberParse::ok: break;
+    case NumberParse::not_a_number:
+      error(key, ErrorKind::wrong_type, "expected a number, got " + describe_node(node), &node);
+      return std::nullopt;
+    case NumberParse::not_finite:
+      error(key, ErrorKind::out_of_range, "must be a finite number, got " + s, &node);
+      return std::nullopt;
+    case NumberParse::beyond_double:
+      error(key, ErrorKind::out_of_range,
+            "the number " + s + " is beyond the range of a double (about 1e-308 to 1.8e308 in magnitude)", &node);
+      return std::nullopt;
   }
   if (!range.contains(value)) {
-    error(key, ErrorKind::out_of_range, "must be " + range.describe() + ", got " + node.Scalar(), &node);
+    error(key, ErrorKind::out_of_range, "must be " + range.describe() + ", got " + s, &node);
     return std::nullopt;
   }
   return value;
 }
 
+std::optional<long long> YamlReader::integer(const YAML::Node& node, const std::string& key, Range range) {
+  const auto v = number(node, key, Range::any());
+  if (!v) return std::nullopt;
+  if (std::floor(*v) != *v) {
+    error(key, ErrorKind::wrong_type, "expected a whole number, got " + node.Scalar(), &node);
+    return std::nullopt;
+  }
+  if (!range.contains(*v)) {
+    error(key, ErrorKind::out_of_range, "must be " + range.describe() + ", got " + node.Scalar(), &node);
+    return std::nullopt;
+  }
+  return static_cast<long long>(*v);
+}
+
+std::optional<std::uint64_t> YamlReader::seed(const YAML::Node& node, const std::string& key) {
+  std::optional<std::uint64_t> v;
+  if (node.IsScalar() && !tagged_as_text(node)) v = parse_uint64(node.Scalar());
+  if (!v) error(key, ErrorKind::wrong_type, "expected a whole number 0 to 18446744073709551615 (2^64 - 1), got " +
+                                                describe_node(node), &node);
+  return v;
+}
+
 std::optional<std::string> YamlReader::text(const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) {
-    error(key, ErrorKind::wrong_type, "expected a name, got " + type_name(node), &node);
+    error(key, ErrorKind::wrong_type, "expected text, got " + describe_node(node), &node);
     return std::nullopt;
   }
   return node.Scalar();
 }
 
+std::optional<std::string> YamlReader::path_name(const YAML::Node& node, const std::string& key) {
+  auto v = text(node, key);
+  if (!v) return std::nullopt;
+  if (const std::string why = path_name_problem(*v); !why.empty()) {
+    error(key, ErrorKind::out_of_range, "'" + *v + "': " + why, &node);
+    return std::nullopt;
+  }
+  return v;
+}
+
 std::optional<bool> YamlReader::boolean(const YAML::Node& node, const std::string& key) {
   bool value = false;
-  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
-    error(key, ErrorKind::wrong_type, "expected true or false, got " + type_name(node), &node);
+  if (!node.IsScalar() || tagged_as_text(node) || !YAML::convert<bool>::decode(node, value)) {
+    error(key, ErrorKind::wrong_type, "expected true or false, got " + describe_node(node), &node);
     return std::nullopt;
   }
   return value;
 }
 
-std::optional<std::vector<double>> YamlReader::numbers(const YAML::Node& node, const std::string& key, std::size_t n) {
+std::optional<std::vector<double>> YamlReader::numbers(const YAML::Node& node, const std::string& key, std::size_t n,
+                                                       Range range) {
   if (!node.IsSequence() || node.size() != n) {
     error(key, ErrorKind::wrong_type,
-          "expected a list of " + std::to_string(n) + " numbers, got " + type_name(node) +
+          "expected a list of " + std::to_string(n) + " numbers, got " + describe_node(node) +
               (node.IsSequence() ? " of " + std::to_string(node.size()) : std::string()),
           &node);
     return std::nullopt;
   }
   std::vector<double> out;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto v = number(node[i], index_key(key, i), Range::any());
+    const auto v = number(node[i], index_key(key, i), range);
     if (!v) return std::nullopt;
     out.push_back(*v);
   }
   return out;
 }
 
-std::optional<Vec2> YamlReader::point(const YAML::Node& node, const std::string& key) {
-  const auto v = numbers(node, key, 2);
+std::optional<Vec2> YamlReader::point(const YAML::Node& node, const std::string& key, Range range) {
+  const auto v = numbers(node, key, 2, range);
   if (!v) return std::nullopt;
   return Vec2{(*v)[0], (*v)[1]};
 }
 
-std::optional<std::vector<Vec2>> YamlReader::points(const YAML::Node& node, const std::string& key) {
-  if (!check_sequence(node, key)) return std::nullopt;
+std::optional<std::vector<Vec2>> YamlReader::points(const YAML::Node& node, const std::string& key, Range range,
+                                                    std::size_t max_size) {
+  if (!check_sequence(node, key, max_size)) return std::nullopt;
   std::vector<Vec2> out;
   for (std::size_t i = 0; i < node.size(); ++i) {
-    const auto p = point(node[i], index_key(key, i));
+    const auto p = point(node[i], index_key(key, i), range);
     if (!p) return std::nullopt;
     out.push_back(*p);
+  }
+  return out;
+}
+
+std::vector<Override> YamlReader::overrides(const YAML::Node& node, const std::string& key) {
+  std::vector<Override> out;
+  if (!node.IsSequence()) {
+    error(key, ErrorKind::wrong_type, "expected a list of \"key.path=value\" overrides, got " + describe_node(node), &node);
+    return out;
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string item_key = index_key(key, i);
+    const YAML::Node item = node[i];
+    const auto t = text(item, item_key);
+    if (!t) continue;
+    try {
+      out.push_back(parse_override(*t));
+    } catch (const ScenarioError& e) {
+      for (const ScenarioIssue& issue : e.issues()) error(item_key, issue.kind, issue.reason, &item);
+    }
   }
   return out;
 }
@@ -200,13 +603,9 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
       return std::nullopt;
     }
     case ParamKind::integer: {
-      const auto v = number(node, key, info.range);
-      if (!v) return std::nullopt;
-      if (std::floor(*v) != *v) {
-        error(key, ErrorKind::wrong_type, "expected a whole number, got " + node.Scalar(), &node);
-        return std::nullopt;
-      }
-      return ParamValue{*v};
+      const auto v = integer(node, key, info.range);
+      if (v) return ParamValue{static_cast<double>(*v)};
+      return std::nullopt;
     }
     case ParamKind::boolean: {
       const auto v = boolean(node, key);
@@ -219,7 +618,7 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
       return std::nullopt;
     }
     case ParamKind::point_list: {
-      const auto v = points(node, key);
+      const auto v = points(node, key, Range::any(), 1000000);
       if (v) return ParamValue{*v};
       return std::nullopt;
     }
@@ -279,7 +678,7 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
         error(key, ErrorKind::wrong_type,
               (info.list_size > 0 ? "expected a list of " + std::to_string(info.list_size) + " numbers"
                                   : std::string("expected a non-empty list of numbers")) +
-                  (info.map_form.empty() ? std::string() : " or a map") + ", got " + type_name(node) +
+                  (info.map_form.empty() ? std::string() : " or a map") + ", got " + describe_node(node) +
                   (node.IsSequence() ? " of " + std::to_string(node.size()) : std::string()),
               &node);
         return std::nullopt;
@@ -329,4 +728,4 @@ std::optional<ParamValue> YamlReader::param(const YAML::Node& node, const std::s
   return std::nullopt;
 }
 
-}  // namespace lcform::detail
+}  // namespace lcform

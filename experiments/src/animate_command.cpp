@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli_hooks.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/run.hpp"
 
 namespace lcform::experiments {
@@ -21,9 +22,19 @@ struct AnimateArgs {
 };
 
 int animate_command(const AnimateArgs& args) {
+  // Into the run's folder only if lcform wrote it (output_folder.hpp).
+  if (args.out.empty()) {
+    if (const std::string why = output_folder_problem(args.run_dir); !why.empty()) {
+      std::cerr << "error: " << args.run_dir << ": " << why << "; give the video a file of its own with --out\n";
+      return 2;
+    }
+  }
   try {
     const auto file = animate_run(args.run_dir, args.out, args.gif, args.fps);
     if (!args.quiet) std::cout << "wrote " << file.string() << "\n";
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written\n";
     return 1;

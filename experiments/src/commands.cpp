@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -9,7 +10,9 @@
 #include <sstream>
 
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/core/yaml_reader.hpp"
 #include "lcform/experiments/compare_suite.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/tuning/tuning_problem.hpp"
@@ -21,11 +24,14 @@ namespace {
 
 /// --params FILE first, then every --set: a --set wins over the file.
 LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
-                         const std::string& params = "") {
+                         const std::string& params, std::vector<ScenarioIssue>* warnings,
+                         double max_output_bytes = 4e9) {
   LoadOptions o;
   if (!params.empty()) o.overrides = load_params_file(params);
   for (const std::string& s : sets) o.overrides.push_back(parse_override(s));
   o.seed = seed;
+  o.warnings = warnings;
+  o.max_output_bytes = max_output_bytes;
   return o;
 }
 
@@ -33,18 +39,83 @@ void print_issues(const ScenarioError& e, std::ostream& err) {
   for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
 }
 
+void print_warnings(const std::vector<ScenarioIssue>& warnings, std::ostream& err) {
+  for (const ScenarioIssue& w : warnings) err << "warning: " << w.message() << "\n";
+}
+
 }  // namespace
+
+std::optional<double> parse_size(const std::string& text) {
+  if (text.empty() || text.size() > 40) return std::nullopt;
+  std::size_t end = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &end);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  const std::string unit = text.substr(end);
+  static const std::pair<const char*, double> units[] = {
+      {"", 1.0},      {"B", 1.0},     {"k", 1e3},     {"K", 1e3},     {"kB", 1e3},    {"M", 1e6},
+      {"MB", 1e6},    {"G", 1e9},     {"GB", 1e9},    {"T", 1e12},    {"TB", 1e12},   {"KiB", 1024.0},
+      {"MiB", 1048576.0}, {"GiB", 1073741824.0}, {"TiB", 1099511627776.0}};
+  for (const auto& [name, factor] : units) {
+    if (unit == name) {
+      const double bytes = value * factor;
+      if (!std::isfinite(bytes) || !(bytes > 0.0)) return std::nullopt;
+      return bytes;
+    }
+  }
+  return std::nullopt;
+}
+
+bool parse_run_options(const std::optional<std::string>& seed, const std::optional<std::string>& max_output,
+                       RunArgs* args, std::ostream& err) {
+  if (seed) {
+    args->seed = parse_uint64(*seed);
+    if (!args->seed) {
+      err << "error: --seed: expected a whole number 0 to 18446744073709551615 (2^64 - 1), got '" << *seed << "'\n";
+      return false;
+    }
+  }
+  if (max_output) {
+    const auto bytes = parse_size(*max_output);
+    if (!bytes) {
+      err << "error: --max-output: expected a size such as 8G, 500M or 1e10 (bytes), got '" << *max_output << "'\n";
+      return false;
+    }
+    args->max_output_bytes = *bytes;
+  }
+  return true;
+}
 
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   Scenario scenario;
+  std::vector<ScenarioIssue> warnings;
   try {
-    scenario = load_scenario_file(args.scenario, strategies(), load_options(args.sets, args.seed, args.params));
+    scenario = load_scenario_file(args.scenario, strategies(),
+                                  load_options(args.sets, args.seed, args.params, &warnings, args.max_output_bytes));
   } catch (const ScenarioError& e) {
     print_issues(e, err);
+    err << "nothing was run or written\n";
     return 2;
   }
+  print_warnings(warnings, err);
   const std::string dir = args.out.empty() ? "out/" + scenario.name : args.out;
-  RunResult run = simulate(scenario, strategies());
+  // The destination is checked before the run, so a refused folder costs nothing.
+  try {
+    check_output_destination(dir);
+  } catch (const OutputRefused& e) {
+    err << "error: " << e.what() << "\nnothing was run or written\n";
+    return 2;
+  }
+  RunResult run;
+  try {
+    run = simulate(scenario, strategies());
+  } catch (const std::exception& e) {  // the recorder out of memory: it says so
+    err << "error: the run failed: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 1;
+  }
   try {
     WriteOptions options;
     options.figures = args.figures;
@@ -52,6 +123,9 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
     options.animate = args.animate;
     options.gif = args.gif;
     write_run(dir, run, options);
+  } catch (const OutputRefused& e) {
+    err << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 2;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -72,13 +146,24 @@ enum class FileKind { scenario, suite, tuning };
 
 /// What a file is, by its top-level keys: a suite has methods or families, a
 /// tuning file parameters, train or test; anything else is read as a scenario
-/// (whose loader then reports what is wrong with it).
+/// (whose loader then reports what is wrong with it). Throws ScenarioError
+/// (io) for what is not a readable regular file.
 FileKind file_kind(const std::string& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_input_file(file);
+  // Block-style files: a top-level key starts a line. (A large scenario is
+  // not parsed twice for this.)
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    const std::string_view line(text.data() + pos, end - pos);
+    for (const char* key : {"methods:", "families:"})
+      if (line.rfind(key, 0) == 0) return FileKind::suite;
+    for (const char* key : {"parameters:", "train:", "test:"})
+      if (line.rfind(key, 0) == 0) return FileKind::tuning;
+    pos = end + 1;
+  }
+  if (text.size() > (1u << 20)) return FileKind::scenario;
   try {
-    const YAML::Node root = YAML::Load(text.str());
+    const YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) return FileKind::scenario;
     if (root["methods"] || root["families"]) return FileKind::suite;
     if (root["parameters"] || root["train"] || root["test"]) return FileKind::tuning;
@@ -111,7 +196,9 @@ int validate_command(const std::string& file, const std::vector<std::string>& se
         return 0;
       }
       case FileKind::scenario: {
-        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt, params));
+        std::vector<ScenarioIssue> warnings;
+        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt, params, &warnings));
+        print_warnings(warnings, err);
         out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
             << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
         return 0;
@@ -125,10 +212,24 @@ int validate_command(const std::string& file, const std::vector<std::string>& se
 }
 
 int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err, const std::string& format) {
+  namespace fs = std::filesystem;
+  // Only a run's output folder: lcform writes only into folders it made.
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(run_dir, ec);
+  std::string why;
+  if (!fs::exists(st)) why = "no such folder";
+  else if (!fs::is_directory(st)) why = "is not a folder";
+  else if (const std::string problem = output_folder_problem(run_dir); !problem.empty()) why = problem;
+  else if (!fs::exists(fs::path(run_dir) / "trajectory.csv") || !fs::exists(fs::path(run_dir) / "summary.json"))
+    why = "is not the output folder of a run (no trajectory.csv and summary.json)";
+  if (!why.empty()) {
+    err << "error: " << run_dir << ": " << why << "; lcform plot redraws the figures of a folder written by lcform run\n";
+    return 2;
+  }
   try {
-    draw_figures(run_dir, format);
+    redraw_figures(run_dir, format);
   } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
+    err << "error: " << e.what() << "\nthe folder was left as it was\n";
     return 1;
   }
   out << "figures written to " << run_dir << "\n";

@@ -1,6 +1,7 @@
-// The run's CSV files. Numbers are printed with 12 significant digits
-// (sub-nanometre for positions); non-finite values never occur in a run, and
-// would be printed as empty fields rather than "nan".
+// The run's CSV files (RFC 4180). Numbers are printed with 12 significant
+// digits (sub-nanometre for positions); a value that is not finite (the last
+// frame of a run that diverged) is an empty field, never "nan". Text fields
+// (robot names) are quoted by the format's rules (csv_field).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -30,7 +31,8 @@ class CsvFile {
   }
   void integer(long long v, bool last = false) { std::fprintf(file_, "%lld%c", v, last ? '\n' : ','); }
   void field(const std::string& s, bool last = false) {
-    std::fputs(s.c_str(), file_);
+    const std::string quoted = csv_field(s);
+    std::fwrite(quoted.data(), 1, quoted.size(), file_);
     std::fputc(last ? '\n' : ',', file_);
   }
   void close() {
@@ -46,6 +48,21 @@ class CsvFile {
 };
 
 }  // namespace
+
+std::string csv_field(const std::string& text) {
+  // RFC 4180: a field with a comma, a double quote or a line break (and, so
+  // that readers that trim do not change it, one with outer spaces) is
+  // enclosed in double quotes, each double quote doubled.
+  const bool plain = text.find_first_of(",\"\r\n") == std::string::npos &&
+                     (text.empty() || (text.front() != ' ' && text.back() != ' '));
+  if (plain) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
 
 void write_trajectory_csv(const std::filesystem::path& path, const RunResult& run) {
   const Scenario& sc = run.simulator->scenario();

@@ -2,10 +2,15 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "lcform/experiments/run.hpp"
 
 namespace lcform::experiments {
+
+/// One CSV field as RFC 4180 writes it: quoted (with doubled quotes) if it
+/// holds a comma, a double quote, a line break or outer spaces; else as is.
+std::string csv_field(const std::string& text);
 
 void write_trajectory_csv(const std::filesystem::path& path, const RunResult& run);
 void write_leader_csv(const std::filesystem::path& path, const RunResult& run);

@@ -15,6 +15,11 @@ namespace {
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+/// A figure that may not have been measured: null when absent.
+nlohmann::json number(const std::optional<double>& v, double scale = 1.0) {
+  return v ? number(scale * *v) : nlohmann::json(nullptr);
+}
+
 nlohmann::json point(Vec2 p) { return nlohmann::json::array({p.x, p.y}); }
 
 }  // namespace
@@ -149,11 +154,17 @@ std::string summary_json(const RunResult& run) {
   }
   j["safety"] = safety_json;
 
+  // Errors after the settling time: null when no frame came after it (never 0).
+  const auto& final_tracking = s.tracking.final_error;
   j["tracking"] = {{"settling_time", s.settling_time},
-                   {"rms_position_error", s.tracking.rms_position_error},
-                   {"max_position_error", s.tracking.max_position_error},
-                   {"rms_heading_error", s.tracking.rms_heading_error},
-                   {"final", {{"e1", s.tracking.final_error.e1}, {"e2", s.tracking.final_error.e2}, {"e3", s.tracking.final_error.e3}}}};
+                   {"settled_samples", s.tracking.settled_samples},
+                   {"rms_position_error", number(s.tracking.rms_position_error)},
+                   {"max_position_error", number(s.tracking.max_position_error)},
+                   {"rms_heading_error", number(s.tracking.rms_heading_error)},
+                   {"final", final_tracking ? nlohmann::json{{"e1", number(final_tracking->e1)},
+                                                             {"e2", number(final_tracking->e2)},
+                                                             {"e3", number(final_tracking->e3)}}
+                                            : nlohmann::json(nullptr)}};
 
   j["formation"] = nlohmann::json::array();
   for (const ConstraintMetrics& c : s.constraints) {
@@ -162,13 +173,13 @@ std::string summary_json(const RunResult& run) {
                         {"leader", sc.robots[static_cast<std::size_t>(c.label.leader)].name},
                         {"kind", std::string(to_string(c.label.kind))},
                         {"unit", bearing ? "rad" : "m"},
-                        {"setpoint", c.setpoint},
-                        {"rms_error", c.rms_error},
-                        {"max_error", c.max_error},
-                        {"final_error", c.final_error}};
+                        {"setpoint", number(c.setpoint)},
+                        {"rms_error", number(c.rms_error)},
+                        {"max_error", number(c.max_error)},
+                        {"final_error", number(c.final_error)}};
     if (bearing) {
-      e["setpoint_deg"] = rad_to_deg(c.setpoint);
-      e["max_error_deg"] = rad_to_deg(c.max_error);
+      e["setpoint_deg"] = number(rad_to_deg(c.setpoint));
+      e["max_error_deg"] = number(c.max_error, rad_to_deg(1.0));
     }
     j["formation"].push_back(e);
   }
@@ -197,8 +208,8 @@ std::string summary_json(const RunResult& run) {
                                    {"psi_deg", rad_to_deg(f.event.psi)},
                                    {"rms_l_error", number(f.rms_l_error)},
                                    {"max_l_error", number(f.max_l_error)},
-                                   {"rms_psi_error_deg", number(rad_to_deg(f.rms_psi_error))},
-                                   {"max_psi_error_deg", number(rad_to_deg(f.max_psi_error))}});
+                                   {"rms_psi_error_deg", number(f.rms_psi_error, rad_to_deg(1.0))},
+                                   {"max_psi_error_deg", number(f.max_psi_error, rad_to_deg(1.0))}});
   j["faults"] = faults;
   j["timing"] = {{"wall_time", s.wall_time},
                  {"mean_step_time", s.mean_step_time},
@@ -209,7 +220,9 @@ std::string summary_json(const RunResult& run) {
   j["provenance"]["scenario_hash"] = run.scenario_hash;
   // FNV-1a 64 of the recorded poses and applied commands (run.hpp, trajectory_hash).
   j["provenance"]["trajectory_hash"] = run.trajectory_hash;
-  return j.dump(2) + "\n";
+  // Names are the user's text: a byte that is not UTF-8 is written as U+FFFD
+  // rather than failing the whole file.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace lcform::experiments

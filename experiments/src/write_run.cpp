@@ -1,8 +1,12 @@
 // Writing a run's outputs all or nothing (see output_folder.hpp): the CSV
 // files, the resolved scenario, the summary and the figures.
 #include <stb_image_write.h>
+#include <unistd.h>
 
+#include <set>
 #include <stdexcept>
+#include <system_error>
+#include <vector>
 
 #include "csv_writers.hpp"
 #include "lcform/core/occupancy_map.hpp"
@@ -23,6 +27,8 @@ void write_map_png(const std::filesystem::path& path, const OccupancyMap& map) {
 
 }  // namespace
 
+namespace fs = std::filesystem;
+
 void draw_figures(const std::filesystem::path& run_dir, const std::string& format) {
   run_figure_script("plot_run.py", "LCFORM_PLOT_SCRIPT", run_dir, {"--format", format});
 }
@@ -40,8 +46,43 @@ std::filesystem::path animate_run(const std::filesystem::path& run_dir, const st
   return target;
 }
 
-void write_run(const std::filesystem::path& dir, const RunResult& run, const WriteOptions& options) {
-  write_folder_atomically(dir, [&](const std::filesystem::path& staging) {
+void redraw_figures(const fs::path& run_dir, const std::string& format) {
+  // The figures are drawn into a staging folder that holds links to the
+  // run's data files, and only moved into the run's folder when all are drawn.
+  const fs::path dir = fs::absolute(run_dir).lexically_normal();
+  const fs::path staging = make_staging_folder(dir);
+  std::error_code ec;
+  try {
+    std::set<std::string> linked = {kStagingMarkerName};
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+      // Only the data: drawing a figure over a link would write through it into the run.
+      const std::string ext = e.path().extension().string();
+      const std::string name = e.path().filename().string();
+      const bool data = ext == ".csv" || ext == ".json" || ext == ".yaml" || name == "map.png";  // map.png: drawn under the paths
+      if (!e.is_regular_file() || e.is_symlink() || !data) continue;
+      if (name == kManifestName) continue;
+      fs::create_hard_link(e.path(), staging / name, ec);
+      if (ec) fs::copy_file(e.path(), staging / name);
+      linked.insert(name);
+    }
+    draw_figures(staging, format);
+    std::vector<std::string> drawn;
+    for (const fs::directory_entry& e : fs::directory_iterator(staging)) {
+      const std::string name = e.path().filename().string();
+      if (linked.count(name) || !e.is_regular_file()) continue;
+      fs::rename(e.path(), dir / name);
+      drawn.push_back(name);
+    }
+    add_to_manifest(dir, drawn);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::remove_all(staging, ec);
+}
+
+void write_run(const fs::path& dir, const RunResult& run, const WriteOptions& options) {
+  write_folder_atomically(dir, [&](const fs::path& staging) {
     write_trajectory_csv(staging / "trajectory.csv", run);
     write_leader_csv(staging / "leader.csv", run);
     write_formation_csv(staging / "formation.csv", run);

@@ -1,8 +1,20 @@
-# libFuzzer target for the scenario loader (clang only): configure a build
-# folder of its own with LCFORM_BUILD_FUZZERS=ON, CMAKE_CXX_COMPILER=clang++
-# and CMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined (what
-# `./quickstart.sh fuzz` does); the target adds -fsanitize=fuzzer.
+# libFuzzer targets (clang only): configure a build folder of its own with
+# LCFORM_BUILD_FUZZERS=ON, CMAKE_CXX_COMPILER=clang++ and
+# CMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined (what
+# `./quickstart.sh fuzz` does); each target adds -fsanitize=fuzzer.
+#   fuzz_scenario_loader  the scenario loader and the resolved writer
+#   fuzz_suite_loader     the suite loader (lcform compare)
+#   fuzz_tuning_loader    the tuning loader (lcform tune)
+#   fuzz_overrides        the --set grammar on the paper's scenario
+#   fuzz_writers          the CSV and JSON writers with arbitrary names
 add_executable(fuzz_scenario_loader fuzz_scenario_loader.cpp)
 target_link_libraries(fuzz_scenario_loader PRIVATE lcform_planners lcform_controllers lcform_core lcform_warnings)
-target_compile_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
-target_link_options(fuzz_scenario_loader PRIVATE -fsanitize=fuzzer)
+foreach(name fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lcform_experiments lcform_warnings)
+  target_compile_definitions(${name} PRIVATE LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()
+foreach(name fuzz_scenario_loader fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endforeach()

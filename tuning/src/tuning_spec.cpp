@@ -5,6 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "lcform/core/yaml_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -91,131 +93,70 @@ bool BackendOptions::IsValid(std::string* error) const {
 
 namespace {
 
-std::string join_key(const std::string& parent, const std::string& name) {
-  return parent.empty() ? name : parent + "." + name;
+/// The tuning file's reader: the one YAML reader of lcform (yaml_reader.hpp).
+using Reader = YamlReader;
+
+void read_int(Reader& r, const YAML::Node& map, const std::string& key, const char* name, int* out) {
+  if (const YAML::Node n = map[name])
+    if (const auto v = r.integer(n, child_key(key, name), Range::closed(-1e9, 1e9))) *out = static_cast<int>(*v);
 }
 
-/// Typed access to the tuning file's tree, collecting issues.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at = nullptr) {
-    ScenarioIssue issue{file_, key, kind, reason, -1, -1};
-    if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
-      issue.line = at->Mark().line + 1;
-      issue.column = at->Mark().column + 1;
-    }
-    issues_.push_back(issue);
-  }
-  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node& at) {
-    error(key, kind, reason, &at);
-  }
-  bool map(const YAML::Node& n, const std::string& key, const std::vector<std::string>& allowed) {
-    if (!n.IsMap()) { error(key, ErrorKind::wrong_type, "expected a map", &n); return false; }
-    for (const auto& item : n) {
-      if (!item.first.IsScalar()) {
-        error(key, ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &item.first);
-        continue;
-      }
-      const std::string name = item.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        std::string known;
-        for (const std::string& a : allowed) known += (known.empty() ? "" : ", ") + a;
-        error(join_key(key, name), ErrorKind::unknown_key, "'" + name + "' is not a key here; known keys: " + known, &item.first);
-      }
-    }
-    return true;
-  }
-  std::optional<double> number(const YAML::Node& n, const std::string& key) {
-    double v = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
-      error(key, ErrorKind::wrong_type, "expected a number", &n);
-      return std::nullopt;
-    }
-    if (!std::isfinite(v)) { error(key, ErrorKind::out_of_range, "must be finite", &n); return std::nullopt; }
-    return v;
-  }
-  void number(const YAML::Node& map, const std::string& key, const char* name, double* out) {
-    if (const YAML::Node n = map[name]) if (const auto v = number(n, join_key(key, name))) *out = *v;
-  }
-  void integer(const YAML::Node& map, const std::string& key, const char* name, int* out) {
-    if (const YAML::Node n = map[name]) {
-      if (const auto v = number(n, join_key(key, name))) {
-        if (std::floor(*v) != *v || std::abs(*v) > 1e9) error(join_key(key, name), ErrorKind::wrong_type, "expected a whole number", &n);
-        else *out = static_cast<int>(*v);
-      }
-    }
-  }
-  std::optional<std::uint64_t> seed(const YAML::Node& n, const std::string& key) {
-    std::uint64_t v = 0;
-    if (!n.IsScalar() || !YAML::convert<std::uint64_t>::decode(n, v) || n.Scalar().find_first_of("-.eE") != std::string::npos) {
-      error(key, ErrorKind::wrong_type, "expected a whole number >= 0", &n);
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::optional<std::string> text(const YAML::Node& n, const std::string& key) {
-    if (!n.IsScalar()) { error(key, ErrorKind::wrong_type, "expected text", &n); return std::nullopt; }
-    return n.Scalar();
-  }
-  std::vector<Override> overrides(const YAML::Node& n, const std::string& key) {
-    std::vector<Override> out;
-    if (!n.IsSequence()) { error(key, ErrorKind::wrong_type, "expected a list of 'key.path=value' texts", &n); return out; }
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const std::string k = key + "[" + std::to_string(i) + "]";
-      if (const auto t = text(n[i], k)) {
-        try {
-          out.push_back(parse_override(*t));
-        } catch (const ScenarioError& e) {
-          error(k, ErrorKind::syntax, e.issues().front().reason, n[i]);
-        }
-      }
-    }
-    return out;
-  }
-  const std::vector<ScenarioIssue>& issues() const { return issues_; }
-  const std::string& file() const { return file_; }
+void read_number(Reader& r, const YAML::Node& map, const std::string& key, const char* name, double* out) {
+  r.optional_number(map, key, name, Range::any(), out);
+}
 
- private:
-  std::string file_;
-  std::vector<ScenarioIssue> issues_;
-};
+/// A scenario file named by the tuning file: refused now (not a regular
+/// file, too large, missing) rather than when the tuner reads it.
+void check_scenario_file(Reader& r, const std::string& base_dir, const std::string& file, const std::string& key,
+                         const YAML::Node& at) {
+  const std::filesystem::path path =
+      std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : std::filesystem::path(base_dir) / file;
+  if (const std::string why = input_file_problem(path.string()); !why.empty())
+    r.error(key, ErrorKind::io, "'" + path.lexically_normal().string() + "' " + why, at);
+}
 
-void read_family(Reader& r, const YAML::Node& n, const std::string& key, FamilySpec* f) {
-  r.map(n, key, {"base", "seeds", "obstacle_offset", "start_offset", "start_heading_deg", "follower_offset",
+void read_family(Reader& r, const YAML::Node& n, const std::string& key, const std::string& base_dir, FamilySpec* f) {
+  r.check_map(n, key, {"base", "seeds", "obstacle_offset", "start_offset", "start_heading_deg", "follower_offset",
                  "follower_heading_deg"});
-  if (const YAML::Node b = n["base"]) { if (const auto t = r.text(b, key + ".base")) f->base = *t; }
-  else r.error(key + ".base", ErrorKind::missing_key, "required: the scenario file the family perturbs", &n);
+  if (const YAML::Node b = n["base"]) {
+    if (const auto t = r.text(b, key + ".base")) {
+      f->base = *t;
+      check_scenario_file(r, base_dir, *t, key + ".base", b);
+    }
+  } else r.error(key + ".base", ErrorKind::missing_key, "required: the scenario file the family perturbs", &n);
   const YAML::Node seeds = n["seeds"];
   if (!seeds) {
     r.error(key + ".seeds", ErrorKind::missing_key, "required: a list of seeds, one scenario each", &n);
   } else if (!seeds.IsSequence() || seeds.size() == 0) {
     r.error(key + ".seeds", ErrorKind::wrong_type, "expected a non-empty list of whole numbers", &seeds);
-  } else {
+  } else if (r.check_sequence(seeds, key + ".seeds", 10000)) {  // each seed is a scenario run at every evaluation
     for (std::size_t i = 0; i < seeds.size(); ++i)
       if (const auto s = r.seed(seeds[i], key + ".seeds[" + std::to_string(i) + "]")) f->seeds.push_back(*s);
   }
-  r.number(n, key, "obstacle_offset", &f->obstacle_offset);
-  r.number(n, key, "start_offset", &f->start_offset);
-  r.number(n, key, "start_heading_deg", &f->start_heading_deg);
-  r.number(n, key, "follower_offset", &f->follower_offset);
-  r.number(n, key, "follower_heading_deg", &f->follower_heading_deg);
+  read_number(r, n, key, "obstacle_offset", &f->obstacle_offset);
+  read_number(r, n, key, "start_offset", &f->start_offset);
+  read_number(r, n, key, "start_heading_deg", &f->start_heading_deg);
+  read_number(r, n, key, "follower_offset", &f->follower_offset);
+  read_number(r, n, key, "follower_heading_deg", &f->follower_heading_deg);
   for (double v : {f->obstacle_offset, f->start_offset, f->start_heading_deg, f->follower_offset, f->follower_heading_deg})
     if (v < 0.0) r.error(key, ErrorKind::out_of_range, "offsets are half-widths of uniform ranges: must be >= 0", &n);
 }
 
-void read_set(Reader& r, const YAML::Node& n, const std::string& key, ScenarioSetSpec* s) {
+void read_set(Reader& r, const YAML::Node& n, const std::string& key, const std::string& base_dir, ScenarioSetSpec* s) {
   if (!n) { r.error(key, ErrorKind::missing_key, "required: {scenarios: [files]} or {family: {...}}"); return; }
-  if (!r.map(n, key, {"scenarios", "family", "set"})) return;
+  if (!r.check_map(n, key, {"scenarios", "family", "set"})) return;
   if (const YAML::Node files = n["scenarios"]) {
     if (!files.IsSequence()) r.error(key + ".scenarios", ErrorKind::wrong_type, "expected a list of scenario files", &files);
     else
       for (std::size_t i = 0; i < files.size(); ++i)
-        if (const auto t = r.text(files[i], key + ".scenarios[" + std::to_string(i) + "]")) s->files.push_back(*t);
+        if (const auto t = r.text(files[i], key + ".scenarios[" + std::to_string(i) + "]")) {
+          s->files.push_back(*t);
+          check_scenario_file(r, base_dir, *t, key + ".scenarios[" + std::to_string(i) + "]", files[i]);
+        }
   }
   if (const YAML::Node fam = n["family"]) {
     s->family = FamilySpec{};
-    read_family(r, fam, key + ".family", &*s->family);
+    read_family(r, fam, key + ".family", base_dir, &*s->family);
   }
   if (const YAML::Node set = n["set"]) s->set = r.overrides(set, key + ".set");
   if (s->empty()) r.error(key, ErrorKind::missing_key, "give scenarios: [files] or family: {base, seeds, ...}", &n);
@@ -223,30 +164,30 @@ void read_set(Reader& r, const YAML::Node& n, const std::string& key, ScenarioSe
 
 void read_backend(Reader& r, const YAML::Node& n, BackendOptions* b) {
   if (!n) return;
-  if (!r.map(n, "backend", {"type", "algorithm", "max_iterations", "max_evaluations", "function_tolerance",
+  if (!r.check_map(n, "backend", {"type", "algorithm", "max_iterations", "max_evaluations", "function_tolerance",
                             "parameter_tolerance", "polish_fraction", "threads", "numeric_step", "constraints"}))
     return;
   if (const YAML::Node t = n["type"]) { if (const auto v = r.text(t, "backend.type")) b->type = *v; }
   if (const YAML::Node t = n["algorithm"]) { if (const auto v = r.text(t, "backend.algorithm")) b->algorithm = *v; }
-  r.integer(n, "backend", "max_iterations", &b->max_iterations);
-  r.integer(n, "backend", "max_evaluations", &b->max_evaluations);
-  r.integer(n, "backend", "threads", &b->threads);
-  r.number(n, "backend", "function_tolerance", &b->function_tolerance);
-  r.number(n, "backend", "parameter_tolerance", &b->parameter_tolerance);
-  r.number(n, "backend", "polish_fraction", &b->polish_fraction);
-  r.number(n, "backend", "numeric_step", &b->numeric_step);
+  read_int(r, n, "backend", "max_iterations", &b->max_iterations);
+  read_int(r, n, "backend", "max_evaluations", &b->max_evaluations);
+  read_int(r, n, "backend", "threads", &b->threads);
+  read_number(r, n, "backend", "function_tolerance", &b->function_tolerance);
+  read_number(r, n, "backend", "parameter_tolerance", &b->parameter_tolerance);
+  read_number(r, n, "backend", "polish_fraction", &b->polish_fraction);
+  read_number(r, n, "backend", "numeric_step", &b->numeric_step);
   if (const YAML::Node cs = n["constraints"]) {
     if (!cs.IsSequence()) { r.error("backend.constraints", ErrorKind::wrong_type, "expected a list", &cs); return; }
     for (std::size_t i = 0; i < cs.size(); ++i) {
       const std::string key = "backend.constraints[" + std::to_string(i) + "]";
-      if (!r.map(cs[i], key, {"min_clearance", "max_wheel_speed"})) continue;
+      if (!r.check_map(cs[i], key, {"min_clearance", "max_wheel_speed"})) continue;
       ConstraintSpec c;
       if (cs[i]["min_clearance"]) {
         c.kind = ConstraintSpec::Kind::min_clearance;
-        r.number(cs[i], key, "min_clearance", &c.bound);
+        read_number(r, cs[i], key, "min_clearance", &c.bound);
       } else if (cs[i]["max_wheel_speed"]) {
         c.kind = ConstraintSpec::Kind::max_wheel_speed;
-        r.number(cs[i], key, "max_wheel_speed", &c.bound);
+        read_number(r, cs[i], key, "max_wheel_speed", &c.bound);
       } else {
         r.error(key, ErrorKind::missing_key, "give min_clearance: metres or max_wheel_speed: m/s", cs[i]);
         continue;
@@ -260,16 +201,16 @@ void read_backend(Reader& r, const YAML::Node& n, BackendOptions* b) {
 
 void read_cost(Reader& r, const YAML::Node& n, CostWeights* c) {
   if (!n) { r.error("cost", ErrorKind::missing_key, "required: the weights of the cost terms"); return; }
-  if (!r.map(n, "cost", {"tracking", "formation", "effort", "limit_violation", "clearance_barrier", "safety_distance",
+  if (!r.check_map(n, "cost", {"tracking", "formation", "effort", "limit_violation", "clearance_barrier", "safety_distance",
                          "time_to_target", "trajectory_fit", "scales"}))
     return;
   if (const YAML::Node sc = n["scales"]) {
     std::vector<std::string> terms;
     for (int t = 0; t < kNumCostTerms; ++t) terms.push_back(to_string(static_cast<CostTerm>(t)));
-    if (r.map(sc, "cost.scales", terms)) {
+    if (r.check_map(sc, "cost.scales", terms)) {
       for (int t = 0; t < kNumCostTerms; ++t) {
         double v = 0.0;
-        r.number(sc, "cost.scales", terms[static_cast<std::size_t>(t)].c_str(), &v);
+        read_number(r, sc, "cost.scales", terms[static_cast<std::size_t>(t)].c_str(), &v);
         if (sc[terms[static_cast<std::size_t>(t)]] && !(v > 0.0))
           r.error("cost.scales." + terms[static_cast<std::size_t>(t)], ErrorKind::out_of_range,
                   "a scale must be > 0 (the term's unweighted value it is divided by)", &sc);
@@ -277,16 +218,16 @@ void read_cost(Reader& r, const YAML::Node& n, CostWeights* c) {
       }
     }
   }
-  r.number(n, "cost", "tracking", &c->tracking);
-  r.number(n, "cost", "formation", &c->formation);
-  r.number(n, "cost", "effort", &c->effort);
-  r.number(n, "cost", "limit_violation", &c->limit_violation);
-  r.number(n, "cost", "clearance_barrier", &c->clearance_barrier);
-  r.number(n, "cost", "safety_distance", &c->safety_distance);
-  r.number(n, "cost", "time_to_target", &c->time_to_target);
+  read_number(r, n, "cost", "tracking", &c->tracking);
+  read_number(r, n, "cost", "formation", &c->formation);
+  read_number(r, n, "cost", "effort", &c->effort);
+  read_number(r, n, "cost", "limit_violation", &c->limit_violation);
+  read_number(r, n, "cost", "clearance_barrier", &c->clearance_barrier);
+  read_number(r, n, "cost", "safety_distance", &c->safety_distance);
+  read_number(r, n, "cost", "time_to_target", &c->time_to_target);
   if (const YAML::Node fit = n["trajectory_fit"]) {
-    if (r.map(fit, "cost.trajectory_fit", {"weight", "set"})) {
-      r.number(fit, "cost.trajectory_fit", "weight", &c->trajectory_fit);
+    if (r.check_map(fit, "cost.trajectory_fit", {"weight", "set"})) {
+      read_number(r, fit, "cost.trajectory_fit", "weight", &c->trajectory_fit);
       if (const YAML::Node s = fit["set"]) c->fit_set = r.overrides(s, "cost.trajectory_fit.set");
     }
   }
@@ -303,7 +244,7 @@ void read_parameters(Reader& r, const YAML::Node& n, std::vector<ParameterSpec>*
   std::set<std::string> seen;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string key = "parameters[" + std::to_string(i) + "]";
-    if (!r.map(n[i], key, {"key", "keys", "min", "max", "initial"})) continue;
+    if (!r.check_map(n[i], key, {"key", "keys", "min", "max", "initial"})) continue;
     ParameterSpec p;
     bool ok = true;
     // One key, or several that take the one tuned value (keys: [a, b]).
@@ -341,9 +282,9 @@ void read_parameters(Reader& r, const YAML::Node& n, std::vector<ParameterSpec>*
     for (const char* bound : {"min", "max"}) {
       if (!n[i][bound]) { r.error(key + "." + bound, ErrorKind::missing_key, "required: every parameter needs bounds", n[i]); ok = false; }
     }
-    r.number(n[i], key, "min", &p.min);
-    r.number(n[i], key, "max", &p.max);
-    if (const YAML::Node v = n[i]["initial"]) p.initial = r.number(v, key + ".initial");
+    read_number(r, n[i], key, "min", &p.min);
+    read_number(r, n[i], key, "max", &p.max);
+    if (const YAML::Node v = n[i]["initial"]) p.initial = r.number(v, key + ".initial", Range::any());
     if (ok && !(p.min < p.max)) r.error(key, ErrorKind::out_of_range, "min must be < max", n[i]);
     if (ok && p.initial && !(*p.initial >= p.min && *p.initial <= p.max))
       r.error(key + ".initial", ErrorKind::out_of_range, "the initial value lies outside [min, max]", n[i]);
@@ -357,36 +298,33 @@ namespace {
 
 TuningSpec read_tuning(const std::string& text, const std::string& file_name, const std::string& base_dir,
                        const std::vector<Override>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError({ScenarioIssue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1}});
-  }
+  YAML::Node root = parse_yaml(text, file_name);
   apply_overrides(root, overrides, file_name);
-  Reader r(file_name);
+  std::set<std::string> overridden;
+  for (const Override& o : overrides) overridden.insert(o.path);
+  Reader r(file_name, overridden);
   TuningSpec spec;
   spec.source = file_name;
   spec.base_dir = base_dir;
-  if (!r.map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost", "multi_start",
+  if (!r.check_map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost", "multi_start",
                         "noise_seeds", "warn_worse"}))
     throw ScenarioError(r.issues());
-  r.integer(root, "", "multi_start", &spec.multi_start);
+  read_int(r, root, "", "multi_start", &spec.multi_start);
   if (spec.multi_start < 1 || spec.multi_start > 10000)
     r.error("multi_start", ErrorKind::out_of_range, "must be a whole number in [1, 10000], got " + std::to_string(spec.multi_start));
-  r.integer(root, "", "noise_seeds", &spec.noise_seeds);
+  read_int(r, root, "", "noise_seeds", &spec.noise_seeds);
   if (spec.noise_seeds < 1 || spec.noise_seeds > 1000)
     r.error("noise_seeds", ErrorKind::out_of_range, "must be a whole number in [1, 1000], got " + std::to_string(spec.noise_seeds));
-  r.number(root, "", "warn_worse", &spec.warn_worse);
+  read_number(r, root, "", "warn_worse", &spec.warn_worse);
   if (!(spec.warn_worse >= 0.0)) r.error("warn_worse", ErrorKind::out_of_range, "must be >= 0 (a share: 0.1 is 10 %)");
-  if (const YAML::Node n = root["name"]) { if (const auto t = r.text(n, "name")) spec.name = *t; }
+  if (const YAML::Node n = root["name"]) { if (const auto t = r.path_name(n, "name")) spec.name = *t; }
   if (const YAML::Node n = root["seed"]) { if (const auto s = r.seed(n, "seed")) spec.seed = *s; }
-  r.number(root, "", "horizon_tail", &spec.horizon_tail);
+  read_number(r, root, "", "horizon_tail", &spec.horizon_tail);
   if (!(spec.horizon_tail >= 0.0)) r.error("horizon_tail", ErrorKind::out_of_range, "must be >= 0 [s]");
   read_backend(r, root["backend"], &spec.backend);
   read_parameters(r, root["parameters"], &spec.parameters);
-  read_set(r, root["train"], "train", &spec.train);
-  read_set(r, root["test"], "test", &spec.test);
+  read_set(r, root["train"], "train", base_dir, &spec.train);
+  read_set(r, root["test"], "test", base_dir, &spec.test);
   read_cost(r, root["cost"], &spec.cost);
   if (!r.issues().empty()) throw ScenarioError(r.issues());
   return spec;
@@ -410,12 +348,9 @@ TuningSpec load_tuning_text(const std::string& text, const std::string& file_nam
 }
 
 TuningSpec load_tuning_file(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot open the file", -1, -1}});
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = read_input_file(path);
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return load_tuning_text(text.str(), path, dir.empty() ? "." : dir, overrides);
+  return load_tuning_text(text, path, dir.empty() ? "." : dir, overrides);
 }
 
 }  // namespace lcform::tuning

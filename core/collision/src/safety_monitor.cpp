@@ -52,17 +52,33 @@ void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) 
   // Cells are hashed into 2n..4n buckets, so a long thin or diagonal
   // formation costs no more than a compact one.
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  // A frame spread over more than 1e15 m (or not finite) is no geometry a
+  // grid can hold: measure_robot scans it plainly (the simulator ends such
+  // a run as diverged before the monitor sees it; divergence.hpp).
+  grid_usable_ = std::isfinite(extent) && extent < 1e15;
+  if (!grid_usable_) return;
   const double area = std::max((hi.x - lo.x) * (hi.y - lo.y), 1e-12);
   const double spacing = mean_spacing_ > 0.0 ? mean_spacing_ : std::sqrt(area / static_cast<double>(n));
   grid_cell_ = std::max({2.0 * spacing, 2.0 * max_radius_, extent * 1e-7, 1e-6});
   grid_origin_ = lo;
-  grid_nx_ = static_cast<int>((hi.x - lo.x) / grid_cell_) + 1;
-  grid_ny_ = static_cast<int>((hi.y - lo.y) / grid_cell_) + 1;
   std::size_t buckets = 1;
   while (buckets < 2 * n) buckets *= 2;
   bucket_mask_ = buckets - 1;
-  cell_first_.assign(buckets + 1, 0);  // within the reserved capacity (4 n + 2): no allocation
-  for (const RobotFrame& rf : frame.robots) ++cell_first_[bucket_of(rf.pose) + 1];
+  // The spacing guessed at the first frame (the box's area per robot) is far
+  // too coarse for a formation along a line: thousands of robots a cell, and
+  // a search of O(N^1.5). Cells holding more than a few dozen robots are
+  // split (a quarter of the side, at most six times, never below a
+  // footprint); any cell size gives the same results, only the cost differs.
+  const double finest = std::max({2.0 * max_radius_, extent * 1e-7, 1e-6});
+  for (int split = 0;; ++split) {
+    grid_nx_ = static_cast<int>(std::min((hi.x - lo.x) / grid_cell_, 1e9)) + 1;
+    grid_ny_ = static_cast<int>(std::min((hi.y - lo.y) / grid_cell_, 1e9)) + 1;
+    cell_first_.assign(buckets + 1, 0);  // within the reserved capacity (4 n + 2): no allocation
+    for (const RobotFrame& rf : frame.robots) ++cell_first_[bucket_of(rf.pose) + 1];
+    const int crowded = *std::max_element(cell_first_.begin(), cell_first_.end());
+    if (crowded <= 32 || split == 6 || grid_cell_ <= finest) break;
+    grid_cell_ = std::max(0.25 * grid_cell_, finest);
+  }
   for (std::size_t c = 1; c <= buckets; ++c) cell_first_[c] += cell_first_[c - 1];
   cell_fill_.assign(cell_first_.begin(), cell_first_.end() - 1);
   cell_items_.resize(n);
@@ -105,11 +121,12 @@ SafetyMonitor::RobotMeasure SafetyMonitor::measure_robot(const StepFrame& frame,
                                                          bool has_previous) const {
   RobotMeasure m{std::numeric_limits<double>::infinity(), -1, false};
   const std::size_t n = frame.robots.size();
-  if (n < kGridMinRobots) {
+  auto scan_all = [&] {
     for (std::size_t j = 0; j < n; ++j)
       if (j != i) consider(frame, i, j, has_previous, m);
     return m;
-  }
+  };
+  if (n < kGridMinRobots || !grid_usable_) return scan_all();
   // Rings of cells about robot i's cell, nearest first. A robot not in rings
   // 0 .. r-1 is at least (r - 1) cells from p: its clearance is at least that minus r_i + r_max,
   // and a straight-line contact needs |p_i - p_j| <= r_i + r_j + the two
@@ -120,7 +137,15 @@ SafetyMonitor::RobotMeasure SafetyMonitor::measure_robot(const StepFrame& frame,
   const double own_motion = has_previous ? norm(p - previous_centre_[i]) : 0.0;
   const double swept_reach = radius_[i] + max_radius_ + own_motion + max_motion_;
   const int rings = std::max({cx, cy, grid_nx_ - 1 - cx, grid_ny_ - 1 - cy});
+  // The search is bounded whatever the state: a spread-out frame (robots far
+  // apart against the cell size) could need (extent / cell)^2 cells; past a
+  // budget of cells a plain scan of the n robots is cheaper, and gives the
+  // same result (consider() keeps the nearest, ties to the lower index).
+  const std::size_t cell_budget = std::min<std::size_t>(8 * n + 64, 2048);
+  std::size_t cells_visited = 0;
   for (int r = 0; r <= rings; ++r) {
+    cells_visited += r == 0 ? 1 : 8 * static_cast<std::size_t>(r);
+    if (cells_visited > cell_budget) return scan_all();
     const double outside = static_cast<double>(r - 1) * grid_cell_;  // every robot not yet seen is this far or farther
     const bool nearest_settled = m.nearest >= 0 && outside - radius_[i] - max_radius_ > m.clearance + 1e-9;
     const bool swept_settled = !has_previous || m.swept || outside > swept_reach + 1e-9;

@@ -1,7 +1,8 @@
 // `lcform compare SUITE.yaml [--out DIR] [--jobs N] [--set ...]`: runs every
 // method of a suite on every seed of its families and writes the results.
-// Exit codes as the other commands: 0 done, 1 a write failed, 2 a bad suite
-// (nothing run, nothing written).
+// Exit codes as the other commands: 0 done, 1 a write failed, 2 a bad suite,
+// a bad option or an output folder lcform may not write (nothing run,
+// nothing written).
 #include <CLI/CLI.hpp>
 #include <iomanip>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "../cli_hooks.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/run.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/strategies.hpp"
 
 namespace lcform::experiments {
@@ -20,15 +22,20 @@ namespace {
 struct CompareArgs {
   std::string suite;
   std::string out;                        // empty: out/<suite name>
-  int jobs = -1;                          // -1: the suite's `jobs`
+  long long jobs = -1;                    // -1: the suite's `jobs`
   std::vector<std::string> sets;          // --set on the suite file's keys
   std::vector<std::string> scenario_sets; // --scenario-set on every episode's scenario
-  int seeds = 0;                          // > 0: every family draws this many seeds
+  long long seeds = 0;                    // > 0: every family draws this many seeds
+  bool jobs_given = false, seeds_given = false;
   bool figures = true;
   bool quiet = false;
   std::string format = "png";             // png, pdf or svg
   std::string episode;                    // METHOD/FAMILY/SEED_INDEX: rerun one episode into a run folder
 };
+
+/// The caps of the options (README "Caps").
+constexpr long long kMaxJobs = 1024;
+constexpr long long kMaxSeeds = 1000000;
 
 /// `--episode METHOD/FAMILY/SEED_INDEX`: that episode's world, scenario and
 /// run, written as `lcform run` writes one (the same trajectory hash as its
@@ -84,12 +91,21 @@ int episode_command_run(const CompareArgs& args, const Suite& suite) {
                                                  "_" + suite.families[static_cast<std::size_t>(family)].name + "_" +
                                                  std::to_string(seed_index)
                                            : args.out;
+  try {
+    check_output_destination(dir);  // before the run (output_folder.hpp)
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was run or written\n";
+    return 2;
+  }
   const RunResult run = simulate(scenario, strategies());
   try {
     WriteOptions options;
     options.figures = args.figures;
     options.format = args.format;
     write_run(dir, run, options);
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -103,12 +119,22 @@ int episode_command_run(const CompareArgs& args, const Suite& suite) {
 }
 
 int compare_command(const CompareArgs& args) {
+  if (args.jobs_given && (args.jobs < 0 || args.jobs > kMaxJobs)) {
+    std::cerr << "error: --jobs: must be 0 (every core) to " << kMaxJobs << ", got " << args.jobs
+              << "\nnothing was run or written\n";
+    return 2;
+  }
+  if (args.seeds_given && (args.seeds < 1 || args.seeds > kMaxSeeds)) {
+    std::cerr << "error: --seeds: must be 1 to " << kMaxSeeds << " seeds per family, got " << args.seeds
+              << "\nnothing was run or written\n";
+    return 2;
+  }
   Suite suite;
   try {
     SuiteLoadOptions options;
     for (const std::string& s : args.sets) options.overrides.push_back(parse_override(s));
     for (const std::string& s : args.scenario_sets) options.scenario_overrides.push_back(parse_override(s));
-    options.seeds = args.seeds;
+    options.seeds = static_cast<int>(args.seeds);
     suite = load_suite_file(args.suite, strategies(), options);
   } catch (const ScenarioError& e) {
     for (const ScenarioIssue& issue : e.issues()) std::cerr << "error: " << issue.message() << "\n";
@@ -117,10 +143,19 @@ int compare_command(const CompareArgs& args) {
   }
   if (!args.episode.empty()) return episode_command_run(args, suite);
   const std::string dir = args.out.empty() ? "out/" + suite.name : args.out;
-  const int jobs = args.jobs >= 0 ? args.jobs : suite.jobs;
+  try {
+    check_output_destination(dir);
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was run or written\n";
+    return 2;
+  }
+  const int jobs = args.jobs >= 0 ? static_cast<int>(args.jobs) : suite.jobs;
   const SuiteResults results = run_suite(suite, strategies(), jobs, args.quiet ? ProgressCallback{} : stderr_progress(suite.name));
   try {
     write_compare(dir, suite, results, CompareWriteOptions{args.figures, args.format});
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -162,13 +197,14 @@ std::string families_help() {
 void add_compare_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* cmd = app.add_subcommand("compare", "Compare methods over seeded scenario families (results.csv, report.md, benchmark.log, plots)");
-  cmd->add_option("suite", args->suite, "Suite file (YAML): methods, families, seeds")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--out,-o", args->out, "Output folder (default: out/<suite name>); replaced whole, or left as it was");
-  cmd->add_option("--jobs,-j", args->jobs, "Worker threads (default: the suite's jobs; 0: every core); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("suite", args->suite, "Suite file (YAML): methods, families, seeds")->required();
+  cmd->add_option("--out,-o", args->out,
+                  "Output folder (default: out/<suite name>); replaced whole only if lcform wrote it, or left as it was");
+  cmd->add_option("--jobs,-j", args->jobs,
+                  "Worker threads, 0 (every core) to 1024 (default: the suite's jobs); results do not depend on it");
   cmd->add_option("--set", args->sets, "Override a suite key: key.path=value, e.g. families[1].density=0.4 (repeatable)");
   cmd->add_option("--scenario-set", args->scenario_sets, "Override a key of every episode's scenario, e.g. simulation.dt=0.005 (repeatable)");
-  cmd->add_option("--seeds", args->seeds, "Seeds per family, for every family (a quick look)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seeds", args->seeds, "Seeds per family, 1 to 10^6, for every family (a quick look)");
   cmd->add_flag("--no-plots", [args](std::int64_t) { args->figures = false; }, "Do not draw the plots");
   cmd->add_option("--format", args->format, "Figure format: png, pdf or svg")
       ->check(CLI::IsMember({"png", "pdf", "svg"}));
@@ -177,7 +213,11 @@ void add_compare_command(CLI::App& app, int* exit_code) {
                   "out/<suite>-episodes/METHOD_FAMILY_SEED): CSV files, figures, scenario.resolved.yaml");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar and nothing printed on success");
   cmd->footer(families_help());
-  cmd->callback([args, exit_code] { *exit_code = compare_command(*args); });
+  cmd->callback([args, exit_code, cmd] {
+    args->jobs_given = cmd->count("--jobs") > 0;
+    args->seeds_given = cmd->count("--seeds") > 0;
+    *exit_code = compare_command(*args);
+  });
 }
 
 }  // namespace lcform::experiments

@@ -111,6 +111,8 @@ void take_run(const Suite& suite, const RunResult& run, EpisodeResult& e) {
   double sum_sq = 0.0, max_distance = 0.0, max_bearing = 0.0;
   int distances = 0, bearings = 0;
   for (const ConstraintMetrics& c : s.constraints) {
+    // Not measured (no frame after the settling time): no row and no part of the aggregates.
+    if (!c.rms_error || !c.max_error) continue;
     const bool distance = c.label.kind == ConstraintKind::distance;
     const double scale = distance ? 1000.0 : rad_to_deg(1.0);
     ConstraintError ce;
@@ -118,16 +120,16 @@ void take_run(const Suite& suite, const RunResult& run, EpisodeResult& e) {
     ce.leader = sc.robots.at(static_cast<std::size_t>(c.label.leader)).name;
     ce.kind = c.label.kind;
     ce.setpoint = distance ? c.setpoint : rad_to_deg(c.setpoint);
-    ce.rms_error = scale * c.rms_error;
-    ce.max_error = scale * c.max_error;
-    ce.final_error = scale * c.final_error;
+    ce.rms_error = scale * *c.rms_error;
+    ce.max_error = scale * *c.max_error;
+    ce.final_error = scale * c.final_error.value_or(0.0);  // measured whenever rms_error is
     e.formation_errors.push_back(ce);
     if (distance) {
-      sum_sq += c.rms_error * c.rms_error;
-      max_distance = std::max(max_distance, c.max_error);
+      sum_sq += *c.rms_error * *c.rms_error;
+      max_distance = std::max(max_distance, *c.max_error);
       ++distances;
     } else {
-      max_bearing = std::max(max_bearing, c.max_error);
+      max_bearing = std::max(max_bearing, *c.max_error);
       ++bearings;
     }
   }

@@ -26,7 +26,7 @@ namespace lcform::experiments {
 
 PathQuality path_quality(const Recorder& recorder, double safety_distance) {
   PathQuality q;
-  const std::vector<RobotRow>& rows = recorder.robots();
+  const auto& rows = recorder.robots();  // ChunkedRows: indexable like a vector
   if (rows.empty()) return q;
   std::size_t robots = 0;  // rows per frame
   while (robots < rows.size() && rows[robots].t == rows[0].t) ++robots;

@@ -7,10 +7,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <map>
 #include <set>
 #include <sstream>
 
+#include "lcform/core/yaml_reader.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/scenario_family.hpp"
@@ -29,122 +30,22 @@ std::string join(const std::vector<std::string>& words) {
   return all;
 }
 
-class SuiteReader {
- public:
-  explicit SuiteReader(std::string file) : file_(std::move(file)) {}
+/// The suite file's reader: the one YAML reader of lcform (yaml_reader.hpp).
+using SuiteReader = YamlReader;
 
-  void error(const std::string& key, ErrorKind kind, const std::string& reason, const YAML::Node* at = nullptr) {
-    ScenarioIssue issue{file_, key, kind, reason, -1, -1};
-    if (at != nullptr && at->IsDefined() && at->Mark().line >= 0) {
-      issue.line = at->Mark().line + 1;
-      issue.column = at->Mark().column + 1;
-    }
-    issues_.push_back(std::move(issue));
-  }
-  std::vector<ScenarioIssue>& issues() { return issues_; }
-  const std::string& file() const { return file_; }
+/// The caps of a suite (README "Caps"): seeds per family, episodes in all.
+constexpr double kMaxSeedsPerFamily = 1e6;
+constexpr double kMaxEpisodes = 1e6;
 
-  bool check_map(const YAML::Node& node, const std::string& key, const std::vector<std::string>& allowed) {
-    if (!node.IsMap()) {
-      error(key, ErrorKind::wrong_type, "expected a map", &node);
-      return false;
-    }
-    for (const auto& kv : node) {
-      if (!kv.first.IsScalar()) {
-        error(key, ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &kv.first);
-        continue;
-      }
-      const std::string name = kv.first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-        error(sub(key, name), ErrorKind::unknown_key, "not a key here; known: " + join(allowed), &kv.first);
-    }
-    return true;
-  }
-  std::optional<std::string> text(const YAML::Node& node, const std::string& key) {
-    if (!node.IsScalar()) {
-      error(key, ErrorKind::wrong_type, "expected text", &node);
-      return std::nullopt;
-    }
-    return node.Scalar();
-  }
-  std::optional<double> number(const YAML::Node& node, const std::string& key, Range range) {
-    double v = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, v)) {
-      error(key, ErrorKind::wrong_type, "expected a number", &node);
-      return std::nullopt;
-    }
-    if (!range.contains(v)) {
-      error(key, ErrorKind::out_of_range, "must be " + range.describe(), &node);
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::optional<long long> integer(const YAML::Node& node, const std::string& key, Range range) {
-    long long v = 0;
-    if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v)) {
-      error(key, ErrorKind::wrong_type, "expected a whole number", &node);
-      return std::nullopt;
-    }
-    if (!range.contains(static_cast<double>(v))) {
-      error(key, ErrorKind::out_of_range, "must be " + range.describe(), &node);
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::optional<bool> boolean(const YAML::Node& node, const std::string& key) {
-    bool v = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
-      error(key, ErrorKind::wrong_type, "expected true or false", &node);
-      return std::nullopt;
-    }
-    return v;
-  }
-  /// A list of "key.path=value" overrides.
-  std::vector<Override> overrides(const YAML::Node& node, const std::string& key) {
-    std::vector<Override> out;
-    if (!node.IsSequence()) {
-      error(key, ErrorKind::wrong_type, "expected a list of \"key.path=value\" overrides", &node);
-      return out;
-    }
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      const std::string item_key = key + "[" + std::to_string(i) + "]";
-      const YAML::Node item = node[i];
-      const auto t = text(item, item_key);
-      if (!t) continue;
-      try {
-        out.push_back(parse_override(*t));
-      } catch (const ScenarioError& e) {
-        for (const ScenarioIssue& issue : e.issues()) error(item_key, issue.kind, issue.reason, &item);
-      }
-    }
-    return out;
-  }
-
-  static std::string sub(const std::string& parent, const std::string& name) {
-    return parent.empty() ? name : parent + "." + name;
-  }
-
- private:
-  std::string file_;
-  std::vector<ScenarioIssue> issues_;
-};
-
-std::string flow_yaml(const YAML::Node& node) {
-  YAML::Emitter out;
-  out << YAML::Flow << YAML::DoublePrecision(17) << node;
-  return out.c_str();
-}
+/// Scalars are emitted as written (their text), quoted ones quoted.
+std::string flow_yaml(const YAML::Node& node) { return dump_yaml(node, true); }
 
 void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key, const StrategyRegistry& registry,
                  Suite* suite) {
   if (!r.check_map(node, key, {"name", "description", "reference", "set"})) return;
   MethodSpec m;
   if (const YAML::Node n = node["name"]) {
-    if (const auto v = r.text(n, key + ".name")) {
-      m.name = *v;
-      if (!std::regex_match(m.name, std::regex("[A-Za-z0-9_.+-]+")))
-        r.error(key + ".name", ErrorKind::out_of_range, "a method name is letters, digits and _ . + - only", &n);
-    }
+    if (const auto v = r.path_name(n, key + ".name")) m.name = *v;
   } else {
     r.error(key + ".name", ErrorKind::missing_key, "required: the method's name", &node);
   }
@@ -158,9 +59,12 @@ void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key,
     r.error(key + ".reference.type", ErrorKind::missing_key, "required: the reference generator's name", &ref);
   } else if (const YAML::Node type_node = ref["type"]; const auto type = r.text(type_node, key + ".reference.type")) {
     m.reference_type = *type;
-    if (registry.references.find(*type) == nullptr)
-      r.error(key + ".reference.type", ErrorKind::unknown_strategy,
-              "no reference generator '" + *type + "'; known: " + join(registry.references.names()), &type_node);
+    if (registry.references.find(*type) == nullptr) {
+      std::string reason = "no reference generator '" + *type + "'";
+      if (const auto guess = closest_match(*type, registry.references.names())) reason += " (did you mean '" + *guess + "'?)";
+      r.error(key + ".reference.type", ErrorKind::unknown_strategy, reason + "; known: " + join(registry.references.names()),
+              &type_node);
+    }
     for (const auto& kv : ref) {
       if (!kv.first.IsScalar()) {
         r.error(key + ".reference", ErrorKind::wrong_type, "a key of this map is a list or map, not a name", &kv.first);
@@ -174,12 +78,15 @@ void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key,
   suite->methods.push_back(std::move(m));
 }
 
-std::string read_text_file(const fs::path& path, bool* ok) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  *ok = static_cast<bool>(in);
-  return text.str();
+/// A file named by the suite, through the one reader's checks (a regular
+/// file of bounded size); `*why` says what is wrong when it cannot be read.
+std::string read_text_file(const fs::path& path, std::string* why) {
+  try {
+    return read_input_file(path.string());
+  } catch (const ScenarioError& e) {
+    *why = e.issues().front().reason;
+    return {};
+  }
 }
 
 fs::path resolve(const std::string& file, const std::string& base_dir) {
@@ -207,10 +114,10 @@ void read_family_files(SuiteReader& r, const YAML::Node& node, const std::string
       const auto file = r.text(item, item_key);
       if (!file) continue;
       const fs::path path = resolve(*file, base_dir);
-      bool ok = false;
-      const std::string text = read_text_file(path, &ok);
-      if (!ok) {
-        r.error(item_key, ErrorKind::io, "cannot read " + path.string(), &item);
+      std::string why;
+      const std::string text = read_text_file(path, &why);
+      if (!why.empty()) {
+        r.error(item_key, ErrorKind::io, "'" + path.string() + "' " + why, &item);
         continue;
       }
       f->scenario_files.push_back(path.string());
@@ -244,10 +151,10 @@ void read_family_files(SuiteReader& r, const YAML::Node& node, const std::string
       const auto file = r.text(n, key + ".base_scenario");
       if (!file) return;
       const fs::path path = resolve(*file, base_dir);
-      bool ok = false;
-      const std::string text = read_text_file(path, &ok);
-      if (!ok) {
-        r.error(key + ".base_scenario", ErrorKind::io, "cannot read " + path.string(), &n);
+      std::string why;
+      const std::string text = read_text_file(path, &why);
+      if (!why.empty()) {
+        r.error(key + ".base_scenario", ErrorKind::io, "'" + path.string() + "' " + why, &n);
         return;
       }
       f->scenario_files.push_back(path.string());
@@ -277,7 +184,9 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
   if (!type) return;
   const auto it = std::find(type_names.begin(), type_names.end(), *type);
   if (it == type_names.end()) {
-    r.error(key + ".type", ErrorKind::out_of_range, "no family '" + *type + "'; known: " + join(type_names), &type_node);
+    std::string reason = "no family '" + *type + "'";
+    if (const auto guess = closest_match(*type, type_names)) reason += " (did you mean '" + *guess + "'?)";
+    r.error(key + ".type", ErrorKind::out_of_range, reason + "; known: " + join(type_names), &type_node);
     return;
   }
   f.type = static_cast<FamilyType>(it - type_names.begin());
@@ -294,15 +203,11 @@ void read_family(SuiteReader& r, const YAML::Node& node, const std::string& key,
   r.check_map(node, key, allowed);
   f.name = *type;
   if (const YAML::Node n = node["name"]) {
-    if (const auto v = r.text(n, key + ".name")) {
-      f.name = *v;
-      if (!std::regex_match(f.name, std::regex("[A-Za-z0-9_.+-]+")))
-        r.error(key + ".name", ErrorKind::out_of_range, "a family name is letters, digits and _ . + - only", &n);
-    }
+    if (const auto v = r.path_name(n, key + ".name")) f.name = *v;
   }
   if (f.type != FamilyType::fixed) {
     if (const YAML::Node n = node["seeds"]) {
-      if (const auto v = r.integer(n, key + ".seeds", Range::closed(1, 1e6))) f.seeds = static_cast<int>(*v);
+      if (const auto v = r.integer(n, key + ".seeds", Range::closed(1, kMaxSeedsPerFamily))) f.seeds = static_cast<int>(*v);
     } else {
       r.error(key + ".seeds", ErrorKind::missing_key, "required: how many seeds (episodes per method)", &node);
     }
@@ -350,7 +255,7 @@ void read_base(SuiteReader& r, const YAML::Node& root, const std::string& base_d
       r.error("base", ErrorKind::wrong_type, "expected a scenario map", &n);
       return;
     }
-    suite->base_yaml = YAML::Dump(n);
+    suite->base_yaml = dump_yaml(n);  // quoted numbers stay quoted, so the scenario loader refuses them
     suite->base_source = r.file() + ":base";
     return;
   }
@@ -360,14 +265,18 @@ void read_base(SuiteReader& r, const YAML::Node& root, const std::string& base_d
     if (!v) return;
     path = fs::path(*v).is_absolute() ? fs::path(*v) : fs::path(base_dir) / *v;
   }
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in) {
-    r.error("base_scenario", ErrorKind::io, "cannot read " + path.string());
+  const YAML::Node at = root["base_scenario"];
+  if (const std::string why = input_file_problem(path.string()); !why.empty()) {
+    r.error("base_scenario", ErrorKind::io, "'" + path.lexically_normal().string() + "' " + why, at ? &at : nullptr);
     return;
   }
-  suite->base_yaml = text.str();
+  try {
+    suite->base_yaml = read_input_file(path.string());
+  } catch (const ScenarioError& e) {
+    r.error("base_scenario", ErrorKind::io, "'" + path.lexically_normal().string() + "' " + e.issues().front().reason,
+            at ? &at : nullptr);
+    return;
+  }
   suite->base_source = path.lexically_normal().string();
 }
 
@@ -386,6 +295,13 @@ void check_unique(SuiteReader& r, const std::vector<Spec>& specs, const std::str
 /// left to the run, where it counts against the method. A fixed family's
 /// files are read for malformed content (anything but an impossible world).
 void check_episodes(SuiteReader& r, const Suite& suite, const StrategyRegistry& registry) {
+  // The same problem in the scenario of every method on every family is
+  // reported once, with where else it occurs.
+  struct Seen {
+    std::size_t issue;  // index into r.issues()
+    int more = 0;
+  };
+  std::map<std::string, Seen> seen;
   for (std::size_t j = 0; j < suite.families.size(); ++j) {
     const FamilySpec& f = suite.families[j];
     if (f.type == FamilyType::fixed) {
@@ -415,11 +331,20 @@ void check_episodes(SuiteReader& r, const Suite& suite, const StrategyRegistry& 
           std::string key = issue.key;
           const std::string ref = "leader.reference";
           if (key.rfind(ref, 0) == 0) key = "methods[" + std::to_string(i) + "].reference" + key.substr(ref.size());
+          const std::string id = key + '\n' + std::string(to_string(issue.kind)) + '\n' + issue.reason;
+          if (const auto it = seen.find(id); it != seen.end()) {
+            ++it->second.more;
+            continue;
+          }
+          seen.emplace(id, Seen{r.issues().size()});
           r.error(key, issue.kind, issue.reason + " (in the scenario of " + label + ", from " + issue.file + ")");
         }
       }
     }
   }
+  for (const auto& [id, s] : seen)
+    if (s.more > 0)
+      r.issues()[s.issue].reason += "; the same in " + std::to_string(s.more) + " more method/family scenario(s)";
 }
 
 }  // namespace
@@ -428,15 +353,11 @@ namespace {
 
 Suite read_suite(const std::string& text, const std::string& file_name, const std::string& base_dir,
                  const StrategyRegistry& registry, const SuiteLoadOptions& options) {
-  SuiteReader r(file_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-    apply_overrides(root, options.overrides, file_name);
-  } catch (const YAML::Exception& e) {
-    ScenarioIssue issue{file_name, "", ErrorKind::syntax, e.msg, e.mark.line + 1, e.mark.column + 1};
-    throw ScenarioError({issue});
-  }
+  std::set<std::string> overridden;
+  for (const Override& o : options.overrides) overridden.insert(o.path);
+  SuiteReader r(file_name, overridden);
+  YAML::Node root = parse_yaml(text, file_name);
+  apply_overrides(root, options.overrides, file_name);
   if (!root.IsMap()) {
     r.error("", ErrorKind::wrong_type, "a suite file is a YAML map (name, methods, families, ...)", &root);
     throw ScenarioError(r.issues());
@@ -448,15 +369,11 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
                          "base_scenario", "base", "set", "methods", "families", "safety_distance", "world_clearance",
                          "world_redraws", "world_cell"});
   if (const YAML::Node n = root["name"]) {
-    if (const auto v = r.text(n, "name")) {
-      suite.name = *v;
-      if (!std::regex_match(suite.name, std::regex("[A-Za-z0-9_.+-]+")))
-        r.error("name", ErrorKind::out_of_range, "a suite name is letters, digits and _ . + - only (it names the output folder)", &n);
-    }
+    if (const auto v = r.path_name(n, "name")) suite.name = *v;
   }
   if (const YAML::Node n = root["description"]) suite.description = r.text(n, "description").value_or("");
   if (const YAML::Node n = root["seed"])
-    if (const auto v = r.integer(n, "seed", Range::closed(0, 9.2e18))) suite.seed = static_cast<std::uint64_t>(*v);
+    if (const auto v = r.seed(n, "seed")) suite.seed = *v;
   if (const YAML::Node n = root["reproducible"]) suite.reproducible = r.boolean(n, "reproducible").value_or(true);
   if (const YAML::Node n = root["jobs"])
     if (const auto v = r.integer(n, "jobs", Range::closed(0, 4096))) suite.jobs = static_cast<int>(*v);
@@ -480,7 +397,9 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
   suite.cli_seeds = options.seeds;
   read_formation_radius(r, registry, &suite);
   const YAML::Node methods = root["methods"];
-  if (!methods || !methods.IsSequence() || methods.size() == 0) {
+  if (methods && methods.IsSequence() && methods.size() > 1000) {
+    r.error("methods", ErrorKind::out_of_range, "at most 1000 methods, got " + std::to_string(methods.size()), &methods);
+  } else if (!methods || !methods.IsSequence() || methods.size() == 0) {
     r.error("methods", methods ? ErrorKind::wrong_type : ErrorKind::missing_key,
             "required: a non-empty list of methods [{name, reference: {type, ...}, set: [...]}]", methods ? &methods : &root);
   } else {
@@ -488,16 +407,32 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
       read_method(r, methods[i], "methods[" + std::to_string(i) + "]", registry, &suite);
   }
   const YAML::Node families = root["families"];
-  if (!families || !families.IsSequence() || families.size() == 0) {
+  if (families && families.IsSequence() && families.size() > 1000) {
+    r.error("families", ErrorKind::out_of_range, "at most 1000 families, got " + std::to_string(families.size()), &families);
+  } else if (!families || !families.IsSequence() || families.size() == 0) {
     r.error("families", families ? ErrorKind::wrong_type : ErrorKind::missing_key,
             "required: a non-empty list of families [{type, seeds, knobs...}]", families ? &families : &root);
   } else {
     for (std::size_t i = 0; i < families.size(); ++i)
       read_family(r, families[i], "families[" + std::to_string(i) + "]", base_dir, &suite);
   }
-  if (options.seeds > 0)
-    for (FamilySpec& f : suite.families)
-      if (f.type != FamilyType::fixed) f.seeds = options.seeds;  // a fixed family has one seed per file
+  if (options.seeds > 0) {
+    if (options.seeds > kMaxSeedsPerFamily)
+      r.error("families", ErrorKind::out_of_range,
+              "--seeds " + std::to_string(options.seeds) + ": at most " + std::to_string(static_cast<long>(kMaxSeedsPerFamily)) +
+                  " seeds per family are accepted");
+    else
+      for (FamilySpec& f : suite.families)
+        if (f.type != FamilyType::fixed) f.seeds = options.seeds;  // a fixed family has one seed per file
+  }
+  // Every episode's figures are held until the suite is written: the suite's size is capped.
+  double episodes = 0.0;
+  for (const FamilySpec& f : suite.families) episodes += static_cast<double>(f.seeds);
+  episodes *= static_cast<double>(suite.methods.size());
+  if (episodes > kMaxEpisodes)
+    r.error("families", ErrorKind::out_of_range,
+            "the suite has " + std::to_string(static_cast<long long>(episodes)) + " episodes (methods x seeds of every family), more than the " +
+                std::to_string(static_cast<long>(kMaxEpisodes)) + " accepted: fewer seeds (--seeds) or methods");
   check_unique(r, suite.methods, "methods");
   check_unique(r, suite.families, "families");
   // Episodes are only tried on a suite whose own keys are sound.
@@ -524,11 +459,7 @@ Suite load_suite_text(const std::string& text, const std::string& file_name, con
 }
 
 Suite load_suite_file(const std::string& path, const StrategyRegistry& registry, const SuiteLoadOptions& options) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in) throw ScenarioError({ScenarioIssue{path, "", ErrorKind::io, "cannot read the file", -1, -1}});
-  return load_suite_text(text.str(), path, fs::path(path).parent_path().string(), registry, options);
+  return load_suite_text(read_input_file(path), path, fs::path(path).parent_path().string(), registry, options);
 }
 
 }  // namespace lcform::experiments

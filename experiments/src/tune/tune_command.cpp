@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "../cli_hooks.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/tuning/tuner.hpp"
 #include "tune_output.hpp"
@@ -47,6 +48,12 @@ int tune_command(const TuneArgs& args) {
     return 2;
   }
   const std::string dir = args.out.empty() ? "out/tune-" + spec.name : args.out;
+  try {
+    check_output_destination(dir);  // before tuning: a refused folder costs nothing
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written\n";
+    return 2;
+  }
   TuneOptions options;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   if (!args.quiet) {
@@ -71,6 +78,9 @@ int tune_command(const TuneArgs& args) {
   if (!args.quiet) std::cerr << "\n";
   try {
     write_tuning_outputs(dir, problem, result, args.figures, args.format);
+  } catch (const OutputRefused& e) {
+    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
     return 1;
@@ -85,7 +95,7 @@ int tune_command(const TuneArgs& args) {
 void add_tune_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<TuneArgs>();
   CLI::App* cmd = app.add_subcommand("tune", "Tune gains over simulated runs (Ceres or NLopt), train and held-out test sets");
-  cmd->add_option("file", args->file, "Tuning file (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("file", args->file, "Tuning file (YAML)")->required();
   cmd->add_option("--out,-o", args->out, "Output folder (default: out/tune-<name>); replaced whole, or left as it was");
   cmd->add_option("--set", args->sets, "Override a key of the tuning file: key.path=value (repeatable)");
   cmd->add_option("--params", args->params,

@@ -5,6 +5,11 @@
 // per-step SafetySample that the safety probe (lcform_collision's FCL
 // monitor) writes into each frame, so every method is measured the same way;
 // without a probe they stay infinite and `safety.measured` is false.
+//
+// A figure that was not measured is absent, never 0: errors "after the
+// settling time" of a run that ended before it, or of a constraint that
+// left the metrics before it, are std::nullopt (null in summary.json, empty
+// in CSV, "n/a" in text).
 #pragma once
 
 #include <cstdint>
@@ -21,9 +26,9 @@ namespace lcform {
 struct ConstraintMetrics {
   ConstraintLabel label;
   double setpoint = 0.0;     // [m] or [rad]
-  double rms_error = 0.0;    // after settling [m] or [rad]; psi errors are wrapped differences
-  double max_error = 0.0;    // after settling, absolute
-  double final_error = 0.0;  // signed, at the end
+  std::optional<double> rms_error;    // after settling [m] or [rad]; psi errors are wrapped differences
+  std::optional<double> max_error;    // after settling, absolute
+  std::optional<double> final_error;  // signed, at the last frame (absent: no frame)
   /// When the constraint left the metrics: its follower dropped out or fell
   /// back after losing a leader (rms and max cover the time before).
   std::optional<double> ended;
@@ -32,10 +37,10 @@ struct ConstraintMetrics {
 /// A follower that lost a leader (a dropout) and the fallback law's figures since.
 struct FallbackMetrics {
   FallbackEvent event;
-  double rms_l_error = 0.0;    // [m] from the fallback time (and after settling)
-  double max_l_error = 0.0;
-  double rms_psi_error = 0.0;  // [rad]
-  double max_psi_error = 0.0;
+  std::optional<double> rms_l_error;    // [m] from the fallback time (and after settling)
+  std::optional<double> max_l_error;
+  std::optional<double> rms_psi_error;  // [rad]
+  std::optional<double> max_psi_error;
 };
 
 /// What the faults did (all zero / empty without faults).
@@ -80,15 +85,16 @@ struct SafetyMetrics {
 };
 
 struct TrackingMetrics {
-  double rms_position_error = 0.0;        // sqrt(e1^2 + e2^2), RMS after settling [m]
-  double max_position_error = 0.0;        // after settling [m]
-  double rms_heading_error = 0.0;         // |e3| RMS after settling [rad]
-  TrackingError final_error;
+  std::optional<double> rms_position_error;  // sqrt(e1^2 + e2^2), RMS after settling [m]
+  std::optional<double> max_position_error;  // after settling [m]
+  std::optional<double> rms_heading_error;   // |e3| RMS after settling [rad]
+  std::optional<TrackingError> final_error;  // at the last frame (absent: no frame)
+  std::int64_t settled_samples = 0;          // frames at or after the settling time
 };
 
 struct RunSummary {
   RunStatus status = RunStatus::running;
-  std::string reason;                    // for invalid / no_path
+  std::string reason;                    // for invalid / no_path / stuck / collision
   std::optional<double> time_to_target;  // [s]
   double end_time = 0.0;                 // [s]
   std::int64_t steps = 0;
@@ -128,7 +134,14 @@ class MetricsObserver : public StepObserver {
       if (std::abs(e) > max_abs) max_abs = std::abs(e);
       ++count;
     }
-    double rms() const { return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count)) : 0.0; }
+    std::optional<double> rms() const {
+      if (count == 0) return std::nullopt;
+      return std::sqrt(sum_sq / static_cast<double>(count));
+    }
+    std::optional<double> max() const {
+      if (count == 0) return std::nullopt;
+      return max_abs;
+    }
   };
   double settling_time_ = 0.0;
   std::vector<RobotMetrics> robots_;
@@ -136,9 +149,9 @@ class MetricsObserver : public StepObserver {
   bool first_ = true;
   Accumulator position_, heading_;
   std::vector<Accumulator> constraint_acc_;
-  std::vector<double> final_error_;
+  std::vector<std::optional<double>> final_error_;
   std::vector<double> setpoint_;
-  TrackingError final_tracking_;
+  std::optional<TrackingError> final_tracking_;
   SafetyMetrics safety_;
   std::vector<std::optional<double>> constraint_ended_;
   std::vector<std::int64_t> fault_steps_;

@@ -53,7 +53,19 @@ struct LoadOptions {
   /// cycle's target-inside-r_v), keeping every method-independent check;
   /// lcform compare judges a world this way.
   bool check_reference = true;
+  /// A run whose estimated memory or CSV output exceeds this is refused
+  /// (run_size.hpp; `lcform run --max-output`) [bytes].
+  double max_output_bytes = 4e9;
+  /// If set, receives what the loader accepts but warns about (e.g. an r_v
+  /// that leaves less than the formation's radius beside an obstacle).
+  std::vector<ScenarioIssue>* warnings = nullptr;
 };
+
+/// The caps on a scenario (README "Caps"): more is refused when loading.
+inline constexpr std::size_t kMaxRobots = 100000;
+inline constexpr std::size_t kMaxObstacles = 1000000;
+/// |x|, |y| of every position and every length in a file [m].
+inline constexpr double kMaxCoordinate = 1e6;
 
 /// Reads, overrides, validates and resolves a scenario. Throws ScenarioError
 /// listing every problem found (file, key, kind, reason).

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/divergence.hpp"
 #include "lcform/core/drive.hpp"
 #include "lcform/core/fault_model.hpp"
 #include "lcform/core/registry.hpp"
@@ -225,6 +226,9 @@ class BasicSimulator {
   /// Why the run is stuck or invalid, when that was decided during the run
   /// (a static string; empty otherwise; setup failures: setup_result().message).
   const char* end_reason() const { return end_reason_; }
+  /// What left the physical envelope when the run ended as diverged (robot -1: nothing; divergence.hpp).
+  const Divergence& divergence() const { return divergence_; }
+  const DivergenceEnvelope& envelope() const { return envelope_; }
 
   // Faults in the loop.
   bool has_faults() const { return !faults_.empty(); }
@@ -261,6 +265,8 @@ class BasicSimulator {
   const char* end_reason_ = "";
   SetupResult setup_;
   SafetyProbe* probe_ = nullptr;
+  DivergenceEnvelope envelope_;
+  Divergence divergence_;
   std::optional<double> time_to_target_;
   std::optional<double> first_collision_time_;
   Reference last_reference_;

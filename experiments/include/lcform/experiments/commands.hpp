@@ -1,6 +1,7 @@
 // The subcommands of the `lcform` program. Each returns the process exit
 // code: 0 success, 1 a run or write failed, 2 bad input (a scenario error,
-// with file, key and reason printed on stderr).
+// with file, key and reason printed on stderr, or an output folder lcform
+// may not write), 3 a run that ended otherwise than reached or completed.
 #pragma once
 
 #include <cstdint>
@@ -17,12 +18,23 @@ struct RunArgs {
   std::vector<std::string> sets;    // --set key.path=value
   std::string params;               // --params FILE: key: value overrides applied before --set
   std::optional<std::uint64_t> seed;
+  double max_output_bytes = 4e9;    // --max-output: cap on the run's estimated memory and CSV output
   bool figures = true;
   bool quiet = false;
   std::string format = "png";       // --format png|pdf|svg
   bool animate = false;             // --animate: also animation.mp4 (or .gif with --gif)
   bool gif = false;
 };
+
+/// "4G", "500M", "64k", "1e10", "123": a size in bytes (k, M, G, T: powers
+/// of 1000; KiB, MiB, GiB, TiB: powers of 1024); nullopt if malformed.
+std::optional<double> parse_size(const std::string& text);
+
+/// --seed (0 .. 2^64-1, decimal digits only) and --max-output as given on
+/// the command line (nullopt: not given) into `args`; prints why and returns
+/// false when either is malformed.
+bool parse_run_options(const std::optional<std::string>& seed, const std::optional<std::string>& max_output,
+                       RunArgs* args, std::ostream& err);
 
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
 int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,

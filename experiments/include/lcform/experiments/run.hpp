@@ -58,6 +58,11 @@ void draw_animation(const std::filesystem::path& run_dir, const std::filesystem:
 std::filesystem::path animate_run(const std::filesystem::path& run_dir, const std::filesystem::path& file, bool gif,
                                   int fps = 20);
 
+/// `lcform plot`: draws the figures of the run in the output folder `run_dir`
+/// into a staging folder beside it and moves them in only when all are drawn
+/// (adding them to the folder's manifest). Throws std::runtime_error.
+void redraw_figures(const std::filesystem::path& run_dir, const std::string& format = "png");
+
 /// The summary as JSON text (summary.json).
 std::string summary_json(const RunResult& run);
 

@@ -67,6 +67,7 @@ class SafetyMonitor : public SafetyProbe {
   Vec2 grid_origin_;
   double grid_cell_ = 0.0;
   int grid_nx_ = 0, grid_ny_ = 0;
+  bool grid_usable_ = true;         // false: the frame is too spread out for a grid (measure_robot scans)
   double mean_spacing_ = 0.0;      // mean centre distance to the nearest robot at the previous frame [m]
   std::size_t bucket_mask_ = 0;    // buckets - 1 (a power of two, 2n..4n buckets)
   std::vector<int> cell_first_;    // per bucket, into cell_items_ (capacity reserved for 4n + 1)

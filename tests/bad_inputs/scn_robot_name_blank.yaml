@@ -1,0 +1,16 @@
+# a blank robot name
+name: scn_robot_name_blank
+simulation: {dt: 0.01, duration: 30}
+world:
+  target: [4.0, 0.0]
+  obstacles:
+    - {type: circle, center: [2.0, -0.2], radius: 0.2}
+robots:
+  - {name: "   ", pose: [0, 0, 0]}
+  - {name: r2, pose: setpoints}
+leader:
+  reference: {type: limit_cycle, r_v: 0.8}
+  tracking: {type: kanayama}
+formation:
+  followers:
+    - {robot: r2, leaders: ["   "], law: {type: separation_bearing, l: 0.2, psi_deg: 180}}

@@ -1,0 +1,13 @@
+# base_scenario names a directory: one message, not one per method and family
+name: bad_suite
+seed: 7
+base_scenario: .
+set:
+  - simulation.duration=60
+methods:
+  - name: limit_cycle
+    reference: {type: limit_cycle, r_v: 0}
+  - name: potential_field
+    reference: {type: potential_field}
+families:
+  - {type: single_obstacle, seeds: 3}

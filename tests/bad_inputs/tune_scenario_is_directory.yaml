@@ -1,0 +1,13 @@
+# a training scenario that is a directory
+name: bad_tuning
+seed: 7
+backend: {type: ceres, max_iterations: 5}
+parameters:
+  - {key: leader.tracking.k1, min: 0.2, max: 10}
+train:
+  scenarios: [.]
+test:
+  scenarios: [../../experiments/scenarios/paper_ccw.yaml]
+cost:
+  tracking: 1.0
+  formation: 1.0

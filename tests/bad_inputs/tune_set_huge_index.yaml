@@ -1,0 +1,14 @@
+# a list index that overflows a long in a set's overrides
+name: bad_tuning
+seed: 7
+backend: {type: ceres, max_iterations: 5}
+parameters:
+  - {key: leader.tracking.k1, min: 0.2, max: 10}
+train:
+  scenarios: [../../experiments/scenarios/paper.yaml]
+  set: ["robots[99999999999999999999].pose=[0,0,0]"]
+test:
+  scenarios: [../../experiments/scenarios/paper_ccw.yaml]
+cost:
+  tracking: 1.0
+  formation: 1.0
