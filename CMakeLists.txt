@@ -13,6 +13,13 @@ option(LCFORM_BUILD_TESTS "Build the test suite" ON)
 option(LCFORM_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
 option(LCFORM_BUILD_FUZZERS "Build the libFuzzer targets (clang only, see quickstart.sh fuzz)" OFF)
 
+# lcform's libraries are shared, each with the SONAME of its exact version: a
+# plugin (a shared library loaded by `lcform --plugin`) links against the same
+# copies of the registry, the scenario types and the laws as the program that
+# loads it, not copies of its own (cmake/lcformInstall.cmake, docs/extending.md).
+set(BUILD_SHARED_LIBS ON)
+include(GNUInstallDirs)
+
 # Every dependency comes from Debian 12's packages (see README.md, quick start).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -24,12 +31,8 @@ find_package(NLopt CONFIG REQUIRED               # the C++ config gives NLopt::n
   PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
 find_package(ompl REQUIRED)                      # 1.5.2 has no imported target: make one
 find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
-if(NOT TARGET lcform_ompl)
-  add_library(lcform_ompl INTERFACE)
-  # OMPL_INCLUDE_DIRS also holds /usr/include, which breaks -isystem ordering: use OMPL_INCLUDE_DIR.
-  target_include_directories(lcform_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIR})
-  target_link_libraries(lcform_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
-endif()
+include(cmake/lcformOmplTarget.cmake)
+lcform_add_ompl_target(lcform_ompl)
 
 # Debian's libstb (stb_image, stb_image_write): occupancy-map images, map.png.
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
@@ -56,6 +59,8 @@ add_subdirectory(controllers)
 add_subdirectory(planners)
 add_subdirectory(tuning)
 add_subdirectory(experiments)
+
+include(cmake/lcformInstall.cmake)
 
 if(LCFORM_BUILD_TESTS)
   enable_testing()

@@ -9,5 +9,5 @@ add_library(lcform_controllers
   src/register.cpp
   src/faults/faults.cpp
 )
-target_include_directories(lcform_controllers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(lcform_controllers PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(lcform_controllers PUBLIC lcform_core PRIVATE lcform_warnings)

@@ -22,6 +22,7 @@ add_library(lcform_core
   src/scenario_family.cpp
   src/reachability.cpp
 )
-target_include_directories(lcform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(lcform_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${LCFORM_GENERATED_INCLUDE_DIR}>)
 target_link_libraries(lcform_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE lcform_stb lcform_warnings)
 add_subdirectory(collision)

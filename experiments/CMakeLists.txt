@@ -7,6 +7,7 @@ file(GLOB LCFORM_COMMAND_SOURCES CONFIGURE_DEPENDS
 add_library(lcform_experiments
   ${LCFORM_COMMAND_SOURCES}
   src/strategies.cpp
+  src/data_files.cpp
   src/simulate.cpp
   src/csv_writers.cpp
   src/summary_json.cpp
@@ -17,12 +18,16 @@ add_library(lcform_experiments
   src/animate_command.cpp
 )
 add_dependencies(lcform_experiments lcform_git_info)
-target_include_directories(lcform_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(lcform_experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            PRIVATE ${LCFORM_BUILD_INFO_DIR})
 target_link_libraries(lcform_experiments
   PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_collision lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE lcform_stb lcform_warnings)
+  PRIVATE lcform_stb lcform_warnings ${CMAKE_DL_LIBS})
+# An installed library finds its data (figure scripts, example files) at this
+# path from its own folder (data_files.cpp, cmake/lcformInstall.cmake).
+file(RELATIVE_PATH lcform_lib_to_data /prefix/${CMAKE_INSTALL_LIBDIR} /prefix/${CMAKE_INSTALL_DATADIR}/lcform)
 target_compile_definitions(lcform_experiments PRIVATE
+  LCFORM_LIB_TO_DATA="${lcform_lib_to_data}"
   LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LCFORM_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   LCFORM_VERSION="${PROJECT_VERSION}"

@@ -11,5 +11,5 @@ add_library(lcform_planners
   src/register.cpp
   src/rounded_path.cpp
 )
-target_include_directories(lcform_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(lcform_planners PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(lcform_planners PUBLIC lcform_core lcform_collision PRIVATE lcform_ompl lcform_warnings)

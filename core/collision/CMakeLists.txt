@@ -5,5 +5,5 @@ add_library(lcform_collision
   src/collision_world.cpp
   src/safety_monitor.cpp
 )
-target_include_directories(lcform_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(lcform_collision PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(lcform_collision PUBLIC lcform_core PRIVATE fcl lcform_warnings)

@@ -26,6 +26,8 @@
 #include <sstream>
 #include <vector>
 
+#include "lcform/experiments/data_files.hpp"
+
 extern char** environ;
 
 namespace lcform::experiments {
@@ -455,7 +457,7 @@ void run_figure_script(const std::string& script_name, const char* override_vari
   const std::string python = python_interpreter();
   const char* override_path = override_variable != nullptr ? std::getenv(override_variable) : nullptr;
   const std::string script =
-      override_path != nullptr ? override_path : std::string(LCFORM_SOURCE_DIR) + "/experiments/plot/" + script_name;
+      override_path != nullptr ? override_path : data_file("plot/" + script_name).string();
   const std::string dir = folder.string();
   std::vector<char*> argv = {const_cast<char*>(python.c_str()), const_cast<char*>(script.c_str()),
                              const_cast<char*>(dir.c_str())};

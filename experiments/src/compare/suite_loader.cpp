@@ -17,6 +17,7 @@
 #include "lcform/core/scenario_family.hpp"
 #include "lcform/core/simulator.hpp"
 #include "lcform/experiments/compare_families.hpp"
+#include "lcform/experiments/data_files.hpp"
 
 namespace lcform::experiments {
 
@@ -259,7 +260,7 @@ void read_base(SuiteReader& r, const YAML::Node& root, const std::string& base_d
     suite->base_source = r.file() + ":base";
     return;
   }
-  fs::path path = fs::path(LCFORM_SOURCE_DIR) / "experiments/scenarios/paper.yaml";
+  fs::path path = data_file("scenarios/paper.yaml");
   if (const YAML::Node n = root["base_scenario"]) {
     const auto v = r.text(n, "base_scenario");
     if (!v) return;
@@ -367,7 +368,7 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
   suite.name = fs::path(file_name).stem().string();
   r.check_map(root, "", {"name", "description", "seed", "reproducible", "jobs", "plot_seeds", "path_every",
                          "base_scenario", "base", "set", "methods", "families", "safety_distance", "world_clearance",
-                         "world_redraws", "world_cell"});
+                         "world_redraws", "world_cell", "plugins"});  // plugins: plugins.hpp
   if (const YAML::Node n = root["name"]) {
     if (const auto v = r.path_name(n, "name")) suite.name = *v;
   }
