@@ -8,6 +8,7 @@ add_library(lcform_experiments
   ${LCFORM_COMMAND_SOURCES}
   src/strategies.cpp
   src/data_files.cpp
+  src/version.cpp
   src/simulate.cpp
   src/csv_writers.cpp
   src/summary_json.cpp

@@ -18,6 +18,7 @@
 #include "lcform/core/scenario_error.hpp"
 #include "lcform/experiments/commands.hpp"
 #include "lcform/experiments/output_folder.hpp"
+#include "lcform/experiments/version.hpp"
 
 namespace {
 
@@ -66,6 +67,7 @@ int lcform_main(int argc, char** argv) {
   add_compare_command(app, &hook_exit_code);
   add_tune_command(app, &hook_exit_code);
   add_animate_command(app, &hook_exit_code);
+  app.set_version_flag("--version", version_text(), "Print the version, the commit and the ABI tag, and exit");
 
   std::string command_line = "lcform";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "lcform/experiments/version.hpp"
 #include "lcform/git_info.hpp"
 
 #ifndef LCFORM_BUILD_TYPE
@@ -38,6 +39,7 @@ nlohmann::json provenance_json() {
       {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
                             "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
   };
+  p["abi_tag"] = abi_tag();
   return p;
 }
 
