@@ -7,6 +7,8 @@ file(GLOB LCFORM_COMMAND_SOURCES CONFIGURE_DEPENDS
 add_library(lcform_experiments
   ${LCFORM_COMMAND_SOURCES}
   src/strategies.cpp
+  src/plugins.cpp
+  src/plugin_options.cpp
   src/data_files.cpp
   src/version.cpp
   src/simulate.cpp

@@ -28,8 +28,10 @@ namespace lcform {
 namespace {
 
 
+// `plugins:` is read by the program before the file (lcform::experiments::declared_plugins).
 const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
-                                           "robots", "robot_defaults", "leader", "formation", "faults"};
+                                           "robots", "robot_defaults", "leader", "formation", "faults",
+                                           "plugins"};
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);

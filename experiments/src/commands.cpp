@@ -257,7 +257,8 @@ template <class Registry>
 void print_registry(std::ostream& out, const char* title, const Registry& registry) {
   out << title << ":\n";
   for (const auto& [name, entry] : registry.entries()) {
-    out << "  " << name << ": " << entry.description << (entry.templated() ? " [exact derivatives]" : "") << "\n";
+    out << "  " << name << ": " << entry.description << (entry.templated() ? " [exact derivatives]" : "")
+        << (entry.origin != "built-in" ? " [plugin " + entry.origin + "]" : "") << "\n";
     print_params(out, entry.params);
   }
   out << "\n";
@@ -274,7 +275,8 @@ int list_command(std::ostream& out) {
   print_registry(out, "Faults in the loop (faults.<name>)", r.faults);
   out << "Formation presets (formation.preset):\n";
   for (const auto& [name, preset] : r.formation_presets) {
-    out << "  " << name << " (" << preset.num_robots << " robots): " << preset.description << "\n";
+    out << "  " << name << " (" << preset.num_robots << " robots): " << preset.description
+        << (preset.origin != "built-in" ? " [plugin " + preset.origin + "]" : "") << "\n";
     print_params(out, preset.params);
   }
   return 0;

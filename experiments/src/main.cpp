@@ -67,6 +67,7 @@ int lcform_main(int argc, char** argv) {
   add_compare_command(app, &hook_exit_code);
   add_tune_command(app, &hook_exit_code);
   add_animate_command(app, &hook_exit_code);
+  add_plugin_options(app);
   app.set_version_flag("--version", version_text(), "Print the version, the commit and the ABI tag, and exit");
 
   std::string command_line = "lcform";

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "lcform/experiments/plugins.hpp"
 #include "lcform/experiments/version.hpp"
 #include "lcform/git_info.hpp"
 
@@ -40,6 +41,7 @@ nlohmann::json provenance_json() {
                             "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
   };
   p["abi_tag"] = abi_tag();
+  p["plugins"] = plugins_json();  // every plugin loaded: path, version, FNV-1a 64 of the file
   return p;
 }
 

@@ -9,6 +9,7 @@
 #include "lcform/collision/safety_monitor.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/core/trajectory_hash.hpp"
+#include "lcform/experiments/plugins.hpp"
 #include "lcform/experiments/run.hpp"
 
 namespace lcform::experiments {
@@ -38,7 +39,7 @@ RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry) {
   // The 99th percentile of the per-step compute time, from Simulator::run's
   // histogram (to within a quarter octave).
   run.p99_step_time = sim.timing().quantile(0.99);
-  run.resolved_yaml = write_scenario_yaml(scenario);
+  run.resolved_yaml = write_scenario_yaml(scenario) + resolved_plugins_yaml(scenario, registry);
   run.scenario_hash = fnv1a_hex(run.resolved_yaml);
   run.trajectory_hash = trajectory_hash(*run.recorder);
   return run;

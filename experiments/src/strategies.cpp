@@ -3,11 +3,12 @@
 #include "lcform/controllers/formation_presets.hpp"
 #include "lcform/controllers/register.hpp"
 #include "lcform/planners/register.hpp"
+#include "strategies_internal.hpp"
 
 namespace lcform::experiments {
 
-const StrategyRegistry& strategies() {
-  static const StrategyRegistry registry = [] {
+StrategyRegistry& detail::mutable_strategies() {
+  static StrategyRegistry registry = [] {
     StrategyRegistry r;
     controllers::register_strategies(r);
     controllers::register_formation_presets(r);
@@ -16,5 +17,7 @@ const StrategyRegistry& strategies() {
   }();
   return registry;
 }
+
+const StrategyRegistry& strategies() { return detail::mutable_strategies(); }
 
 }  // namespace lcform::experiments

@@ -306,8 +306,9 @@ TuningSpec read_tuning(const std::string& text, const std::string& file_name, co
   TuningSpec spec;
   spec.source = file_name;
   spec.base_dir = base_dir;
+  // `plugins:` is read by the program before the file (lcform::experiments::declared_plugins).
   if (!r.check_map(root, "", {"name", "seed", "horizon_tail", "backend", "parameters", "train", "test", "cost", "multi_start",
-                        "noise_seeds", "warn_worse"}))
+                        "noise_seeds", "warn_worse", "plugins"}))
     throw ScenarioError(r.issues());
   read_int(r, root, "", "multi_start", &spec.multi_start);
   if (spec.multi_start < 1 || spec.multi_start > 10000)
