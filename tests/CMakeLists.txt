@@ -14,6 +14,9 @@ foreach(source ${LCFORM_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
 
+add_subdirectory(plugins)   # the plugins test_plugins loads
+add_subdirectory(install)   # installs lcform and builds a plugin against the installed package
+
 # libFuzzer targets (clang only; see tests/fuzz/CMakeLists.txt and `./quickstart.sh fuzz`).
 if(LCFORM_BUILD_FUZZERS)
   add_subdirectory(fuzz)

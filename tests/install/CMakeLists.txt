@@ -1,0 +1,16 @@
+# The installed package, tested from outside: install this build tree into a
+# temporary prefix, build tests/install/external_plugin/ against it (only
+# find_package(lcform)), load its plugin into the installed `lcform` and run
+# a scenario with its strategy (install_test.cmake). Label `install`: it
+# builds a small project of its own (about 10 s with a warm ccache); skip it
+# with `ctest -LE install`.
+add_test(NAME PackageInstall.ExternalPluginRuns
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DPROJECT_TEMPLATE=${CMAKE_CURRENT_SOURCE_DIR}/external_plugin
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(PackageInstall.ExternalPluginRuns PROPERTIES LABELS install TIMEOUT 600)

@@ -1,0 +1,107 @@
+# cmake -DBUILD_DIR=... -DPROJECT_TEMPLATE=... -DCXX_COMPILER=... [-DCXX_COMPILER_LAUNCHER=...]
+#       [-DCXX_FLAGS=...] [-DBUILD_TYPE=...] -P install_test.cmake
+# Installs the build tree BUILD_DIR into a temporary prefix, builds the plugin
+# project PROJECT_TEMPLATE (a copy, so that nothing in it can point back into
+# the source tree) against the installed package, and checks with the
+# installed `lcform`: --version names the installed data folder; list shows
+# the plugin's strategy; a run with the plugin's tracker (the paper's gains,
+# k3 from zeta = 1) reaches the target, draws its figures with the installed
+# scripts, and equals the run of the installed paper.yaml bit for bit
+# (trajectory hash); the file's `plugins:` is refused without permission.
+# The temporary folder is removed when every check passed, kept otherwise.
+cmake_minimum_required(VERSION 3.25)
+
+if(DEFINED ENV{TMPDIR} AND IS_DIRECTORY "$ENV{TMPDIR}")
+  set(tmp "$ENV{TMPDIR}")
+else()
+  set(tmp /tmp)
+endif()
+string(RANDOM LENGTH 10 suffix)
+set(root "${tmp}/lcform-install-test-${suffix}")
+file(MAKE_DIRECTORY "${root}")
+set(prefix "${root}/prefix")
+set(project "${root}/project")
+set(lcform "${prefix}/bin/lcform")
+
+# Runs a command; fails the test unless it exits with EXPECT (default 0).
+# Its output is left in OUT_VAR / ERR_VAR of the caller.
+function(step name)
+  cmake_parse_arguments(S "" "EXPECT;OUT_VAR;ERR_VAR" "COMMAND" ${ARGN})
+  if(NOT DEFINED S_EXPECT)
+    set(S_EXPECT 0)
+  endif()
+  string(TIMESTAMP t0 "%s")
+  execute_process(COMMAND ${S_COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(TIMESTAMP t1 "%s")
+  math(EXPR seconds "${t1} - ${t0}")
+  message(STATUS "${name}: exit ${rc} (${seconds} s)")
+  if(NOT rc STREQUAL "${S_EXPECT}")
+    message(FATAL_ERROR "${name}: expected exit ${S_EXPECT}, got ${rc}\ncommand: ${S_COMMAND}\n"
+                        "stdout:\n${out}\nstderr:\n${err}\n(kept ${root})")
+  endif()
+  if(S_OUT_VAR)
+    set(${S_OUT_VAR} "${out}" PARENT_SCOPE)
+  endif()
+  if(S_ERR_VAR)
+    set(${S_ERR_VAR} "${err}" PARENT_SCOPE)
+  endif()
+endfunction()
+
+function(expect_contains name text part)
+  string(FIND "${text}" "${part}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${name}: expected to find\n  ${part}\nin\n${text}\n(kept ${root})")
+  endif()
+endfunction()
+
+step("install" COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+
+file(COPY "${PROJECT_TEMPLATE}/" DESTINATION "${project}")
+set(configure ${CMAKE_COMMAND} -S "${project}" -B "${project}/build" "-DCMAKE_PREFIX_PATH=${prefix}"
+              "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}")
+if(CXX_COMPILER_LAUNCHER)
+  list(APPEND configure "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER}")
+endif()
+# ccache: paths under the temporary folder hash as relative ones, so a later
+# run of this test (another random folder) hits the cache.
+step("configure the plugin project" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${configure}
+     OUT_VAR configure_out)
+expect_contains("configure" "${configure_out}" "lcform 0.1.0 from ${prefix}/")
+step("build the plugin" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${CMAKE_COMMAND} --build "${project}/build")
+set(plugin "${project}/build/libdamped_kanayama.so")
+
+step("lcform --version" COMMAND "${lcform}" --version OUT_VAR version)
+expect_contains("--version" "${version}" "data: ${prefix}/share/lcform")
+
+step("lcform list --plugin" COMMAND "${lcform}" list --plugin "${plugin}" OUT_VAR list)
+expect_contains("list" "${list}" "  damped_kanayama: Kanayama's law with k3 from a damping ratio (external plugin) [plugin ${plugin}]")
+expect_contains("list" "${list}" "    zeta ")
+
+step("run without permission" COMMAND "${lcform}" run "${project}/scenario.yaml" --out "${root}/refused"
+     EXPECT 2 ERR_VAR refused)
+expect_contains("refused" "${refused}" "key 'plugins[0]'")
+expect_contains("refused" "${refused}" "--allow-plugins")
+
+step("run with --plugin" COMMAND "${lcform}" run "${project}/scenario.yaml" --plugin "${plugin}" --quiet
+     --out "${root}/external")
+step("run the installed paper.yaml" COMMAND "${lcform}" run "${prefix}/share/lcform/scenarios/paper.yaml" --no-plots
+     --quiet --out "${root}/paper")
+foreach(png paths tracking_errors distances bearing speeds)
+  if(NOT EXISTS "${root}/external/${png}.png")
+    message(FATAL_ERROR "the installed lcform drew no ${png}.png (kept ${root})")
+  endif()
+endforeach()
+file(READ "${root}/external/summary.json" external)
+file(READ "${root}/paper/summary.json" paper)
+string(JSON external_hash GET "${external}" provenance trajectory_hash)
+string(JSON paper_hash GET "${paper}" provenance trajectory_hash)
+string(JSON plugin_path GET "${external}" provenance plugins 0 path)
+string(JSON plugin_version GET "${external}" provenance plugins 0 version)
+if(NOT external_hash STREQUAL paper_hash)
+  message(FATAL_ERROR "the plugin's run differs from the built-in one: ${external_hash} against ${paper_hash} (kept ${root})")
+endif()
+if(NOT plugin_path STREQUAL plugin OR NOT plugin_version STREQUAL "2.0.0")
+  message(FATAL_ERROR "provenance names plugin ${plugin_path} ${plugin_version} (kept ${root})")
+endif()
+message(STATUS "plugin run = built-in run (trajectory hash ${paper_hash})")
+file(REMOVE_RECURSE "${root}")
