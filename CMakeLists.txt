@@ -18,6 +18,14 @@ option(LCFORM_BUILD_FUZZERS "Build the libFuzzer targets (clang only, see quicks
 # copies of the registry, the scenario types and the laws as the program that
 # loads it, not copies of its own (cmake/lcformInstall.cmake, docs/extending.md).
 set(BUILD_SHARED_LIBS ON)
+# In a shared library g++ assumes that any exported function may be replaced
+# at load time, so it will not inline one into a caller in the same library,
+# and the linker routes such calls through the dynamic loader. Nothing of
+# lcform is meant to be replaced: calls within a library bind within it, as
+# in a static build (the paper step: 5470 instructions against 5522 without
+# these, 5459 static; callgrind, benchmarks/README.md).
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>:LINKER:-Bsymbolic-functions>)
 include(GNUInstallDirs)
 
 # Every dependency comes from Debian 12's packages (see README.md, quick start).
