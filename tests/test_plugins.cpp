@@ -118,7 +118,7 @@ TEST(Plugins, ListMarksWhereAStrategyComesFrom) {
   const fs::path dir = fresh_dir("list");
   const Result r = lcform("list --plugin " + std::string(LCFORM_TEST_TRACKER_PLUGIN), dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "  kanayama_plugin: Kanayama's tracking law, registered by a test plugin [plugin " +
+  EXPECT_TRUE(contains(r.out, "  kanayama_plugin: Kanayama's tracking law, registered by a test plugin [exact derivatives] [plugin " +
                                   kTracker + "]\n    k1 "))
       << r.out;
   const std::size_t builtin = r.out.find("\n  kanayama: ");
@@ -153,7 +153,9 @@ TEST(Plugins, NameClashIsRefusedAndNothingOfThePluginIsLoaded) {
   const Result r = lcform("list --plugin " + std::string(LCFORM_TEST_CLASH_PLUGIN), dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "tracking controller 'kanayama' (built in)")) << r.err;
-  EXPECT_FALSE(contains(r.err, "kanayama_clash_new")) << r.err;
+  EXPECT_TRUE(contains(r.err, "the dropout fallback (already 'separation_bearing', the plugin names 'kanayama_clash_new')"))
+      << r.err;
+  EXPECT_FALSE(contains(r.err, "tracking controller 'kanayama_clash_new'")) << r.err;
   // The same plugin file under a second name clashes with its first load.
   const fs::path copy = dir / "copy_of_tracker_plugin.so";
   fs::copy_file(LCFORM_TEST_TRACKER_PLUGIN, copy);
@@ -303,11 +305,12 @@ TEST(Plugins, LoadPluginExtendsTheProgramsRegistry) {
   const auto* entry = experiments::strategies().trackers.find("kanayama_plugin");
   ASSERT_NE(entry, nullptr);
   EXPECT_EQ(entry->origin, kTracker);
-  EXPECT_EQ(experiments::strategies().trackers.find("kanayama")->origin, "");
+  EXPECT_EQ(experiments::strategies().trackers.find("kanayama")->origin, "built-in");
   EXPECT_EQ(&experiments::load_plugin(kTracker), &p);
   EXPECT_EQ(experiments::loaded_plugins().size(), 1u);
   EXPECT_THROW(experiments::load_plugin(LCFORM_TEST_CLASH_PLUGIN), experiments::PluginError);
   EXPECT_EQ(experiments::strategies().trackers.find("kanayama_clash_new"), nullptr);  // all or nothing
+  EXPECT_EQ(experiments::strategies().dropout_fallback, "separation_bearing");
 }
 
 }  // namespace

@@ -12,9 +12,9 @@
 #include "lcform/core/plugin.hpp"
 
 LCFORM_PLUGIN("bench") {
-  registry.trackers.add<lcform::controllers::KanayamaController>("kanayama_copy", "kanayama, built into a plugin");
-  registry.formations.add<lcform::controllers::SeparationBearingController>(
+  registry.trackers.add_templated<lcform::controllers::KanayamaController_>("kanayama_copy", "kanayama, built into a plugin");
+  registry.formations.add_templated<lcform::controllers::SeparationBearingController_>(
       "separation_bearing_copy", "separation_bearing, built into a plugin");
-  registry.formations.add<lcform::controllers::SeparationSeparationController>(
+  registry.formations.add_templated<lcform::controllers::SeparationSeparationController_>(
       "separation_separation_copy", "separation_separation, built into a plugin");
 }

@@ -4,6 +4,6 @@
 #include "lcform/core/plugin.hpp"
 
 LCFORM_PLUGIN("1.2.3") {
-  registry.trackers.add<lcform::controllers::KanayamaController>(
+  registry.trackers.add_templated<lcform::controllers::KanayamaController_>(
       "kanayama_plugin", "Kanayama's tracking law, registered by a test plugin");
 }

@@ -15,16 +15,14 @@
 
 #include <string>
 
+#include "lcform/core/scalar.hpp"
 #include "lcform/core/version.hpp"
 
 namespace lcform {
 
-/// The number of parameters the tuner differentiates at once: the N of the
-/// ceres::Jet<double, N> its rollout runs the laws on (tuning/src/set_evaluator.cpp).
-/// A plugin's templated laws are instantiated on that Jet, so N is part of the ABI.
-// Placeholder until lcform::kJetSize lands in lcform/core/scalar.hpp: then
-// this becomes `inline constexpr int kAbiJetSize = kJetSize;`.
-inline constexpr int kAbiJetSize = 4;
+/// The number of partial derivatives a Jet carries (scalar.hpp): a plugin's
+/// templated strategies are instantiated on ceres::Jet<double, kJetSize>.
+inline constexpr int kAbiJetSize = kJetSize;
 
 }  // namespace lcform
 
@@ -53,7 +51,7 @@ inline constexpr int kAbiJetSize = 4;
 #endif
 
 /// The ABI tag of the binary that expands this, as a std::string, e.g.
-/// "lcform 0.1.0; gcc 12.2.0; libstdc++ cxx11-abi 1; Jet size 4".
+/// "lcform 0.1.0; gcc 12.2.0; libstdc++ cxx11-abi 1; Jet size 8".
 #define LCFORM_ABI_TAG                                                                              \
   (std::string("lcform " LCFORM_VERSION_STRING "; " LCFORM_ABI_COMPILER "; " LCFORM_ABI_STDLIB "; Jet size ") + \
    std::to_string(::lcform::kAbiJetSize))
