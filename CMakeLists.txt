@@ -22,8 +22,7 @@ set(BUILD_SHARED_LIBS ON)
 # at load time, so it will not inline one into a caller in the same library,
 # and the linker routes such calls through the dynamic loader. Nothing of
 # lcform is meant to be replaced: calls within a library bind within it, as
-# in a static build (the paper step: 5470 instructions against 5522 without
-# these, 5459 static; callgrind, benchmarks/README.md).
+# in a static build (benchmarks/README.md, "Shared libraries and plugins").
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>:LINKER:-Bsymbolic-functions>)
 include(GNUInstallDirs)

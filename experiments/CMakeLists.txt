@@ -41,8 +41,8 @@ target_link_libraries(lcform PRIVATE lcform_experiments CLI11::CLI11 lcform_warn
 # FCL and OMPL bind some 25 000 of their own symbols through the dynamic
 # loader's global scope at every start, which it searches in load order:
 # naming them first on the program's link line puts them at its front
-# (callgrind, whole process of `lcform --help`: 41.6 M instructions; 63.0 M
-# with them behind lcform's six libraries; 48.8 M for the static build).
+# (`lcform --help` with them behind lcform's six libraries: 63.0 M
+# instructions, 48.8 M static, 42.4 M so; benchmarks/README.md).
 list(GET OMPL_LIBRARIES 0 lcform_libompl)
 target_link_options(lcform PRIVATE "LINKER:--push-state,--no-as-needed" $<TARGET_FILE:fcl> ${lcform_libompl}
                     "LINKER:--pop-state")
