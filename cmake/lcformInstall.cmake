@@ -6,7 +6,7 @@
 #   bin/lcform
 #   lib/liblcform_*.so.<version> (SONAME: the exact version, see below) and liblcform_*.so
 #   include/lcform/...                      every library's public headers and lcform/core/version.hpp
-#   share/lcform/{plot,scenarios,suites,tuning}   found by an installed lcform from where its
+#   share/lcform/{plot,scenarios,suites,tuning,maps}   found by an installed lcform from where its
 #                                           library is (experiments/src/data_files.cpp)
 #   lib/cmake/lcform/                       lcformConfig.cmake, its version file, the exported targets
 include(CMakePackageConfigHelpers)
@@ -44,8 +44,9 @@ endforeach()
 
 install(DIRECTORY experiments/plot/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform/plot
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
-install(DIRECTORY experiments/scenarios experiments/suites experiments/tuning
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md")
+install(DIRECTORY experiments/scenarios experiments/suites experiments/tuning experiments/maps
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform
+        FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md" PATTERN "*.pgm" PATTERN "*.png" PATTERN "*.py")
 
 install(EXPORT lcformTargets NAMESPACE lcform:: DESTINATION ${LCFORM_CMAKE_DIR})
 configure_package_config_file(cmake/lcformConfig.cmake.in ${CMAKE_BINARY_DIR}/lcformConfig.cmake

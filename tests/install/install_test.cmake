@@ -3,7 +3,8 @@
 # Installs the build tree BUILD_DIR into a temporary prefix, builds the plugin
 # project PROJECT_TEMPLATE (a copy, so that nothing in it can point back into
 # the source tree) against the installed package, and checks with the
-# installed `lcform`: --version names the installed data folder; list shows
+# installed `lcform`: every installed example file validates; --version
+# names the installed data folder; list shows
 # the plugin's strategy; a run with the plugin's tracker (the paper's gains,
 # k3 from zeta = 1) reaches the target, draws its figures with the installed
 # scripts, and equals the run of the installed paper.yaml bit for bit
@@ -69,6 +70,22 @@ step("configure the plugin project" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASE
 expect_contains("configure" "${configure_out}" "lcform 0.1.0 from ${prefix}/")
 step("build the plugin" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${CMAKE_COMMAND} --build "${project}/build")
 set(plugin "${project}/build/libdamped_kanayama.so")
+
+# Every installed example file is valid where it was installed (relative
+# paths between them, e.g. a scenario's map, survive the install).
+file(GLOB examples "${prefix}/share/lcform/scenarios/*.yaml" "${prefix}/share/lcform/suites/*.yaml"
+                   "${prefix}/share/lcform/tuning/*.yaml")
+list(LENGTH examples count)
+if(count LESS 5)
+  message(FATAL_ERROR "only ${count} example files installed (kept ${root})")
+endif()
+foreach(example ${examples})
+  execute_process(COMMAND "${lcform}" validate "${example}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "installed ${example} does not validate:\n${err}(kept ${root})")
+  endif()
+endforeach()
+message(STATUS "${count} installed example files validate")
 
 step("lcform --version" COMMAND "${lcform}" --version OUT_VAR version)
 expect_contains("--version" "${version}" "data: ${prefix}/share/lcform")

@@ -10,7 +10,7 @@
 
 namespace lcform::experiments {
 
-/// The folder holding plot/, scenarios/, suites/ and tuning/: the installed
+/// The folder holding plot/, scenarios/, suites/, tuning/ and maps/: the installed
 /// <prefix>/share/lcform if this library is an installed one, else the source
 /// tree's experiments/.
 const std::filesystem::path& data_dir();
