@@ -1,8 +1,9 @@
 # `cmake --install BUILD --prefix P`: lcform's libraries, headers, the
 # `lcform` program, its figure scripts and example files, and a CMake package
 # (find_package(lcform CONFIG) gives lcform::core, lcform::collision,
-# lcform::controllers, lcform::planners, lcform::tuning, lcform::experiments
-# and lcform::ompl). Layout under P:
+# lcform::controllers, lcform::planners, lcform::tuning, lcform::experiments,
+# lcform::ompl, and lcform::testing, the conformance kit, installed by
+# tests/kit/CMakeLists.txt into the same export set). Layout under P:
 #   bin/lcform
 #   lib/liblcform_*.so.<version> (SONAME: the exact version, see below) and liblcform_*.so
 #   include/lcform/...                      every library's public headers and lcform/core/version.hpp
@@ -33,6 +34,11 @@ install(TARGETS ${LCFORM_LIBRARIES} EXPORT lcformTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS lcform RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Debian's libstb (occupancy maps), linked privately by core and experiments:
+# exported as lcform::stb so that a static build's exported targets can name
+# it (a shared library's private dependency is not exported at all).
+set_target_properties(lcform_stb PROPERTIES EXPORT_NAME stb)
+install(TARGETS lcform_stb EXPORT lcformTargets)
 
 foreach(dir core/include core/collision/include controllers/include planners/include tuning/include
             experiments/include ${LCFORM_GENERATED_INCLUDE_DIR})

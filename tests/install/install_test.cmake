@@ -1,4 +1,4 @@
-# cmake -DBUILD_DIR=... -DPROJECT_TEMPLATE=... -DCXX_COMPILER=... [-DCXX_COMPILER_LAUNCHER=...]
+# cmake -DBUILD_DIR=... -DPROJECT_TEMPLATE=... -DEXAMPLE_DIR=... -DCXX_COMPILER=... [-DCXX_COMPILER_LAUNCHER=...]
 #       [-DCXX_FLAGS=...] [-DBUILD_TYPE=...] -P install_test.cmake
 # Installs the build tree BUILD_DIR into a temporary prefix, builds the plugin
 # project PROJECT_TEMPLATE (a copy, so that nothing in it can point back into
@@ -9,6 +9,13 @@
 # k3 from zeta = 1) reaches the target, draws its figures with the installed
 # scripts, and equals the run of the installed paper.yaml bit for bit
 # (trajectory hash); the file's `plugins:` is refused without permission.
+# Then the example project EXAMPLE_DIR (examples/external_strategy, a copy
+# again): it builds against the installed package, its own tests pass (the
+# plugin file through the installed conformance kit lcform::testing, and the
+# tuner's exact gradient through its law against central differences); the
+# installed `lcform` lists its strategies, runs its scenario to the target,
+# compares its generator with the built-in ones in its suite (one seed per
+# family) and tunes its law's gains with exact derivatives.
 # The temporary folder is removed when every check passed, kept otherwise.
 cmake_minimum_required(VERSION 3.25)
 
@@ -22,6 +29,7 @@ set(root "${tmp}/lcform-install-test-${suffix}")
 file(MAKE_DIRECTORY "${root}")
 set(prefix "${root}/prefix")
 set(project "${root}/project")
+set(example "${root}/example")
 set(lcform "${prefix}/bin/lcform")
 
 # Runs a command; fails the test unless it exits with EXPECT (default 0).
@@ -121,4 +129,57 @@ if(NOT plugin_path STREQUAL plugin OR NOT plugin_version STREQUAL "2.0.0")
   message(FATAL_ERROR "provenance names plugin ${plugin_path} ${plugin_version} (kept ${root})")
 endif()
 message(STATUS "plugin run = built-in run (trajectory hash ${paper_hash})")
+
+# The example project, against the installed package only.
+file(COPY "${EXAMPLE_DIR}/" DESTINATION "${example}" PATTERN "build" EXCLUDE PATTERN "out" EXCLUDE)
+string(REPLACE "${project}" "${example}" configure_example "${configure}")
+step("configure the example" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${configure_example}
+     OUT_VAR configure_out)
+expect_contains("configure the example" "${configure_out}" "lcform 0.1.0 from ${prefix}/")
+step("build the example" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${CMAKE_COMMAND} --build "${example}/build")
+set(example_plugin "${example}/build/libexternal_strategy.so")
+step("the example's tests (lcform::testing)" COMMAND "${example}/build/test_external_strategy" OUT_VAR kit_out)
+expect_contains("the example's tests" "${kit_out}" "[  PASSED  ] 2 tests.")
+
+step("lcform list (example)" COMMAND "${lcform}" list --plugin "${example_plugin}" OUT_VAR list)
+expect_contains("list" "${list}" "  vortex_field: vortex field round each obstacle towards the target (external example) [plugin ${example_plugin}]")
+expect_contains("list" "${list}" "  saturated_bearing: l-psi law with saturated error feedback, k s tanh(e / s) (external example) [exact derivatives] [plugin ${example_plugin}]")
+
+step("run the example's scenario" COMMAND "${lcform}" run "${example}/scenario.yaml" --plugin "${example_plugin}"
+     --no-plots --quiet --out "${root}/example_run")
+file(READ "${root}/example_run/summary.json" summary)
+string(JSON status GET "${summary}" outcome status)
+if(NOT status STREQUAL "reached")
+  message(FATAL_ERROR "the example's scenario ended as ${status} (kept ${root})")
+endif()
+
+step("compare (example suite)" COMMAND "${lcform}" compare "${example}/suite.yaml" --plugin "${example_plugin}"
+     --seeds 1 --jobs 2 --no-plots --quiet --out "${root}/example_compare")
+file(STRINGS "${root}/example_compare/results.csv" rows)
+list(LENGTH rows count)
+if(NOT count EQUAL 9)  # the header and 4 methods x 2 families x 1 seed
+  message(FATAL_ERROR "results.csv has ${count} lines, expected 9 (kept ${root})")
+endif()
+foreach(method vortex_field limit_cycle potential_field ompl_path)
+  set(found 0)
+  foreach(row ${rows})
+    if(row MATCHES "^${method},")
+      math(EXPR found "${found} + 1")
+    endif()
+  endforeach()
+  if(NOT found EQUAL 2)
+    message(FATAL_ERROR "results.csv has ${found} rows of ${method}, expected 2 (kept ${root})")
+  endif()
+endforeach()
+
+step("tune (example)" COMMAND "${lcform}" tune "${example}/tuning.yaml" --plugin "${example_plugin}"
+     --set backend.max_iterations=2 --no-plots --out "${root}/example_tune" OUT_VAR tune_out)
+expect_contains("tune" "${tune_out}" "formation.followers[r2].law.k_l: ")
+foreach(gain k_l k_psi)
+  string(REGEX MATCH "formation\\.followers\\[r2\\]\\.law\\.${gain}: [^\n]*" line "${tune_out}")
+  if(NOT line MATCHES "\\(exact derivatives\\)$")
+    message(FATAL_ERROR "the tuner does not differentiate ${gain} exactly: '${line}'\n${tune_out}(kept ${root})")
+  endif()
+endforeach()
+message(STATUS "example: kit tests pass, scenario reached, suite compared, k_l and k_psi tuned with exact derivatives")
 file(REMOVE_RECURSE "${root}")

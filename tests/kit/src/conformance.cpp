@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <variant>
@@ -54,9 +55,13 @@ std::vector<std::pair<std::string, double>> tunables(const std::vector<ParamInfo
 }
 
 /// Checks one Jet derivative against a central difference (the step h was taken on the option).
+/// The allowance: `tolerance` relative to the derivative, plus the round-off of
+/// the difference quotient itself, about eps |f| / h (a few dozen operations'
+/// worth of eps), which dominates where the derivative is tiny against the value.
 void expect_derivative(const std::string& what, double jet, double plus, double minus, double h, double tolerance) {
   const double fd = (plus - minus) / (2.0 * h);
-  EXPECT_NEAR(jet, fd, tolerance * std::max({std::abs(fd), std::abs(jet), 1e-6}))
+  const double round_off = 64.0 * std::numeric_limits<double>::epsilon() * std::max({std::abs(plus), std::abs(minus), 1.0}) / h;
+  EXPECT_NEAR(jet, fd, tolerance * std::max({std::abs(fd), std::abs(jet), 1e-6}) + round_off)
       << what << ": Jet derivative " << jet << ", central difference " << fd;
 }
 

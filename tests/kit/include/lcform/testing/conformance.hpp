@@ -41,7 +41,7 @@ struct ConformanceOptions {
   int trials = 1000;              // random cases per check
   std::uint64_t seed = 2024;      // of the random cases
   double head_offset = 0.05;      // d of the formation laws' follower [m]
-  double derivative_tolerance = 1e-5;  // relative, Jet derivative against central differences
+  double derivative_tolerance = 1e-5;  // relative, Jet derivative against central differences (plus their round-off)
 };
 
 void expect_tracker_conforms(const StrategyRegistry& registry, const std::string& name,
