@@ -1,7 +1,7 @@
 // benchmark.log in OMPL's benchmark log format (ompl::tools::Benchmark::
 // saveResultsToStream), read by ompl_benchmark_statistics into an SQLite
-// database: one "planner" per method, one "run" per episode. See
-// /work/shared/notes/ompl-benchmark-log.md for the grammar and its pitfalls:
+// database: one "planner" per method, one "run" per episode. The grammar is
+// the one that script's readBenchmarkLog parses; its pitfalls:
 // `time REAL` and `solved BOOLEAN` are always there (the parser's views use
 // them), every run value is followed by "; ", the status is an enum of our
 // own name (lcform_status) so that it cannot clash with OMPL's own `status`
