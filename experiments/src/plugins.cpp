@@ -15,6 +15,7 @@
 
 #include "lcform/core/plugin.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/core/yaml_reader.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/experiments/version.hpp"
 #include "strategies_internal.hpp"
@@ -210,9 +211,13 @@ std::string resolved_plugins_yaml(const Scenario& scenario, const StrategyRegist
 std::vector<DeclaredPlugin> declared_plugins(const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception&) {
+    // The one reader's checks: a FIFO, a device or a huge file is never read
+    // (nor waited on) here; the file's loader then reports it.
+    root = parse_yaml(read_input_file(file), file);
+  } catch (const ScenarioError&) {
     return {};  // unreadable or malformed: the file's loader says so
+  } catch (const YAML::Exception&) {
+    return {};
   }
   if (!root.IsMap() || !root["plugins"] || root["plugins"].IsNull()) return {};
   const YAML::Node list = root["plugins"];
