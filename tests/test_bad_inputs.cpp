@@ -27,7 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class Loader { scenario, suite, tuning };
+enum class Loader { scenario, suite, tuning, params };  // params: a --params file applied to paper.yaml
 
 struct BadInput {
   const char* file;  // in tests/bad_inputs/
@@ -44,6 +44,7 @@ using K = ErrorKind;
 constexpr Loader S = Loader::scenario;
 constexpr Loader U = Loader::suite;
 constexpr Loader T = Loader::tuning;
+constexpr Loader P = Loader::params;
 
 const std::vector<BadInput> kCatalogue = {
     // Form: YAML, keys, types.
@@ -155,6 +156,14 @@ const std::vector<BadInput> kCatalogue = {
     // Issue 9: files that are not regular files; caps.
     {"suite_base_is_directory.yaml", U, "base_scenario", K::io, nullptr, "is a directory"},
     {"tune_scenario_is_directory.yaml", T, "train.scenarios[0]", K::io, nullptr, "is a directory"},
+    // Issue 10: tuning by name, bounds, starts; the --params file.
+    {"tune_key_not_tunable.yaml", T, "parameters[0].key", K::infeasible, nullptr, "names no tunable option"},
+    {"tune_unknown_robot.yaml", T, "parameters[0].key", K::infeasible, nullptr, "no item named 'r9'"},
+    {"tune_bound_outside_range.yaml", T, "parameters[0]", K::out_of_range, nullptr, "leaves the range"},
+    {"tune_multi_start_zero.yaml", T, "multi_start", K::out_of_range, nullptr, "[1, 10000]"},
+    {"params_unknown_key.yaml", P, "leader.trackin", K::unknown_key, nullptr, "did you mean 'tracking'"},
+    {"suite_method_params_missing.yaml", U, "methods[0].params", K::io, nullptr, "no_such_tuned.yaml"},
+    {"suite_method_params_unknown_key.yaml", U, "leader.trackin", K::unknown_key, "params_unknown_key.yaml", "did you mean 'tracking'"},
     {"suite_too_many_episodes.yaml", U, "families", K::out_of_range, nullptr, "episodes"},
     {"scn_record_too_large.yaml", S, "simulation.record_every", K::out_of_range, nullptr, "record_every"},
     {"scn_pose_huge.yaml", S, "robots[0].pose[0]", K::out_of_range, nullptr, "1000000"},
@@ -169,6 +178,7 @@ const std::vector<BadInput> kCatalogue = {
 };
 
 fs::path bad_dir() { return fs::path(LCFORM_SOURCE_DIR) / "tests/bad_inputs"; }
+std::string paper_yaml() { return (fs::path(LCFORM_SOURCE_DIR) / "experiments/scenarios/paper.yaml").string(); }
 
 /// Loads the file with its loader (a tuning file also resolves its
 /// scenarios, as `lcform tune` does) and returns every issue.
@@ -185,6 +195,12 @@ std::vector<ScenarioIssue> issues_of(const BadInput& c) {
       case Loader::tuning:
         tuning::build_problem(tuning::load_tuning_file(path), experiments::strategies());
         break;
+      case Loader::params: {
+        LoadOptions o;
+        o.overrides = load_params_file(path);
+        load_scenario_file(paper_yaml(), experiments::strategies(), o);
+        break;
+      }
     }
   } catch (const ScenarioError& e) {
     return e.issues();
@@ -266,12 +282,17 @@ TEST(BadInputs, ValidateAndRunExitNonZeroAndWriteNothing) {
     SCOPED_TRACE(c.file);
     const std::string path = (bad_dir() / c.file).string();
     std::ostringstream vout, verr;
-    EXPECT_EQ(experiments::validate_command(path, {}, vout, verr), 2) << vout.str();
+    if (c.loader == Loader::params) {
+      EXPECT_EQ(experiments::validate_command(paper_yaml(), {}, vout, verr, path), 2) << vout.str();
+    } else {
+      EXPECT_EQ(experiments::validate_command(path, {}, vout, verr), 2) << vout.str();
+    }
     EXPECT_NE(verr.str().find(c.file), std::string::npos) << verr.str();
     const fs::path out = parent / fs::path(c.file).stem();
-    if (c.loader == Loader::scenario) {
+    if (c.loader == Loader::scenario || c.loader == Loader::params) {
       experiments::RunArgs args;
-      args.scenario = path;
+      args.scenario = c.loader == Loader::params ? paper_yaml() : path;
+      if (c.loader == Loader::params) args.params = path;
       args.out = out.string();
       args.figures = false;
       std::ostringstream rout, rerr;
@@ -290,6 +311,18 @@ TEST(BadInputs, CompareAndTuneOnBadFilesExitNonZeroAndWriteNothing) {
   for (const BadInput& c : kCatalogue) {
     if (c.loader == Loader::scenario) continue;
     SCOPED_TRACE(c.file);
+    if (c.loader == Loader::params) {
+      // tune --params: the tuning problem's scenarios with the file's keys.
+      const fs::path out = parent / fs::path(c.file).stem();
+      const std::string command = lcform.string() + " tune '" + (fs::path(LCFORM_SOURCE_DIR) / "experiments/tuning/paper_gains.yaml").string() +
+                                  "' --params '" + (bad_dir() / c.file).string() + "' --out '" + out.string() +
+                                  "' --quiet >/dev/null 2>&1";
+      const int status = std::system(command.c_str());
+      ASSERT_TRUE(WIFEXITED(status));
+      EXPECT_EQ(WEXITSTATUS(status), 2);
+      EXPECT_FALSE(fs::exists(out)) << out;
+      continue;
+    }
     const fs::path out = parent / fs::path(c.file).stem();
     const std::string command = lcform.string() + (c.loader == Loader::suite ? " compare " : " tune ") + "'" +
                                 (bad_dir() / c.file).string() + "' --out '" + out.string() + "' --quiet >/dev/null 2>&1";

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "lcform/experiments/compare.hpp"
+#include "lcform/experiments/compare_families.hpp"
 #include "lcform/experiments/compare_suite.hpp"
 #include "lcform/experiments/strategies.hpp"
 
@@ -169,4 +171,31 @@ TEST(CompareSuite, CommandExitsWithTwoAndWritesNothing) {
   const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("bad.yaml"), std::string::npos) << text;
   EXPECT_NE(text.find("families[0].gap"), std::string::npos) << text;
+}
+
+// A method's `params:` file (as tuned.yaml, relative to the suite) applies its
+// keys to every episode of that method, before its `set:`, and not to others.
+TEST(CompareSuite, MethodParamsFileAppliesBeforeSet) {
+  const fs::path dir = fs::path(LCFORM_BINARY_DIR) / "test-output" / "compare-suite" / "method-params";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tuned.yaml") << "\"leader.tracking.k1\": 3.5\n\"leader.tracking.k2\": 40\n";
+  const std::string text = "base_scenario: " + std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml\n" +
+                           "methods:\n"
+                           "  - {name: tuned, reference: {type: limit_cycle}, params: tuned.yaml, set: [leader.tracking.k2=41]}\n"
+                           "  - {name: plain, reference: {type: limit_cycle}}\n"
+                           "families:\n  - {type: single_obstacle, seeds: 1}\n";
+  const Suite s = load_suite_text(text, (dir / "suite.yaml").string(), dir.string(), strategies());
+  ASSERT_EQ(s.methods.size(), 2u);
+  EXPECT_EQ(s.methods[0].params, (dir / "tuned.yaml").lexically_normal().string());
+  ASSERT_EQ(s.methods[0].sets.size(), 3u);
+  EXPECT_EQ(s.methods[0].sets[0].path, "leader.tracking.k1");
+  EXPECT_EQ(s.methods[0].sets[0].source, s.methods[0].params);
+  const FamilyWorld world = episode_world(s, 0, 0, strategies());
+  ASSERT_TRUE(world.valid);
+  const Scenario tuned = episode_scenario(s, 0, world, 1, strategies(), "tuned", false);
+  const Scenario plain = episode_scenario(s, 1, world, 1, strategies(), "plain", false);
+  EXPECT_EQ(std::get<double>(tuned.tracking.params.at("k1")), 3.5);
+  EXPECT_EQ(std::get<double>(tuned.tracking.params.at("k2")), 41.0);  // set: after params:
+  EXPECT_EQ(std::get<double>(plain.tracking.params.at("k1")), 2.0);
 }

@@ -1,4 +1,4 @@
-// Closed-loop tests of the formation laws (equations.md section 4): with
+// Closed-loop tests of the formation laws (docs/equations.md section 4): with
 // z' = p each formation error decays as e0 exp(-k t) while the leaders move.
 // The simulation holds each command over a step (zero-order hold) and moves
 // every robot along its exact arc (lcform::integrate_exact), so the only

@@ -1,5 +1,5 @@
 // Tests of the formation outputs, their model rows and the pure formation laws
-// (equations.md sections 3-4): the model against finite differences and exact
+// (docs/equations.md sections 3-4): the model against finite differences and exact
 // Jet derivatives of the geometry, the sequential l-psi / l-l solve against the
 // paper's 4x4 system G2 u23 = p - F2 u1, and the singular cases (never NaN).
 #include <gtest/gtest.h>
@@ -157,7 +157,7 @@ TEST(FormationLaws, SequentialSolveEqualsPaper4x4System) {
     const double l12d = uniform(rng, 0.1, 0.3), psi12d = uniform(rng, -kPi, kPi);
     const double l13d = uniform(rng, 0.1, 0.3), l23d = uniform(rng, 0.1, 0.3);
 
-    // Paper: z = (l12, psi12, l13, l23), z' = G2 u23 + F2 u1 (equations.md section 4).
+    // Paper: z = (l12, psi12, l13, l23), z' = G2 u23 + F2 u1 (docs/equations.md section 4).
     Eigen::Matrix4d G2;
     G2 << std::cos(z12.gamma), d * std::sin(z12.gamma), 0, 0,  //
         -std::sin(z12.gamma) / z12.l, d * std::cos(z12.gamma) / z12.l, 0, 0,  //

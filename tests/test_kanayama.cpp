@@ -1,4 +1,4 @@
-// Tests of Kanayama's tracking law (equations.md section 2): its Lyapunov
+// Tests of Kanayama's tracking law (docs/equations.md section 2): its Lyapunov
 // function along a feasible reference, convergence, the v_r = 0 case where the
 // lateral error stays, critical damping in the linear regime, Jets, and the
 // strategy shell "kanayama".

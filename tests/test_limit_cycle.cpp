@@ -1,5 +1,5 @@
 // Tests of the pure limit-cycle math: attracting cycle, exact radial solution, rotation sense,
-// Jacobian, curvature, direction rule and segment test (equations.md section 5).
+// Jacobian, curvature, direction rule and segment test (docs/equations.md section 5).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Tests of LimitCycleGenerator: going round one obstacle in the direction the
-// rule asks, staying outside r_v, release, arrival, r_v and setup checks (equations.md section 5).
+// rule asks, staying outside r_v, release, arrival, r_v and setup checks (docs/equations.md section 5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -333,7 +333,7 @@ TEST(LimitCycleGenerator, SwitchesToAStrictlyNearerDisturbingObstacle) {
   // A (below the line) is active from the start and is passed clockwise over
   // its top, where B's r_v circle overlaps A's: B becomes strictly nearer and
   // takes over, with its own direction (B lies left of P -> G: s = -1). In the
-  // lens the two fields alternate (the zig-zag of equations.md section 5), but
+  // lens the two fields alternate (the zig-zag of docs/equations.md section 5), but
   // both push along +x there, so the reference slides through the gap.
   World w;
   w.obstacles.push_back({"A", Circle{{3.0, -0.3}, 0.3}});

@@ -1,4 +1,4 @@
-// The unicycle integrators and the differential drive (equations.md section 1).
+// The unicycle integrators and the differential drive (docs/equations.md section 1).
 #include <gtest/gtest.h>
 
 #include <cmath>

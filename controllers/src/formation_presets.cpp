@@ -5,7 +5,7 @@
 //                     robots 1 and 2 -- the seed's choice (its eq. 7-11).
 // Solving robot 2's l-psi law first and robot 3's l-l law with robot 2's
 // command of the same step is exactly u23 = G2^-1 (p - F2 u1) of seed eq. 11,
-// because G2 is block lower-triangular (equations.md section 4).
+// because G2 is block lower-triangular (docs/equations.md section 4).
 #include <limits>
 
 #include "lcform/controllers/formation_presets.hpp"

@@ -84,8 +84,8 @@ Override parse_override(const std::string& text) {
   return o;
 }
 
-void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, const std::string& file) {
-  for (const Override& o : overrides) {
+static void apply_override(YAML::Node& root, const Override& o, const std::string& file) {
+  {
     YAML::Node value;
     try {
       value = parse_yaml(o.value, "--set " + o.path);
@@ -155,6 +155,21 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, c
           cur.reset(next);
         }
       }
+    }
+  }
+}
+
+void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, const std::string& file) {
+  for (const Override& o : overrides) {
+    try {
+      apply_override(root, o, file);
+    } catch (const ScenarioError& e) {
+      if (o.source.empty()) throw;
+      // A key from a --params file: the message names that file, not --set.
+      std::vector<ScenarioIssue> issues = e.issues();
+      for (ScenarioIssue& i : issues)
+        if (i.file == "--set") i.file = o.source + " (" + o.path + ", applied to " + file + ")";
+      throw ScenarioError(std::move(issues));
     }
   }
 }

@@ -864,6 +864,8 @@ Scenario load_scenario_text(const std::string& text, const std::string& file_nam
   std::set<std::string> overridden;
   for (const Override& o : options.overrides) overridden.insert(o.path);
   YamlReader reader(file_name, overridden);
+  for (const Override& o : options.overrides)
+    if (!o.source.empty()) reader.set_override_source(o.path, o.source);
   Scenario scenario;
   try {
     apply_overrides(root, options.overrides, file_name);

@@ -375,11 +375,16 @@ std::optional<std::string> closest_match(std::string_view word, const std::vecto
   return best;
 }
 
-std::string YamlReader::file_for(const std::string& key) const {
-  // A key set on the command line (or under one that was) is reported as such.
+std::string YamlReader::file_for(const std::string& key, ErrorKind kind) const {
+  // A key set on the command line or in a --params file (or under one that
+  // was, or one that such a key created) is reported as such.
   for (const std::string& o : overridden_) {
-    if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0)
-      return file_ + " (--set " + o + ")";
+    const bool under = key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0;
+    const bool above = kind == ErrorKind::unknown_key && !key.empty() && (o.rfind(key + ".", 0) == 0 || o.rfind(key + "[", 0) == 0);
+    if (!under && !above) continue;
+    const auto source = sources_.find(o);
+    if (source != sources_.end()) return source->second + " (" + o + ", applied to " + file_ + ")";
+    return file_ + " (--set " + o + ")";
   }
   return file_;
 }
@@ -391,7 +396,7 @@ void YamlReader::error(const std::string& key, ErrorKind kind, const std::string
 ScenarioIssue YamlReader::issue(const std::string& key, ErrorKind kind, const std::string& reason,
                                 const YAML::Node* at) const {
   ScenarioIssue issue;
-  issue.file = file_for(key);
+  issue.file = file_for(key, kind);
   issue.key = key;
   issue.kind = kind;
   issue.reason = reason;

@@ -3,7 +3,7 @@
 # obstacle by the limit-cycle method with r_v = 1 m and keeps
 # l12 = l13 = l23 = 0.2 m and psi12 = 260 deg.
 #
-# What the paper leaves out, chosen here (equations.md section 6):
+# What the paper leaves out, chosen here (docs/equations.md section 6):
 # - start: the leader at the origin heading along +x; the followers start on
 #   their set-points with the leader's heading (pose: setpoints), robot 3
 #   behind the pair (mirror: true), so the formation is exact from t = 0;

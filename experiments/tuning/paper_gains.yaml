@@ -1,6 +1,6 @@
 # Tunes the paper scenario's gains (experiments/scenarios/paper.yaml): the
-# leader's Kanayama gains k1, k2, k3 (equations.md section 2) and the
-# formation preset's k_l, k_psi (equations.md section 4), over a training
+# leader's Kanayama gains k1, k2, k3 (docs/equations.md section 2) and the
+# formation preset's k_l, k_psi (docs/equations.md section 4), over a training
 # family of four perturbed paper scenarios, and reports the cost on a
 # held-out family of four others (distinct seeds).
 #

@@ -1,5 +1,5 @@
 // The limit-cycle reference generator: options, setup checks, mode rules and
-// the integration of the reference point (equations.md section 5; rules in the header).
+// the integration of the reference point (docs/equations.md section 5; rules in the header).
 #include "lcform/planners/limit_cycle_generator.hpp"
 
 #include <algorithm>

@@ -126,8 +126,14 @@ TuningProblem build_problem(const TuningSpec& spec, const StrategyRegistry& regi
       for (const ScenarioIssue& i : e.issues()) reasons += (reasons.empty() ? "" : "; ") + i.message();
       const ErrorKind kind = e.issues().front().kind;
       // A bad key is the key's problem; a value the scenario refuses is the bounds'.
-      throw issue(spec, kind == ErrorKind::out_of_range ? key : key + ".key", kind,
-                  "'" + ps.name() + "' does not load in " + first.label + " within [min, max]: " + reasons);
+      // The key is loaded at a quarter and three quarters into [min, max].
+      const std::string tried = "[" + number_text(ps.min + 0.25 * (ps.max - ps.min)) + ", " +
+                                number_text(ps.min + 0.75 * (ps.max - ps.min)) + "]";
+      if (kind == ErrorKind::out_of_range)
+        throw issue(spec, key, kind,
+                    "[min, max] = [" + number_text(ps.min) + ", " + number_text(ps.max) + "] leaves the range that " +
+                        first.label + " accepts for '" + ps.name() + "' (refused at a value in " + tried + "): " + reasons);
+      throw issue(spec, key + ".key", kind, "'" + ps.name() + "' does not load in " + first.label + ": " + reasons);
     }
     if (!b.error.empty()) throw issue(spec, key + ".key", ErrorKind::infeasible, "'" + ps.name() + "' " + b.error);
     tp.declared = b.declared;

@@ -41,9 +41,11 @@ constexpr double kMaxEpisodes = 1e6;
 /// Scalars are emitted as written (their text), quoted ones quoted.
 std::string flow_yaml(const YAML::Node& node) { return dump_yaml(node, true); }
 
-void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key, const StrategyRegistry& registry,
-                 Suite* suite) {
-  if (!r.check_map(node, key, {"name", "description", "reference", "set"})) return;
+fs::path resolve(const std::string& file, const std::string& base_dir);
+
+void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key, const std::string& base_dir,
+                 const StrategyRegistry& registry, Suite* suite) {
+  if (!r.check_map(node, key, {"name", "description", "reference", "params", "set"})) return;
   MethodSpec m;
   if (const YAML::Node n = node["name"]) {
     if (const auto v = r.path_name(n, key + ".name")) m.name = *v;
@@ -75,7 +77,23 @@ void read_method(SuiteReader& r, const YAML::Node& node, const std::string& key,
       if (name != "type") m.reference_options.emplace_back(name, flow_yaml(kv.second));
     }
   }
-  if (const YAML::Node n = node["set"]) m.sets = r.overrides(n, key + ".set");
+  // `params: FILE` (a tuned.yaml, relative to the suite): applied before the
+  // method's `set:`, as `--params` is before `--set` on the command line.
+  if (const YAML::Node n = node["params"]) {
+    if (const auto file = r.text(n, key + ".params")) {
+      const fs::path path = resolve(*file, base_dir);
+      try {
+        m.sets = load_params_file(path.string());
+        m.params = path.string();
+      } catch (const ScenarioError& e) {
+        for (const ScenarioIssue& issue : e.issues()) r.error(key + ".params", issue.kind, issue.message(), &n);
+      }
+    }
+  }
+  if (const YAML::Node n = node["set"]) {
+    std::vector<Override> sets = r.overrides(n, key + ".set");
+    m.sets.insert(m.sets.end(), sets.begin(), sets.end());
+  }
   suite->methods.push_back(std::move(m));
 }
 
@@ -405,7 +423,7 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
             "required: a non-empty list of methods [{name, reference: {type, ...}, set: [...]}]", methods ? &methods : &root);
   } else {
     for (std::size_t i = 0; i < methods.size(); ++i)
-      read_method(r, methods[i], "methods[" + std::to_string(i) + "]", registry, &suite);
+      read_method(r, methods[i], "methods[" + std::to_string(i) + "]", base_dir, registry, &suite);
   }
   const YAML::Node families = root["families"];
   if (families && families.IsSequence() && families.size() > 1000) {

@@ -1,5 +1,5 @@
 // Formation outputs of a leader-follower pair and their kinematic model.
-// Seed eq. 5-9 (Desai, Ostrowski, Kumar 2001); equations.md sections 3 and 4.
+// Seed eq. 5-9 (Desai, Ostrowski, Kumar 2001); docs/equations.md sections 3 and 4.
 //
 // Pure templated functions (T = double or ceres::Jet): no state, no
 // allocation, no exceptions, branches only on values. The distance l runs
@@ -21,7 +21,7 @@ struct PairOutputs_ {
   T gamma{};  // gamma_ij = theta_i - theta_j + psi_ij [rad] (not wrapped: only sin, cos use it)
 };
 
-/// l_ij, psi_ij, gamma_ij (equations.md section 3). psi = wrap(atan2(r.y, r.x)
+/// l_ij, psi_ij, gamma_ij (docs/equations.md section 3). psi = wrap(atan2(r.y, r.x)
 /// - theta_i + pi) with r = p_i - h_j: pi means the follower's head is straight
 /// behind the leader. At l = 0, atan2(0, 0) = 0 keeps psi finite, though it has
 /// no meaning there (the laws treat that case as singular).
@@ -43,7 +43,7 @@ PairOutputs_<T> pair_outputs(const Pose_<T>& leader, const Pose_<T>& follower, c
   return z;
 }
 
-/// The two model rows of one pair as z' = G u_j + F u_i (equations.md
+/// The two model rows of one pair as z' = G u_j + F u_i (docs/equations.md
 /// section 4), z = (l, psi), u = (v [m/s], omega [rad/s]).
 /// Row 0 (l' [m/s]), row 1 (psi' [rad/s]); column 0 multiplies v, column 1 omega.
 template <class T>

@@ -1,6 +1,6 @@
 // The followers' formation laws: separation-bearing (l-psi) to one leader and
 // separation-separation (l-l) to two leaders, as pure templated functions.
-// Seed eq. 7-11 (Desai, Ostrowski, Kumar 2001); equations.md section 4.
+// Seed eq. 7-11 (Desai, Ostrowski, Kumar 2001); docs/equations.md section 4.
 //
 // Each law asks z' = p for its outputs z, with p_i = k_i (z_d,i - z_i): every
 // error then decays as e0 exp(-k t). That is a linear 2x2 system in the
@@ -21,7 +21,7 @@
 
 namespace lcform::controllers {
 
-/// When and how a law degrades (equations.md section 4, "Singularities").
+/// When and how a law degrades (docs/equations.md section 4, "Singularities").
 /// Below any threshold the step is solved by damped least squares on the
 /// normalised system and the command is bounded; the result is flagged.
 struct SingularityGuard {

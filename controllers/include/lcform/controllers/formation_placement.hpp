@@ -1,5 +1,5 @@
 // Where a follower stands when its formation set-points hold exactly: the
-// inverse of the formation outputs of equations.md section 3 (and its
+// inverse of the formation outputs of docs/equations.md section 3 (and its
 // "Geometry of the set-points" paragraph in section 4).
 //
 // Used to place followers at the start of a run and by the tests. The

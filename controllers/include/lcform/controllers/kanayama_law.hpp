@@ -1,5 +1,5 @@
 // Kanayama's tracking law for a unicycle, as a pure templated function.
-// Seed eq. 2-4 (Kanayama et al. 1990); equations.md section 2.
+// Seed eq. 2-4 (Kanayama et al. 1990); docs/equations.md section 2.
 //
 // Everything here is a free function of its arguments: no state, no
 // allocation, no exceptions. The scalar T may be double or ceres::Jet, so the
@@ -76,7 +76,7 @@ KanayamaCommand_<T> kanayama_command(const Pose_<T>& pose, const Pose_<T>& ref_p
 
 /// Kanayama's Lyapunov function V = (e1^2 + e2^2)/2 + (1 - cos e3)/k2 [m^2].
 /// Along a feasible reference, V' = -k1 e1^2 - (v_r k3 / k2) sin^2 e3 <= 0
-/// (equations.md section 2), so V never grows while v_r > 0.
+/// (docs/equations.md section 2), so V never grows while v_r > 0.
 template <class T>
 T kanayama_lyapunov(const KanayamaError_<T>& e, double k2) {
   using std::cos;

@@ -1,5 +1,5 @@
 // The singularity options shared by the formation strategies, declared once
-// (equations.md section 4, "Singularities"); see SingularityGuard in
+// (docs/equations.md section 4, "Singularities"); see SingularityGuard in
 // formation_laws.hpp for what each one does.
 #pragma once
 

@@ -1,5 +1,5 @@
 // 2x2 linear solves and a command bound used by the formation laws
-// (equations.md section 4, "Singularities": detect, then degrade safely).
+// (docs/equations.md section 4, "Singularities": detect, then degrade safely).
 //
 // The laws solve a normalised system A x = c with unit-free rows, so that one
 // threshold on det A and one damping lambda mean the same at every l and d.

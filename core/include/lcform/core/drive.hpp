@@ -1,5 +1,5 @@
 // Differential drive: wheel speeds and the limits of a real robot
-// (equations.md section 1: v_right = v + r omega, v_left = v - r omega,
+// (docs/equations.md section 1: v_right = v + r omega, v_left = v - r omega,
 // with wheel separation 2r).
 //
 // Limits are applied in a fixed order, each step, right after the robot's law:

@@ -12,7 +12,7 @@ struct RobotSpec {
   std::string name;
   Pose initial_pose;               // [m, m, rad]
   double radius = 0.05;            // footprint disc radius [m]
-  double head_offset = 0.05;       // d: centre to head point [m] (equations.md 1)
+  double head_offset = 0.05;       // d: centre to head point [m] (docs/equations.md 1)
   double wheel_separation = 0.1;   // 2r: distance between the wheels [m]
   DriveLimits limits;
 

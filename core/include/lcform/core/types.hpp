@@ -1,6 +1,6 @@
 // Basic value types of lcform: poses, twists, points and angle wrapping.
 // Units: metres, seconds, radians. Templated on the scalar so the same code
-// runs on double and on ceres::Jet (equations.md section 1).
+// runs on double and on ceres::Jet (docs/equations.md section 1).
 #pragma once
 
 #include <cmath>
@@ -73,7 +73,7 @@ inline double wrap_angle(double angle) {
   return wrapped;
 }
 
-/// Head point of a robot, a distance d ahead of its centre (equations.md 1).
+/// Head point of a robot, a distance d ahead of its centre (docs/equations.md 1).
 template <class T>
 void head_point(const Pose_<T>& pose, const T& d, T* hx, T* hy) {
   using std::cos;

@@ -1,4 +1,4 @@
-// The unicycle model and its two integrators (equations.md section 1, seed eq. 1).
+// The unicycle model and its two integrators (docs/equations.md section 1, seed eq. 1).
 // The command is held constant over a step (zero-order hold, as a real
 // controller sends it); `integrate_exact` is the exact arc of that held
 // command, `integrate_rk4` the classical fourth-order Runge-Kutta step.

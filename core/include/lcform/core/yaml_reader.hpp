@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -90,6 +91,10 @@ class YamlReader {
   explicit YamlReader(std::string file, std::set<std::string> overridden = {})
       : file_(std::move(file)), overridden_(std::move(overridden)) {}
 
+  /// Where an overridden key came from, when not --set: the --params file
+  /// that set it, so that an issue under it names that file.
+  void set_override_source(const std::string& path, const std::string& source) { sources_[path] = source; }
+
   /// An issue at `key` (naming the file, or the --set that set the key), not recorded.
   ScenarioIssue issue(const std::string& key, ErrorKind kind, const std::string& reason,
                       const YAML::Node* at = nullptr) const;
@@ -137,9 +142,10 @@ class YamlReader {
   void set_robot_names(std::vector<std::string> names) { robot_names_ = std::move(names); }
 
  private:
-  std::string file_for(const std::string& key) const;
+  std::string file_for(const std::string& key, ErrorKind kind) const;
   std::string file_;
   std::set<std::string> overridden_;
+  std::map<std::string, std::string> sources_;  // override path -> --params file (absent: --set)
   std::vector<ScenarioIssue> issues_;
   std::vector<std::string> robot_names_;
 };

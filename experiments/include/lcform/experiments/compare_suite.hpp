@@ -23,6 +23,7 @@ struct MethodSpec {
   std::string reference_type;        // registered reference generator
   /// The generator's options as given, in file order: (name, YAML text).
   std::vector<std::pair<std::string, std::string>> reference_options;
+  std::string params;                // its `params:` file, resolved (empty: none); its keys lead `sets`
   std::vector<Override> sets;        // applied to each of its scenarios after the family's world
 };
 

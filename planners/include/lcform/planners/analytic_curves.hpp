@@ -2,7 +2,7 @@
 // circle and a figure eight (Gerono lemniscate), each with pose, v_r and omega_r as functions of time.
 //
 // No paper equation: these are the "feasible unicycle references" that
-// equations.md section 2 asks of the leader's reference (x_r' = v_r cos theta_r,
+// docs/equations.md section 2 asks of the leader's reference (x_r' = v_r cos theta_r,
 // y_r' = v_r sin theta_r, theta_r' = omega_r hold exactly). Each starts at
 // the given start pose at t = 0. Pure functions, templated on the scalar.
 // Units: metres, seconds, radians.

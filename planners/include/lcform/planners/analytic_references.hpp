@@ -1,5 +1,5 @@
 // Reference generators "line", "circle", "figure_eight" and "waypoints": closed-form unicycle motions
-// for tracking without obstacles (no paper equation; the feasible references of equations.md section 2).
+// for tracking without obstacles (no paper equation; the feasible references of docs/equations.md section 2).
 //
 // Thin shells over analytic_curves.hpp and rounded_path.hpp: they hold the
 // options and the start pose, and evaluate the curve at the time t given to

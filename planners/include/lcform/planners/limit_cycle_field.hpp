@@ -1,5 +1,5 @@
 // Pure math of the limit-cycle method: the field, its Jacobian and curvature,
-// the R-G line, the direction rule and the segment test (equations.md section 5; seed eq. 12-17).
+// the R-G line, the direction rule and the segment test (docs/equations.md section 5; seed eq. 12-17).
 //
 // Everything here is a free function without state, so that each piece is
 // tested alone; LimitCycleGenerator is only the shell that holds options and
@@ -45,7 +45,7 @@ FieldVec<T> limit_cycle_field(const T& x, const T& y, double s, const T& r_v) {
   return {s * y + x * q, -s * x + y * q};
 }
 
-/// Jacobian of limit_cycle_field at (x, y) (equations.md section 5).
+/// Jacobian of limit_cycle_field at (x, y) (docs/equations.md section 5).
 template <class T>
 FieldJacobian<T> limit_cycle_jacobian(const T& x, const T& y, double s, const T& r_v) {
   const T q = r_v * r_v - x * x - y * y;
@@ -92,7 +92,7 @@ inline Vec2 rk4_unit_field_step(Vec2 p, Vec2 q, double s, double r_v, double dis
   return p + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
-/// Line a x + b y + c = 0 through R and G, oriented from R to G (equations.md 5.1).
+/// Line a x + b y + c = 0 through R and G, oriented from R to G (docs/equations.md 5.1).
 struct Line {
   double a = 0.0;
   double b = 0.0;
@@ -127,7 +127,7 @@ inline double distance_to_segment(Vec2 r, Vec2 g, Vec2 q) {
   return norm(q - (r + t * d));
 }
 
-/// Segment test of equations.md 5.2: the segment R-G enters the open disc of
+/// Segment test of docs/equations.md 5.2: the segment R-G enters the open disc of
 /// radius `radius` about q. Touching it (distance exactly `radius`) does not
 /// count: a path tangent to the r_v circle still keeps the safety distance.
 inline bool segment_enters_circle(Vec2 r, Vec2 g, Vec2 q, double radius) {

@@ -1,5 +1,5 @@
 // The leader's reference of the paper: a virtual unicycle that heads for the
-// target and goes round disturbing obstacles on their limit cycle (equations.md section 5; seed eq. 12-17).
+// target and goes round disturbing obstacles on their limit cycle (docs/equations.md section 5; seed eq. 12-17).
 //
 // A thin shell over limit_cycle_field.hpp: it holds the options and the state
 // (reference point, active obstacle, frozen direction s, released obstacles).

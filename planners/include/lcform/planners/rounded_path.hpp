@@ -2,7 +2,7 @@
 // sampled by arc length: the path of the "waypoints" reference.
 //
 // No paper equation: a feasible unicycle path with bounded curvature
-// (|kappa| <= 1 / turn_radius) for tracking tests (equations.md section 2
+// (|kappa| <= 1 / turn_radius) for tracking tests (docs/equations.md section 2
 // asks the reference to be a feasible unicycle motion). Each piece is a line
 // (curvature 0) or an arc (curvature +-1/turn_radius), both written as
 // heading(u) = heading0 + curvature u, so one formula samples both.

@@ -24,7 +24,7 @@ namespace lcform::tuning {
 /// the user's `cost.scales`), so that the weights mean what they say: at the
 /// initial gains, term t contributes w_t to the normalised training cost.
 enum class CostTerm {
-  tracking,           // leader's position error e1, e2 [m] (equations.md section 2)
+  tracking,           // leader's position error e1, e2 [m] (docs/equations.md section 2)
   formation,          // every constraint's error: l [m], psi [rad] times the pair's l_d [m]
   effort,             // wheel speeds of the applied commands [m/s]
   limit_violation,    // commanded wheel speed, |v|, r |omega| above their limits [m/s]
