@@ -21,3 +21,7 @@ add_subdirectory(install)   # installs lcform and builds a plugin against the in
 if(LCFORM_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# No tracked file names a path outside the repository.
+add_test(NAME Repository.NamesNoPathOutsideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repo/names_no_outside_path.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(Repository.NamesNoPathOutsideIt PROPERTIES SKIP_RETURN_CODE 77)
