@@ -19,6 +19,7 @@ PACKAGES=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libgtest-dev libbenchmark-dev libstb-dev
   python3-matplotlib python3-numpy python3-scipy ffmpeg ompl-demos
+  pybind11-dev python3-dev python3-pytest python3-pandas
   clang libclang-rt-14-dev
 )
 BUILD_DIR=${LCFORM_BUILD_DIR:-build}
@@ -48,7 +49,7 @@ install_packages() {
 
 build() {
   echo "== building in $BUILD_DIR ($JOBS jobs)"
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
@@ -59,7 +60,7 @@ build() {
 # std::function (the sanitizers' instrumentation hides the initialisation).
 sanitized_tests() {
   echo "== building with AddressSanitizer + UndefinedBehaviorSanitizer in $ASAN_DIR ($JOBS jobs)"
-  cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=None -DLCFORM_BUILD_BENCHMARKS=OFF \
+  cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=None -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF \
     -DCMAKE_CXX_FLAGS="-O1 -g1 $SANITIZERS -Wno-maybe-uninitialized" >/dev/null
   cmake --build "$ASAN_DIR" -j "$JOBS"
   echo "== running the test suite under the sanitizers"
@@ -83,7 +84,7 @@ fuzz() {
   [ "$each" -lt 1 ] && each=1
   echo "== building the fuzzers in $FUZZ_DIR (clang, $JOBS jobs)"
   cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ -DLCFORM_BUILD_FUZZERS=ON \
-    -DLCFORM_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
+    -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
   cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${FUZZ_TARGETS[@]}"
   mkdir -p "$FUZZ_DIR/crashes"
   for target in "${FUZZ_TARGETS[@]}"; do

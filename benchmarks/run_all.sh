@@ -37,3 +37,7 @@ if [[ "${SKIP_THROUGHPUT:-0}" != 1 ]]; then
   done
 fi
 python3 "$here/summarize.py" "$tmp/bench.json" "$tmp/throughput.txt" "$out"
+# The Python module's costs (issue 14), where the build has it: printed, not merged.
+if [[ -d "$build/python/lcform" ]]; then
+  PYTHONPATH="$build/python" /usr/bin/python3 "$here/bench_python.py" || echo "bench_python.py: a Python run took more than 1.2 times the C++ run"
+fi

@@ -47,3 +47,6 @@ list(GET OMPL_LIBRARIES 0 lcform_libompl)
 target_link_options(lcform PRIVATE "LINKER:--push-state,--no-as-needed" $<TARGET_FILE:fcl> ${lcform_libompl}
                     "LINKER:--pop-state")
 set_target_properties(lcform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python module `lcform` (experiments/python), on top of everything else.
+add_subdirectory(python)

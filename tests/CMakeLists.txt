@@ -25,3 +25,13 @@ endif()
 # No tracked file names a path outside the repository.
 add_test(NAME Repository.NamesNoPathOutsideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repo/names_no_outside_path.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Repository.NamesNoPathOutsideIt PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Python API's tests (tests/python, pytest), where the module is built
+# (LCFORM_WITH_PYTHON; the sanitizer and fuzz builds leave it out).
+if(TARGET _lcform)
+  add_test(NAME python_api
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(python_api PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LCFORM_PROGRAM=$<TARGET_FILE:lcform>;PYTHONDONTWRITEBYTECODE=1")
+endif()

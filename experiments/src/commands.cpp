@@ -20,12 +20,10 @@
 
 namespace lcform::experiments {
 
-namespace {
-
 /// --params FILE first, then every --set: a --set wins over the file.
-LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
-                         const std::string& params, std::vector<ScenarioIssue>* warnings,
-                         double max_output_bytes = 4e9) {
+LoadOptions scenario_load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                                  const std::string& params, std::vector<ScenarioIssue>* warnings,
+                                  double max_output_bytes) {
   LoadOptions o;
   if (!params.empty()) o.overrides = load_params_file(params);
   for (const std::string& s : sets) o.overrides.push_back(parse_override(s));
@@ -34,6 +32,8 @@ LoadOptions load_options(const std::vector<std::string>& sets, std::optional<std
   o.max_output_bytes = max_output_bytes;
   return o;
 }
+
+namespace {
 
 void print_issues(const ScenarioError& e, std::ostream& err) {
   for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
@@ -94,7 +94,7 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   std::vector<ScenarioIssue> warnings;
   try {
     scenario = load_scenario_file(args.scenario, strategies(),
-                                  load_options(args.sets, args.seed, args.params, &warnings, args.max_output_bytes));
+                                  scenario_load_options(args.sets, args.seed, args.params, &warnings, args.max_output_bytes));
   } catch (const ScenarioError& e) {
     print_issues(e, err);
     err << "nothing was run or written\n";
@@ -174,41 +174,48 @@ FileKind file_kind(const std::string& file) {
 
 }  // namespace
 
+ValidatedFile validate_file(const std::string& file, const std::vector<std::string>& sets, const std::string& params,
+                            std::vector<ScenarioIssue>* warnings) {
+  std::ostringstream text;
+  switch (file_kind(file)) {
+    case FileKind::suite: {
+      SuiteLoadOptions options;
+      for (const std::string& s : sets) options.overrides.push_back(parse_override(s));
+      const Suite suite = load_suite_file(file, strategies(), options);
+      text << file << ": valid suite '" << suite.name << "' (" << suite.methods.size() << " methods, "
+           << suite.families.size() << " families)";
+      return {"suite", suite.name, text.str()};
+    }
+    case FileKind::tuning: {
+      std::vector<Override> overrides;
+      for (const std::string& s : sets) overrides.push_back(parse_override(s));
+      const tuning::TuningSpec spec = tuning::load_tuning_file(file, overrides);
+      const tuning::TuningProblem problem = tuning::build_problem(
+          spec, strategies(), params.empty() ? std::vector<Override>{} : load_params_file(params));
+      text << file << ": valid tuning file '" << spec.name << "' (" << problem.parameters.size() << " parameters)";
+      return {"tuning", spec.name, text.str()};
+    }
+    case FileKind::scenario:
+      break;
+  }
+  const Scenario s = load_scenario_file(file, strategies(), scenario_load_options(sets, std::nullopt, params, warnings));
+  text << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, " << s.world.obstacles.size()
+       << " obstacles, reference " << s.reference.type << ")";
+  return {"scenario", s.name, text.str()};
+}
+
 int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,
                      const std::string& params) {
+  std::vector<ScenarioIssue> warnings;
   try {
-    switch (file_kind(file)) {
-      case FileKind::suite: {
-        SuiteLoadOptions options;
-        for (const std::string& s : sets) options.overrides.push_back(parse_override(s));
-        const Suite suite = load_suite_file(file, strategies(), options);
-        out << file << ": valid suite '" << suite.name << "' (" << suite.methods.size() << " methods, "
-            << suite.families.size() << " families)\n";
-        return 0;
-      }
-      case FileKind::tuning: {
-        std::vector<Override> overrides;
-        for (const std::string& s : sets) overrides.push_back(parse_override(s));
-        const tuning::TuningSpec spec = tuning::load_tuning_file(file, overrides);
-        const tuning::TuningProblem problem = tuning::build_problem(
-            spec, strategies(), params.empty() ? std::vector<Override>{} : load_params_file(params));
-        out << file << ": valid tuning file '" << spec.name << "' (" << problem.parameters.size() << " parameters)\n";
-        return 0;
-      }
-      case FileKind::scenario: {
-        std::vector<ScenarioIssue> warnings;
-        const Scenario s = load_scenario_file(file, strategies(), load_options(sets, std::nullopt, params, &warnings));
-        print_warnings(warnings, err);
-        out << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, "
-            << s.world.obstacles.size() << " obstacles, reference " << s.reference.type << ")\n";
-        return 0;
-      }
-    }
+    const ValidatedFile valid = validate_file(file, sets, params, &warnings);
+    print_warnings(warnings, err);
+    out << valid.text << "\n";
+    return 0;
   } catch (const ScenarioError& e) {
     print_issues(e, err);
     return 2;
   }
-  return 2;
 }
 
 int plot_command(const std::string& run_dir, std::ostream& out, std::ostream& err, const std::string& format) {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/scenario_io.hpp"
+
 namespace lcform::experiments {
 
 struct RunArgs {
@@ -35,6 +37,26 @@ std::optional<double> parse_size(const std::string& text);
 /// false when either is malformed.
 bool parse_run_options(const std::optional<std::string>& seed, const std::optional<std::string>& max_output,
                        RunArgs* args, std::ostream& err);
+
+/// The loader's options of a command: the overrides of --params FILE first,
+/// then every --set (a --set wins over the file), the seed, the output cap.
+/// Throws ScenarioError for a malformed --set or a bad --params file.
+LoadOptions scenario_load_options(const std::vector<std::string>& sets, std::optional<std::uint64_t> seed,
+                                  const std::string& params, std::vector<ScenarioIssue>* warnings,
+                                  double max_output_bytes = 4e9);
+
+/// What `lcform validate` found valid: the kind of file ("scenario", "suite"
+/// or "tuning"), its name and the line it prints.
+struct ValidatedFile {
+  std::string kind;
+  std::string name;
+  std::string text;
+};
+
+/// `lcform validate` without the printing: reads `file` as the kind its keys
+/// say and checks it whole. Throws ScenarioError with every problem.
+ValidatedFile validate_file(const std::string& file, const std::vector<std::string>& sets, const std::string& params,
+                            std::vector<ScenarioIssue>* warnings);
 
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
 int validate_command(const std::string& file, const std::vector<std::string>& sets, std::ostream& out, std::ostream& err,

@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""The Python API's cost (issue 14), in one run of one process:
+
+1. the paper's run from Python, ``lcform.run(paper.yaml)`` (load the file,
+   simulate, the Run object; no output), against the same run in C++ alone
+   (``_lcform.time_cpp_run``: load_scenario_file + simulate, the GIL
+   released), interleaved, median of REPEAT each; goal: ratio <= 1.2;
+2. a formation law in Python (tests/python/lpsi_law.py, the l-psi law) in
+   place of the built-in one for robot 2 of the paper's run: the extra time
+   per step, (t_python - t_builtin) / steps;
+3. reading the columns: ``run.trajectory`` etc. (one gather per column).
+
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--repeat 21] [--json out.json]
+"""
+
+import argparse
+import json
+import pathlib
+import statistics
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+
+import lcform  # noqa: E402
+from lcform import _lcform  # noqa: E402
+from lpsi_law import PythonSeparationBearing  # noqa: E402
+
+
+def timed(fn):
+    start = time.perf_counter()
+    value = fn()
+    return time.perf_counter() - start, value
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--repeat", type=int, default=21)
+    parser.add_argument("--json", help="write the figures here too")
+    args = parser.parse_args()
+    paper = str(ROOT / "experiments" / "scenarios" / "paper.yaml")
+    graph = str(ROOT / "examples" / "python" / "paper_graph.yaml")
+    lcform.register("bench_py_lpsi", PythonSeparationBearing)
+
+    lcform.run(paper)  # warm up both paths (caches, the registry)
+    _lcform.time_cpp_run(paper, 1)
+    py_times, cpp_times = [], []
+    for _ in range(args.repeat):
+        py_times.append(timed(lambda: lcform.run(paper))[0])
+        cpp_times.append(_lcform.time_cpp_run(paper, 1)[0])
+    py, cpp = statistics.median(py_times), statistics.median(cpp_times)
+
+    builtin_times, python_times, steps = [], [], 0
+    for _ in range(max(5, args.repeat // 3)):
+        t, run = timed(lambda: lcform.run(graph))
+        builtin_times.append(t)
+        t, run_py = timed(lambda: lcform.run(graph, set={"formation.followers[r2].law.type": "bench_py_lpsi"}))
+        python_times.append(t)
+        assert run_py.trajectory_hash == run.trajectory_hash
+        steps = len(run.leader["t"])
+    law = (statistics.median(python_times) - statistics.median(builtin_times)) / steps
+
+    run = lcform.run(paper)
+    columns = timed(lambda: (run.trajectory, run.leader, run.formation))[0]
+
+    out = {
+        "paper_run_python_s": py, "paper_run_cpp_s": cpp, "ratio": py / cpp,
+        "python_formation_law_per_step_s": law, "steps": steps,
+        "columns_s": columns, "rows": len(run.trajectory["t"]) + len(run.leader["t"]) + len(run.formation["t"]),
+    }
+    print(f"paper run (load + simulate, no output), median of {args.repeat}: Python {py * 1e3:.3f} ms, "
+          f"C++ {cpp * 1e3:.3f} ms, ratio {py / cpp:.3f} (goal <= 1.2)")
+    print(f"a formation law in Python (l-psi, robot 2): {law * 1e6:.2f} us per step more than the built-in law "
+          f"({steps} steps; same trajectory hash)")
+    print(f"the columns of the paper run ({out['rows']} rows in three tables): {columns * 1e3:.3f} ms")
+    if args.json:
+        pathlib.Path(args.json).write_text(json.dumps(out, indent=2) + "\n")
+    return 0 if py / cpp <= 1.2 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
