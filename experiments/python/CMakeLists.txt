@@ -25,7 +25,7 @@ if(NOT lcform_python_found)
 endif()
 
 # The module is a shared object: every library it links must be position
-# independent (also once they are shared libraries themselves).
+# independent (they are shared libraries by default; also when built static).
 foreach(lib lcform_core lcform_collision lcform_controllers lcform_planners lcform_tuning lcform_experiments)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
@@ -56,12 +56,26 @@ foreach(file ${LCFORM_PYTHON_FILES})
 endforeach()
 add_custom_target(lcform_python ALL DEPENDS ${lcform_python_copies} _lcform)
 
-# `cmake --install`: into the interpreter's package folder, its sysconfig
-# platlib (Debian's /usr/bin/python3: /usr/local/lib/python3.11/dist-packages,
-# the local administrator's, not dpkg's /usr/lib/python3/dist-packages; a
-# virtual environment's interpreter: its site-packages), or LCFORM_PYTHON_INSTALL_DIR.
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                OUTPUT_VARIABLE lcform_python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(LCFORM_PYTHON_INSTALL_DIR "${lcform_python_platlib}" CACHE PATH "Where cmake --install puts the lcform Python package")
-install(TARGETS _lcform LIBRARY DESTINATION ${LCFORM_PYTHON_INSTALL_DIR}/lcform COMPONENT python)
-install(FILES ${LCFORM_PYTHON_FILES} DESTINATION ${LCFORM_PYTHON_INSTALL_DIR}/lcform COMPONENT python)
+# `cmake --install`: into the interpreter's package folder under the install
+# prefix: lib/python3.X/dist-packages for Debian's /usr/bin/python3 (with the
+# default prefix /usr/local: /usr/local/lib/python3.11/dist-packages, on its
+# sys.path; not dpkg's /usr/lib/python3/dist-packages), lib/python3.X/site-packages
+# for other interpreters (a virtual environment's, with --prefix the
+# environment). Relative to the prefix, so `cmake --install --prefix P` keeps
+# everything under P. LCFORM_PYTHON_INSTALL_DIR chooses another folder.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                "import os, sysconfig; p = sysconfig.get_path('platlib'); print(os.path.basename(os.path.dirname(p)) + '/' + os.path.basename(p))"
+                OUTPUT_VARIABLE lcform_python_tail OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(LCFORM_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/${lcform_python_tail}" CACHE PATH
+    "Where cmake --install puts the lcform Python package (relative: under the install prefix)")
+if(IS_ABSOLUTE "${LCFORM_PYTHON_INSTALL_DIR}")
+  set(lcform_python_dest "${LCFORM_PYTHON_INSTALL_DIR}/lcform")
+  file(RELATIVE_PATH lcform_python_to_lib "${lcform_python_dest}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+else()
+  set(lcform_python_dest "${LCFORM_PYTHON_INSTALL_DIR}/lcform")
+  file(RELATIVE_PATH lcform_python_to_lib "/prefix/${lcform_python_dest}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+endif()
+# The installed module finds lcform's shared libraries from where it lies, whatever the prefix.
+set_target_properties(_lcform PROPERTIES INSTALL_RPATH "$ORIGIN/${lcform_python_to_lib}")
+install(TARGETS _lcform LIBRARY DESTINATION ${lcform_python_dest} COMPONENT python)
+install(FILES ${LCFORM_PYTHON_FILES} DESTINATION ${lcform_python_dest} COMPONENT python)

@@ -186,7 +186,8 @@ nlohmann::json plugins_json() {
 std::vector<std::string> plugins_used_by(const Scenario& scenario, const StrategyRegistry& registry) {
   std::vector<std::string> used;
   auto note = [&used](const auto* entry) {
-    if (entry == nullptr || entry->origin == kBuiltIn) return;
+    // A strategy registered from Python (origin "python:MODULE.CLASS") comes from no file to load.
+    if (entry == nullptr || entry->origin == kBuiltIn || entry->origin.rfind("python:", 0) == 0) return;
     for (const std::string& u : used)
       if (u == entry->origin) return;
     used.push_back(entry->origin);

@@ -65,6 +65,20 @@ endfunction()
 
 step("install" COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
+# The Python package (issue 14), where the build has it: installed under the
+# prefix, it imports from there (its libraries by its RPATH) and runs the
+# installed paper.yaml with the paper's trajectory hash.
+if(PYTHON)
+  if(IS_ABSOLUTE "${PYTHON_PACKAGE_DIR}")
+    message(FATAL_ERROR "LCFORM_PYTHON_INSTALL_DIR is absolute (${PYTHON_PACKAGE_DIR}): the install test would write outside its prefix")
+  endif()
+  step("import the installed lcform (Python)" COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${prefix}/${PYTHON_PACKAGE_DIR}"
+       "${PYTHON}" -c "import lcform\nprint(lcform.__file__)\nprint(lcform.run('${prefix}/share/lcform/scenarios/paper.yaml').trajectory_hash)"
+       OUT_VAR python_out)
+  expect_contains("the installed Python package" "${python_out}" "${prefix}/${PYTHON_PACKAGE_DIR}/lcform/__init__.py")
+  expect_contains("the installed Python package's run" "${python_out}" "399c41f8a6984bfe")
+endif()
+
 file(COPY "${PROJECT_TEMPLATE}/" DESTINATION "${project}")
 set(configure ${CMAKE_COMMAND} -S "${project}" -B "${project}/build" "-DCMAKE_PREFIX_PATH=${prefix}"
               "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}")

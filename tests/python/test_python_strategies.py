@@ -61,6 +61,8 @@ def test_the_python_law_gives_the_built_in_run_bit_for_bit(graph):
     assert python.status == "reached"
     assert python.trajectory_hash == built_in.trajectory_hash
     assert (python.formation["value"] == built_in.formation["value"]).all()
+    # A Python strategy comes from no plugin file: the resolved scenario lists none.
+    assert "plugins:" not in python.resolved_yaml and "py_lpsi" in python.resolved_yaml
 
 
 def test_its_options_are_checked_like_a_built_in_ones(graph):

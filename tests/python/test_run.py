@@ -149,3 +149,18 @@ def test_the_interpreter_lock_is_released_while_the_simulator_runs(paper):
         thread.join()
     assert run.status == "reached"
     assert inside[0] > 1000, inside[0]
+
+
+def test_plugins_are_loaded_as_by_the_cli(paper):
+    import os
+    plugin = os.environ.get("LCFORM_TRACKER_PLUGIN")
+    if not plugin:
+        pytest.skip("LCFORM_TRACKER_PLUGIN not set (ctest sets it)")
+    # tests/plugins/tracker_plugin.cpp: Kanayama's law under another name.
+    run = lcform.run(paper, set={"leader.tracking.type": "kanayama_plugin"}, plugins=[plugin])
+    assert run.trajectory_hash == PAPER_HASH
+    entry = lcform.strategies()["tracking"]["kanayama_plugin"]
+    assert entry["origin"] == os.path.realpath(plugin) and entry["exact_derivatives"]
+    assert "plugins:" in run.resolved_yaml and os.path.realpath(plugin) in run.resolved_yaml
+    with pytest.raises(ValueError):
+        lcform.run(paper, plugins=[str(paper)])  # not a shared library

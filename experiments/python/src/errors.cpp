@@ -90,6 +90,9 @@ RunScope::~RunScope() { --runs_in_flight(); }
 
 void load_plugins(const std::vector<std::string>& paths) {
 #ifdef LCFORM_PYTHON_HAS_PLUGINS
+  // Loading writes the registry that every run reads (plugins.hpp).
+  if (!paths.empty() && runs_in_flight().load() > 0)
+    throw std::runtime_error("plugins=: not while a run, compare or tune is in progress");
   for (const std::string& path : paths) {
     try {
       experiments::load_plugin(path);
