@@ -48,5 +48,31 @@ target_link_options(lcform PRIVATE "LINKER:--push-state,--no-as-needed" $<TARGET
                     "LINKER:--pop-state")
 set_target_properties(lcform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# `lcform compare --mpi` (src/compare/mpi_runner.cpp): LCFORM_WITH_MPI is AUTO
+# (built in when MPI's C bindings are found; Debian: libopenmpi-dev), ON (MPI
+# required) or OFF (never; the sanitizer build).
+set(LCFORM_WITH_MPI AUTO CACHE STRING "lcform compare --mpi: AUTO (when MPI is found), ON or OFF")
+set_property(CACHE LCFORM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+set(lcform_mpi OFF)
+if(NOT LCFORM_WITH_MPI STREQUAL "OFF")
+  # FindMPI looks for the C bindings only with C enabled (the project itself is C++).
+  include(CheckLanguage)
+  check_language(C)
+  if(CMAKE_C_COMPILER)
+    enable_language(C)
+    find_package(MPI COMPONENTS C QUIET)
+  endif()
+  if(MPI_C_FOUND)
+    set(lcform_mpi ON)
+  elseif(LCFORM_WITH_MPI STREQUAL "ON")
+    message(FATAL_ERROR "LCFORM_WITH_MPI is ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+endif()
+if(lcform_mpi)
+  target_link_libraries(lcform_experiments PRIVATE MPI::MPI_C)
+  target_compile_definitions(lcform_experiments PUBLIC LCFORM_WITH_MPI=1)
+endif()
+message(STATUS "lcform compare --mpi: ${lcform_mpi} (LCFORM_WITH_MPI=${LCFORM_WITH_MPI})")
+
 # The Python module `lcform` (experiments/python), on top of everything else.
 add_subdirectory(python)

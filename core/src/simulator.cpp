@@ -597,6 +597,12 @@ RunStatus BasicSimulator<T>::run(std::span<BasicStepObserver<T>* const> observer
     compute_controls();
     const auto t1 = Clock::now();
     conclude_step();
+    if (t1 >= deadline_ && status_ == RunStatus::running) {
+      // The wall-clock limit (set_deadline): this frame is the last.
+      status_ = end_without_collision_ = RunStatus::timeout;
+      end_reason_ = "wall-clock limit";
+      stopped_by_deadline_ = true;
+    }
     for (BasicStepObserver<T>* o : observers) o->on_step(*this, frame_);
     double seconds = std::chrono::duration<double>(t1 - t0).count();
     if (status_ == RunStatus::running) {

@@ -9,6 +9,7 @@ class App;
 namespace lcform::experiments {
 
 void add_compare_command(CLI::App& app, int* exit_code);
+void add_merge_command(CLI::App& app, int* exit_code);
 void add_tune_command(CLI::App& app, int* exit_code);
 void add_animate_command(CLI::App& app, int* exit_code);
 /// --plugin and --allow-plugins on run, validate, compare, tune, list, plot and animate,

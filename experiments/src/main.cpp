@@ -65,6 +65,7 @@ int lcform_main(int argc, char** argv) {
 
   int hook_exit_code = 0;
   add_compare_command(app, &hook_exit_code);
+  add_merge_command(app, &hook_exit_code);
   add_tune_command(app, &hook_exit_code);
   add_animate_command(app, &hook_exit_code);
   add_plugin_options(app);

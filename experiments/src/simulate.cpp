@@ -20,10 +20,12 @@ std::string trajectory_hash(const Recorder& recorder) {
   return hash.hex();
 }
 
-RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry) {
+RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry,
+                   std::optional<std::chrono::steady_clock::time_point> deadline) {
   RunResult run;
   run.simulator = std::make_unique<Simulator>(scenario, registry);
   Simulator& sim = *run.simulator;
+  if (deadline) sim.set_deadline(*deadline);
   const collision::CollisionWorld world(scenario.world);
   collision::SafetyMonitor monitor(world, scenario);
   sim.set_safety_probe(&monitor);

@@ -131,6 +131,11 @@ void write_run(std::ostream& out, const EpisodeResult& e) {
 
 std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
   std::ostringstream out;
+  write_benchmark_log(out, suite, results);
+  return out.str();
+}
+
+void write_benchmark_log(std::ostream& out, const Suite& suite, const SuiteResults& results) {
   // world_invalid episodes are no runs of any planner: they are left out.
   std::size_t runs_per_method = 0;
   for (const EpisodeResult& e : results.episodes) runs_per_method += (e.method == 0 && !e.world_invalid) ? 1 : 0;
@@ -189,7 +194,6 @@ std::string benchmark_log(const Suite& suite, const SuiteResults& results) {
       if (e.method == static_cast<int>(i) && !e.world_invalid) write_run(out, e);
     out << ".\n";
   }
-  return out.str();
 }
 
 }  // namespace lcform::experiments

@@ -10,6 +10,10 @@
 #include <memory>
 
 #include "../cli_hooks.hpp"
+#include "mpi_runner.hpp"
+#include "shards.hpp"
+#include "suite_json.hpp"
+#include "suite_run.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/output_folder.hpp"
@@ -31,6 +35,9 @@ struct CompareArgs {
   bool quiet = false;
   std::string format = "png";             // png, pdf or svg
   std::string episode;                    // METHOD/FAMILY/SEED_INDEX: rerun one episode into a run folder
+  std::string shard;                      // K/N: the K-th of N slices (shards.hpp)
+  bool resume = false;                    // continue a killed run from its journal
+  bool mpi = false;                       // spread the episodes over the ranks of mpirun
 };
 
 /// The caps of the options (README "Caps").
@@ -118,6 +125,102 @@ int episode_command_run(const CompareArgs& args, const Suite& suite) {
   return run.summary.status == RunStatus::reached || run.summary.status == RunStatus::completed ? 0 : 3;
 }
 
+/// The suite the command line names, changed as it says: 0, or 2 with the errors printed.
+int load_compare_suite(const CompareArgs& args, Suite* suite, std::ostream& err) {
+  try {
+    SuiteLoadOptions options;
+    for (const std::string& s : args.sets) options.overrides.push_back(parse_override(s));
+    for (const std::string& s : args.scenario_sets) options.scenario_overrides.push_back(parse_override(s));
+    options.seeds = static_cast<int>(args.seeds);
+    *suite = load_suite_file(args.suite, strategies(), options);
+  } catch (const ScenarioError& e) {
+    for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
+    err << "nothing was run or written\n";
+    return 2;
+  }
+  return 0;
+}
+
+/// --out, --shard, --resume and the figures: 0, or 2 with the error printed.
+int suite_run_options(const CompareArgs& args, const Suite& suite, detail::SuiteRunOptions* options, std::ostream& err) {
+  if (!args.shard.empty() && !detail::parse_shard(args.shard, &options->shard)) {
+    err << "error: --shard " << args.shard << ": expected K/N, 1 <= K <= N (N at most 100000)\n"
+        << "nothing was run or written\n";
+    return 2;
+  }
+  options->out = !args.out.empty() ? args.out
+                 : options->shard.whole() ? "out/" + suite.name
+                                          : detail::default_shard_folder(suite, options->shard);
+  options->resume = args.resume;
+  options->figures = args.figures;
+  options->format = args.format;
+  options->quiet = args.quiet;
+  return 0;
+}
+
+/// `mpirun -np N lcform compare SUITE --mpi`: every rank loads the suite
+/// and runs episodes; rank 0 hands them out as ranks ask (mpi_runner.hpp),
+/// journals what comes back and writes the outputs. Exit codes as without
+/// --mpi, on rank 0 (the other ranks end with 0, or with rank 0's refusal).
+int mpi_compare_command(const CompareArgs& args) {
+  if (!detail::mpi_built_in()) {
+    std::cerr << "error: --mpi: this lcform was built without MPI (it is built in when CMake finds MPI: "
+                 "apt-get install libopenmpi-dev openmpi-bin, then configure with -DLCFORM_WITH_MPI=ON)\n"
+                 "nothing was run or written\n";
+    return 2;
+  }
+  if (args.jobs > 1) {
+    std::cerr << "error: --mpi runs one episode at a time on each rank: start one rank per core (mpirun -np N) "
+                 "instead of --jobs\nnothing was run or written\n";
+    return 2;
+  }
+  detail::MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  Suite suite;
+  // Rank 0 speaks for the command; another rank only when it alone fails.
+  std::ostringstream quiet;
+  int code = load_compare_suite(args, &suite, root ? std::cerr : quiet);
+  if (const int any = mpi.agree(code); any != 0) {
+    if (!root && code != 0) std::cerr << "rank " << mpi.rank() << " (" << mpi.host() << "): " << quiet.str();
+    return root ? any : 0;
+  }
+  // Every rank must run the same suite with the same lcform.
+  const std::string mine = detail::suite_hash(suite) + " " + detail::lcform_build_version();
+  const std::string theirs = mpi.broadcast(mine);
+  if (mine != theirs) {
+    std::cerr << "error: rank " << mpi.rank() << " (" << mpi.host() << ") has suite and lcform " << mine
+              << ", rank 0 has " << theirs << ": every rank must see the same files and run the same build\n";
+    code = 2;
+  }
+  if (const int any = mpi.agree(code); any != 0) {
+    if (root && code == 0) std::cerr << "error: another rank has another suite or build\nnothing was run or written\n";
+    return root ? any : 0;
+  }
+  // Rank 0 takes over the journal (or starts one) and works out what is left.
+  std::unique_ptr<detail::SuiteRun> run;
+  if (root) {
+    detail::SuiteRunOptions options;
+    code = suite_run_options(args, suite, &options, std::cerr);
+    if (code == 0) {
+      run = std::make_unique<detail::SuiteRun>(suite, strategies(), options);
+      code = run->prepare(std::cerr);
+    }
+  }
+  if (const int any = mpi.agree(code); any != 0) return root ? any : 0;
+  if (!root) {
+    detail::mpi_work(mpi, suite, strategies());
+    return 0;
+  }
+  try {
+    detail::mpi_collect(mpi, *run, strategies());
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    run->report_kept(std::cerr);
+    mpi.abort(1);
+  }
+  return run->finish(std::cout, std::cerr, mpi.size());
+}
+
 int compare_command(const CompareArgs& args) {
   if (args.jobs_given && (args.jobs < 0 || args.jobs > kMaxJobs)) {
     std::cerr << "error: --jobs: must be 0 (every core) to " << kMaxJobs << ", got " << args.jobs
@@ -129,47 +232,28 @@ int compare_command(const CompareArgs& args) {
               << "\nnothing was run or written\n";
     return 2;
   }
+  if (!args.episode.empty() && (!args.shard.empty() || args.resume || args.mpi)) {
+    std::cerr << "error: --episode reruns one episode: it takes neither --shard, --resume nor --mpi\n"
+              << "nothing was run or written\n";
+    return 2;
+  }
+  if (args.mpi) return mpi_compare_command(args);
   Suite suite;
-  try {
-    SuiteLoadOptions options;
-    for (const std::string& s : args.sets) options.overrides.push_back(parse_override(s));
-    for (const std::string& s : args.scenario_sets) options.scenario_overrides.push_back(parse_override(s));
-    options.seeds = static_cast<int>(args.seeds);
-    suite = load_suite_file(args.suite, strategies(), options);
-  } catch (const ScenarioError& e) {
-    for (const ScenarioIssue& issue : e.issues()) std::cerr << "error: " << issue.message() << "\n";
-    std::cerr << "nothing was run or written\n";
-    return 2;
-  }
+  if (const int code = load_compare_suite(args, &suite, std::cerr); code != 0) return code;
   if (!args.episode.empty()) return episode_command_run(args, suite);
-  const std::string dir = args.out.empty() ? "out/" + suite.name : args.out;
+  detail::SuiteRunOptions options;
+  if (const int code = suite_run_options(args, suite, &options, std::cerr); code != 0) return code;
+  detail::SuiteRun run(suite, strategies(), options);
+  if (const int refused = run.prepare(std::cerr); refused != 0) return refused;
+  const int jobs = detail::resolve_jobs(args.jobs >= 0 ? static_cast<int>(args.jobs) : suite.jobs, run.total());
   try {
-    check_output_destination(dir);
-  } catch (const OutputRefused& e) {
-    std::cerr << "error: " << e.what() << "\nnothing was run or written\n";
-    return 2;
-  }
-  const int jobs = args.jobs >= 0 ? static_cast<int>(args.jobs) : suite.jobs;
-  const SuiteResults results = run_suite(suite, strategies(), jobs, args.quiet ? ProgressCallback{} : stderr_progress(suite.name));
-  try {
-    write_compare(dir, suite, results, CompareWriteOptions{args.figures, args.format});
-  } catch (const OutputRefused& e) {
-    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
-    return 2;
+    run.run_threads(jobs);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\nnothing was written to " << dir << "\n";
+    std::cerr << "error: " << e.what() << "\n";
+    run.report_kept(std::cerr);
     return 1;
   }
-  if (!args.quiet) {
-    std::size_t reached = 0;
-    for (const EpisodeResult& e : results.episodes) reached += e.reached() ? 1 : 0;
-    std::cout << "suite " << suite.name << ": " << results.episodes.size() << " episodes (" << reached
-              << " reached the target) on " << results.jobs << " worker(s) in " << results.wall_time << " s\n"
-              << "  wrote " << dir << "/ (results.csv, formation_errors.csv, stats.csv, report.md, tables.tex, "
-                 "benchmark.log, paths/"
-              << (args.figures ? ", plots" : "") << ")\n";
-  }
-  return 0;
+  return run.finish(std::cout, std::cerr, jobs);
 }
 
 /// The families and their knobs, for `lcform compare --help`.
@@ -211,6 +295,13 @@ void add_compare_command(CLI::App& app, int* exit_code) {
   cmd->add_option("--episode", args->episode,
                   "Rerun one episode, METHOD/FAMILY/SEED_INDEX, into its own run folder (--out; default "
                   "out/<suite>-episodes/METHOD_FAMILY_SEED): CSV files, figures, scenario.resolved.yaml");
+  cmd->add_option("--shard", args->shard,
+                  "Run the K-th of N disjoint slices of the episodes, K/N (a job array's task); "
+                  "lcform merge joins the shards' folders (default out/<suite>-shard-K-of-N)");
+  cmd->add_flag("--resume", args->resume,
+                "Continue a killed run of the same command from its journal (the staging folder beside --out)");
+  cmd->add_flag("--mpi", args->mpi,
+                "Spread the episodes over the ranks of mpirun -np N (one thread each); rank 0 writes the outputs");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar and nothing printed on success");
   cmd->footer(families_help());
   cmd->callback([args, exit_code, cmd] {

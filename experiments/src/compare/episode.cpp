@@ -2,6 +2,7 @@
 // the base scenario, so it is checked exactly as a scenario file is) and the
 // figures taken from its run.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -54,6 +55,10 @@ std::vector<PathSample> sample_path(const Recorder& recorder, double every) {
 
 std::string EpisodeResult::status_text() const {
   return world_invalid ? std::string("world_invalid") : std::string(to_string(status));
+}
+
+bool EpisodeResult::wall_clock_limited() const {
+  return !world_invalid && status == RunStatus::timeout && reason == kWallClockLimit;
 }
 
 std::string episode_label(const Suite& suite, int family, int seed_index, const FamilyWorld& world) {
@@ -165,6 +170,7 @@ void take_run(const Suite& suite, const RunResult& run, EpisodeResult& e) {
 
 EpisodeResult run_episode(const Suite& suite, int method, int family, int seed_index, const FamilyWorld& world,
                           const StrategyRegistry& registry) {
+  const auto start = std::chrono::steady_clock::now();  // episode_timeout counts from here
   const FamilySpec& f = suite.families.at(static_cast<std::size_t>(family));
   EpisodeResult e;
   e.method = method;
@@ -186,7 +192,11 @@ EpisodeResult run_episode(const Suite& suite, int method, int family, int seed_i
     e.reason = err.what();
     return e;
   }
-  const RunResult run = simulate(scenario, registry);
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (suite.episode_timeout > 0.0)
+    deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(suite.episode_timeout));
+  const RunResult run = simulate(scenario, registry, deadline);
   take_run(suite, run, e);
   if (e.ran() && seed_index < suite.plot_seeds) e.path = sample_path(*run.recorder, suite.path_every);
   return e;

@@ -20,6 +20,8 @@ struct MetricColumn {
   bool timing;           // depends on the machine and on --jobs
   int decimals;          // in text tables
   std::optional<double> (*get)(const EpisodeResult&);
+  /// Stores a value read back from results.csv (merged shards, the journal).
+  void (*set)(EpisodeResult&, std::optional<double>);
 };
 
 /// Every metric, in results.csv's order.

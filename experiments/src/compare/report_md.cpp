@@ -257,6 +257,11 @@ void failures(std::ostream& out, const Suite& suite, const SuiteResults& r) {
 
 std::string report_markdown(const Suite& suite, const SuiteResults& r) {
   std::ostringstream out;
+  write_report_markdown(out, suite, r);
+  return out.str();
+}
+
+void write_report_markdown(std::ostream& out, const Suite& suite, const SuiteResults& r) {
   header(out, suite, r);
   worlds_table(out, suite, r);
   success_table(out, suite, r);
@@ -264,7 +269,6 @@ std::string report_markdown(const Suite& suite, const SuiteResults& r) {
   paired_tables(out, suite, r);
   metric_tables(out, suite, r, true);
   failures(out, suite, r);
-  return out.str();
 }
 
 }  // namespace lcform::experiments

@@ -6,9 +6,12 @@
 #include "format.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "metric_table.hpp"
+#include "rows.hpp"
 
 namespace lcform::experiments {
 
+using detail::metric_columns;
+using detail::MetricColumn;
 using detail::num;
 
 namespace {
@@ -35,49 +38,96 @@ const std::vector<std::string>& timing_columns() {
   return columns;
 }
 
-std::string results_csv(const Suite& suite, const SuiteResults& results) {
+namespace detail {
+
+std::string results_header() {
   std::ostringstream out;
   out << "method,family,seed_index,seed,world_attempt,status,reached";
-  for (const detail::MetricColumn& m : detail::metric_columns())
+  for (const MetricColumn& m : metric_columns())
     if (!m.timing) out << ',' << m.column;
   out << ",end_time_s,steps,obstacles,first_collision_time_s,first_collision_robot,first_collision_x_m,"
          "first_collision_y_m,end_x_m,end_y_m";
-  for (const detail::MetricColumn& m : detail::metric_columns())
+  for (const MetricColumn& m : metric_columns())
     if (m.timing) out << ',' << m.column;
   out << ",trajectory_hash,reason\n";
-  for (const EpisodeResult& e : results.episodes) {
+  return out.str();
+}
+
+std::string results_row(const Suite& suite, const EpisodeResult& e) {
+  std::ostringstream out;
+  out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
+      << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ',' << e.seed << ','
+      << e.world_attempt << ',' << e.status_text() << ',' << (e.world_invalid ? "" : e.reached() ? "1" : "0");
+  for (const MetricColumn& m : metric_columns())
+    if (!m.timing) out << ',' << num(m.get(e));
+  out << ',' << num(e.end_time) << ',' << count(e.steps) << ',' << e.obstacles << ',' << num(e.first_collision_time)
+      << ',' << (e.first_collision_position ? std::to_string(e.first_collision_robot) : std::string()) << ','
+      << (e.first_collision_position ? num(e.first_collision_position->x) : std::string()) << ','
+      << (e.first_collision_position ? num(e.first_collision_position->y) : std::string()) << ','
+      << (e.end_position ? num(e.end_position->x) : std::string()) << ','
+      << (e.end_position ? num(e.end_position->y) : std::string());
+  for (const MetricColumn& m : metric_columns())
+    if (m.timing) out << ',' << num(m.get(e));
+  out << ',' << e.trajectory_hash << ',' << csv_text(e.reason) << '\n';
+  return out.str();
+}
+
+std::string formation_errors_header() {
+  return "method,family,seed_index,follower,leader,kind,setpoint,setpoint_unit,rms_error,max_error,final_error,"
+         "error_unit\n";
+}
+
+std::string formation_error_rows(const Suite& suite, const EpisodeResult& e) {
+  std::ostringstream out;
+  for (const ConstraintError& c : e.formation_errors) {
+    const bool distance = c.kind == ConstraintKind::distance;
     out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
-        << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ',' << e.seed << ','
-        << e.world_attempt << ',' << e.status_text() << ',' << (e.world_invalid ? "" : e.reached() ? "1" : "0");
-    for (const detail::MetricColumn& m : detail::metric_columns())
-      if (!m.timing) out << ',' << num(m.get(e));
-    out << ',' << num(e.end_time) << ',' << count(e.steps) << ',' << e.obstacles << ',' << num(e.first_collision_time)
-        << ',' << (e.first_collision_position ? std::to_string(e.first_collision_robot) : std::string()) << ','
-        << (e.first_collision_position ? num(e.first_collision_position->x) : std::string()) << ','
-        << (e.first_collision_position ? num(e.first_collision_position->y) : std::string()) << ','
-        << (e.end_position ? num(e.end_position->x) : std::string()) << ','
-        << (e.end_position ? num(e.end_position->y) : std::string());
-    for (const detail::MetricColumn& m : detail::metric_columns())
-      if (m.timing) out << ',' << num(m.get(e));
-    out << ',' << e.trajectory_hash << ',' << csv_text(e.reason) << '\n';
+        << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ','
+        << csv_text(c.follower) << ',' << csv_text(c.leader) << ',' << (distance ? "l" : "psi") << ','
+        << num(c.setpoint) << ',' << (distance ? "m" : "deg") << ',' << num(c.rms_error) << ',' << num(c.max_error)
+        << ',' << num(c.final_error) << ',' << (distance ? "mm" : "deg") << '\n';
   }
+  return out.str();
+}
+
+std::string world_file_name(const Suite& suite, int family, int seed_index) {
+  return suite.families[static_cast<std::size_t>(family)].name + "_" + std::to_string(seed_index) + ".world.json";
+}
+
+std::string path_file_name(const Suite& suite, const EpisodeResult& e) {
+  return suite.families[static_cast<std::size_t>(e.family)].name + "_" + std::to_string(e.seed_index) + "_" +
+         suite.methods[static_cast<std::size_t>(e.method)].name + ".csv";
+}
+
+std::string path_csv(const EpisodeResult& e) {
+  std::ostringstream csv;
+  csv << "t,robot,x,y\n";
+  for (const PathSample& p : e.path)
+    csv << num(p.t) << ',' << p.robot << ',' << num(p.x) << ',' << num(p.y) << '\n';
+  return csv.str();
+}
+
+}  // namespace detail
+
+void write_results_csv(std::ostream& out, const Suite& suite, const SuiteResults& results) {
+  out << detail::results_header();
+  for (const EpisodeResult& e : results.episodes) out << detail::results_row(suite, e);
+}
+
+void write_formation_errors_csv(std::ostream& out, const Suite& suite, const SuiteResults& results) {
+  out << detail::formation_errors_header();
+  for (const EpisodeResult& e : results.episodes) out << detail::formation_error_rows(suite, e);
+}
+
+std::string results_csv(const Suite& suite, const SuiteResults& results) {
+  std::ostringstream out;
+  write_results_csv(out, suite, results);
   return out.str();
 }
 
 std::string formation_errors_csv(const Suite& suite, const SuiteResults& results) {
   std::ostringstream out;
-  out << "method,family,seed_index,follower,leader,kind,setpoint,setpoint_unit,rms_error,max_error,final_error,"
-         "error_unit\n";
-  for (const EpisodeResult& e : results.episodes) {
-    for (const ConstraintError& c : e.formation_errors) {
-      const bool distance = c.kind == ConstraintKind::distance;
-      out << suite.methods[static_cast<std::size_t>(e.method)].name << ','
-          << suite.families[static_cast<std::size_t>(e.family)].name << ',' << e.seed_index << ','
-          << csv_text(c.follower) << ',' << csv_text(c.leader) << ',' << (distance ? "l" : "psi") << ','
-          << num(c.setpoint) << ',' << (distance ? "m" : "deg") << ',' << num(c.rms_error) << ',' << num(c.max_error)
-          << ',' << num(c.final_error) << ',' << (distance ? "mm" : "deg") << '\n';
-    }
-  }
+  write_formation_errors_csv(out, suite, results);
   return out.str();
 }
 

@@ -1,7 +1,8 @@
-// Running a suite in parallel: a fixed pool of worker threads takes episode
-// indices from one atomic counter and writes each result into its own
-// preallocated slot, so the results (and their order) are the same for any
-// number of workers; only the timing figures differ.
+// Running a suite in memory (the library's run_suite; lcform compare streams
+// to a journal instead) on the episode engine (engine.hpp): each result goes
+// into its own preallocated slot, so the results (and their order) are the
+// same for any number of workers; only the timing figures differ. And the
+// progress bar.
 #include <unistd.h>
 
 #include <atomic>
@@ -12,17 +13,13 @@
 #include <mutex>
 #include <thread>
 
+#include "engine.hpp"
 #include "lcform/experiments/compare.hpp"
+#include "rows.hpp"
 
 namespace lcform::experiments {
 
 namespace {
-
-struct Task {
-  int method = 0;
-  int family = 0;
-  int seed_index = 0;
-};
 
 std::string format_duration(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
@@ -33,86 +30,54 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-}  // namespace
+/// Keeps everything in memory: the library's run_suite (the command streams to a journal instead).
+class MemorySink : public detail::EpisodeSink {
+ public:
+  MemorySink(const Suite& suite, const detail::SuitePlan& plan, SuiteResults* results, const ProgressCallback& progress)
+      : suite_(suite), plan_(plan), results_(results), progress_(progress) {}
+  void world(std::size_t group, const FamilyWorld& world) override {
+    const int j = plan_.family(group), k = plan_.seed_index(group);
+    results_->worlds[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] = world;
+    if (k < suite_.plot_seeds) results_->path_files[detail::world_file_name(suite_, j, k)] = world_json(world);
+  }
+  void episode(std::size_t index, EpisodeResult&& e) override {
+    if (!e.path.empty()) results_->path_files[detail::path_file_name(suite_, e)] = detail::path_csv(e);
+    results_->episodes[index] = std::move(e);
+    if (progress_) progress_(++done_, results_->episodes.size());
+  }
 
-namespace {
-
-/// Runs work(n) for n = 0 .. count - 1 on `jobs` threads (the caller's among
-/// them), each index taken once from one atomic counter.
-void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  auto loop = [&] {
-    for (std::size_t n = next.fetch_add(1); n < count; n = next.fetch_add(1)) work(n);
-  };
-  std::vector<std::thread> workers;
-  for (int w = 1; w < jobs; ++w) workers.emplace_back(loop);
-  loop();
-  for (std::thread& w : workers) w.join();
-}
+ private:
+  const Suite& suite_;
+  const detail::SuitePlan& plan_;
+  SuiteResults* results_;
+  const ProgressCallback& progress_;
+  std::size_t done_ = 0;
+};
 
 }  // namespace
 
 SuiteResults run_suite(const Suite& suite, const StrategyRegistry& registry, int jobs, const ProgressCallback& progress) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  const detail::SuitePlan plan(suite);
   SuiteResults results;
-  std::vector<Task> tasks;
-  for (std::size_t i = 0; i < suite.methods.size(); ++i)
-    for (std::size_t j = 0; j < suite.families.size(); ++j)
-      for (int k = 0; k < suite.families[j].seeds; ++k) tasks.push_back({static_cast<int>(i), static_cast<int>(j), k});
-  results.episodes.resize(tasks.size());
-
-  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  jobs = std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, tasks.size())));
-  results.jobs = jobs;
-
-  // Worlds first, once per family seed (checked and redrawn while
-  // impossible): every method runs on the same one.
-  std::vector<Task> seeds;
+  results.episodes.resize(plan.episodes());
   results.worlds.resize(suite.families.size());
-  for (std::size_t j = 0; j < suite.families.size(); ++j) {
+  for (std::size_t j = 0; j < suite.families.size(); ++j)
     results.worlds[j].resize(static_cast<std::size_t>(suite.families[j].seeds));
-    for (int k = 0; k < suite.families[j].seeds; ++k) seeds.push_back({0, static_cast<int>(j), k});
-  }
-  parallel_for(seeds.size(), jobs, [&](std::size_t n) {
-    const Task& t = seeds[n];
-    FamilyWorld& slot = results.worlds[static_cast<std::size_t>(t.family)][static_cast<std::size_t>(t.seed_index)];
-    try {
-      slot = episode_world(suite, t.family, t.seed_index, registry);
-    } catch (const std::exception& e) {
-      // Nothing may escape a worker; the world is reported instead.
-      slot = FamilyWorld{};
-      slot.valid = false;
-      slot.invalid_reason = std::string("the world could not be drawn: ") + e.what();
-    }
-  });
-
-  std::atomic<std::size_t> done{0};
-  std::mutex progress_mutex;
-  parallel_for(tasks.size(), jobs, [&](std::size_t n) {
-    const Task& t = tasks[n];
-    EpisodeResult& slot = results.episodes[n];
-    const FamilyWorld& world =
-        results.worlds[static_cast<std::size_t>(t.family)][static_cast<std::size_t>(t.seed_index)];
-    try {
-      slot = run_episode(suite, t.method, t.family, t.seed_index, world, registry);
-    } catch (const std::exception& e) {
-      // Nothing may escape a worker; the episode is reported instead.
-      slot = EpisodeResult{};
-      slot.method = t.method;
-      slot.family = t.family;
-      slot.seed_index = t.seed_index;
-      slot.seed = episode_seed(suite.seed, suite.families[static_cast<std::size_t>(t.family)].name, t.seed_index);
-      slot.world_attempt = world.attempt;
-      slot.status = RunStatus::invalid;
-      slot.reason = std::string("the run failed: ") + e.what();
-    }
-    const std::size_t finished = done.fetch_add(1) + 1;
-    if (progress) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(finished, tasks.size());
-    }
-  });
+  results.jobs = detail::resolve_jobs(jobs, plan.episodes());
+  MemorySink sink(suite, plan, &results, progress);
+  std::size_t next_group = 0;
+  auto next = [&](detail::GroupWork* work) {
+    if (next_group >= plan.groups()) return false;
+    work->group = next_group++;
+    work->methods.clear();
+    for (std::size_t i = 0; i < plan.methods(); ++i) work->methods.push_back(static_cast<int>(i));
+    return true;
+  };
+  detail::EngineOptions options;
+  options.jobs = results.jobs;
+  detail::run_groups(suite, registry, plan, next, sink, options);
   results.wall_time = std::chrono::duration<double>(Clock::now() - start).count();
   return results;
 }

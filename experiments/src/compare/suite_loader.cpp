@@ -386,7 +386,7 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
   suite.name = fs::path(file_name).stem().string();
   r.check_map(root, "", {"name", "description", "seed", "reproducible", "jobs", "plot_seeds", "path_every",
                          "base_scenario", "base", "set", "methods", "families", "safety_distance", "world_clearance",
-                         "world_redraws", "world_cell", "plugins"});  // plugins: plugins.hpp
+                         "world_redraws", "world_cell", "episode_timeout", "plugins"});  // plugins: plugins.hpp
   if (const YAML::Node n = root["name"]) {
     if (const auto v = r.path_name(n, "name")) suite.name = *v;
   }
@@ -408,6 +408,8 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
     if (const auto v = r.integer(n, "world_redraws", Range::closed(0, 1000))) suite.world_redraws = static_cast<int>(*v);
   if (const YAML::Node n = root["world_cell"])
     if (const auto v = r.number(n, "world_cell", Range::non_negative())) suite.world_cell = *v;
+  if (const YAML::Node n = root["episode_timeout"])  // [s] wall clock; 0: none
+    if (const auto v = r.number(n, "episode_timeout", Range::closed(0, 1e7))) suite.episode_timeout = *v;
   read_base(r, root, base_dir, &suite);
   if (const YAML::Node n = root["set"]) suite.sets = r.overrides(n, "set");
   suite.sets.insert(suite.sets.end(), options.scenario_overrides.begin(), options.scenario_overrides.end());

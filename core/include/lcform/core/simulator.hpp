@@ -18,6 +18,7 @@
 // GeneratorSpecs::uses_leader_pose for when that is exact).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -203,6 +204,15 @@ class BasicSimulator {
   /// Runs to the end, calling the observers after every phase 1 (and for the
   /// final frame). The one loop every caller uses: `lcform run`, compare, the tuner.
   RunStatus run(std::span<BasicStepObserver<T>* const> observers);
+  /// A wall-clock limit for run(): the first step whose phase 1 ends at or
+  /// after `deadline` is the last, with status timeout and the reason
+  /// "wall-clock limit" (whatever happened before it). The check reads the
+  /// clock run() reads anyway, so it costs a comparison a step; it is
+  /// cooperative: the run's own thread stops between steps (a long set-up,
+  /// e.g. a planner's, is not interrupted). Default: none.
+  void set_deadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
+  /// Whether the wall-clock limit ended the run.
+  bool stopped_by_deadline() const { return stopped_by_deadline_; }
 
   RunStatus status() const { return status_; }
   double time() const { return static_cast<double>(step_) * dt_; }
@@ -271,6 +281,8 @@ class BasicSimulator {
   std::optional<double> first_collision_time_;
   Reference last_reference_;
   StepTiming timing_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  bool stopped_by_deadline_ = false;
   // Stuck check: the leader's best distance to the target [m] and when it last improved [s].
   double best_target_distance_ = std::numeric_limits<double>::infinity();
   double best_target_time_ = 0.0;

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <ostream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,7 +111,13 @@ struct EpisodeResult {
   bool ran() const { return !world_invalid && status != RunStatus::invalid && status != RunStatus::no_path; }
   /// "world_invalid" or the run status.
   std::string status_text() const;
+  /// Ended by the suite's episode_timeout (status timeout, reason
+  /// kWallClockLimit): a machine-dependent row.
+  bool wall_clock_limited() const;
 };
+
+/// The reason of an episode that the suite's episode_timeout ended (Simulator::set_deadline).
+inline constexpr const char* kWallClockLimit = "wall-clock limit";
 
 /// The scenario of one episode: the world's scenario (the base, the suite's
 /// overrides and the family's world; or a fixed or perturbed family's own
@@ -132,7 +140,12 @@ EpisodeResult run_episode(const Suite& suite, int method, int family, int seed_i
 struct SuiteResults {
   /// Every episode, ordered method, family, seed index: the same whatever the worker count.
   std::vector<EpisodeResult> episodes;
-  std::vector<std::vector<FamilyWorld>> worlds;  // [family][seed index]
+  /// [family][seed index]; rebuilt from rows (merge, the journal) they hold
+  /// only what the report reads: valid, attempt and invalid_reason.
+  std::vector<std::vector<FamilyWorld>> worlds;
+  /// paths/: file name -> text (the worlds and the saved paths of the first
+  /// plot_seeds seeds of each family).
+  std::map<std::string, std::string> path_files;
   double wall_time = 0.0;            // [s] of the whole suite
   int jobs = 1;
 };
@@ -148,10 +161,15 @@ SuiteResults run_suite(const Suite& suite, const StrategyRegistry& registry, int
 /// A progress bar with ETA on stderr when it is a terminal, else a line per ~10%.
 ProgressCallback stderr_progress(const std::string& label);
 
-// The outputs, as text.
+// The outputs, as text, and written to a stream (a suite of 10^5 episodes
+// is written as it is formatted, not held as text).
 std::string results_csv(const Suite& suite, const SuiteResults& results);
 std::string report_markdown(const Suite& suite, const SuiteResults& results);
 std::string benchmark_log(const Suite& suite, const SuiteResults& results);
+void write_results_csv(std::ostream& out, const Suite& suite, const SuiteResults& results);
+void write_formation_errors_csv(std::ostream& out, const Suite& suite, const SuiteResults& results);
+void write_report_markdown(std::ostream& out, const Suite& suite, const SuiteResults& results);
+void write_benchmark_log(std::ostream& out, const Suite& suite, const SuiteResults& results);
 /// The world of one family seed as JSON (obstacles, start, target), for the path overlay.
 std::string world_json(const FamilyWorld& world);
 
@@ -177,6 +195,11 @@ struct CompareWriteOptions {
 /// set or is left as it was. Throws std::runtime_error naming what failed.
 void write_compare(const std::filesystem::path& dir, const Suite& suite, const SuiteResults& results,
                    const CompareWriteOptions& options);
+
+/// Writes every output file but the plots into an existing `folder` (no
+/// staging): results.csv, formation_errors.csv, stats.csv, report.md,
+/// tables.tex, benchmark.log and paths/. Throws std::runtime_error.
+void write_compare_files(const std::filesystem::path& folder, const Suite& suite, const SuiteResults& results);
 
 /// Draws the plots of a compare output folder into it (experiments/plot/plot_compare.py).
 void draw_compare_figures(const std::filesystem::path& dir, const std::string& format = "png");

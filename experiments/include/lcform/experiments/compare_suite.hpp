@@ -74,6 +74,10 @@ struct Suite {
   int world_redraws = 20;
   /// Cell of the reachability grid [m]; 0: (formation radius + world_clearance) / 8.
   double world_cell = 0.0;
+  /// Wall-clock limit of one episode's run loop [s]; 0: none. An episode
+  /// past it ends as timeout, "wall-clock limit": a machine-dependent row,
+  /// so a suite with any is not reproducible (the report says so).
+  double episode_timeout = 0.0;
   /// r_r of the base scenario (with the suite's `set:`) at the start [m]: the
   /// built-in families' clear zones and gaps are multiples of it.
   double formation_radius = 0.0;

@@ -3,8 +3,10 @@
 // scenario.resolved.yaml and the PNG figures, written completely or not at all.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "lcform/core/recorder.hpp"
@@ -30,8 +32,11 @@ struct RunResult {
 /// Equal hashes mean bit-identical trajectories; timing plays no part.
 std::string trajectory_hash(const Recorder& recorder);
 
-/// Runs the scenario to its end, recording every step in memory.
-RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry);
+/// Runs the scenario to its end, recording every step in memory. A
+/// `deadline` ends the run as timeout, "wall-clock limit", at the first step
+/// past it (Simulator::set_deadline).
+RunResult simulate(const Scenario& scenario, const StrategyRegistry& registry,
+                   std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
 
 struct WriteOptions {
   bool figures = true;          // draw the figures (needs python3 with matplotlib)

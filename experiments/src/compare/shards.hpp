@@ -1,0 +1,39 @@
+// A shard's output folder (`lcform compare SUITE --shard K/N`): its rows of
+// results.csv and formation_errors.csv (in episode order), its files of
+// paths/, and shard.json, the small machine-readable file that `lcform
+// merge` reads: lcform's version, the suite's hash and the resolved suite
+// itself, and the slice (plan.hpp). Private to src/compare.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "lcform/experiments/compare.hpp"
+#include "plan.hpp"
+
+namespace lcform::experiments::detail {
+
+inline constexpr const char* kShardFile = "shard.json";
+
+struct ShardInfo {
+  std::filesystem::path dir;
+  std::string version;
+  std::string suite_hash;
+  std::string suite_name;
+  ShardSpec shard;
+  std::size_t episodes = 0;
+  nlohmann::json suite;  // suite_to_json
+};
+
+/// Writes results.csv, formation_errors.csv, paths/ and shard.json into `folder`.
+void write_shard_files(const std::filesystem::path& folder, const Suite& suite, const SuitePlan& plan,
+                       const ShardSpec& shard, const SuiteResults& results);
+
+/// Reads DIR/shard.json; throws std::runtime_error saying why it is not a shard.
+ShardInfo read_shard_info(const std::filesystem::path& dir);
+
+/// The default output folder of a shard: out/<suite>-shard-K-of-N.
+std::string default_shard_folder(const Suite& suite, const ShardSpec& shard);
+
+}  // namespace lcform::experiments::detail
