@@ -21,6 +21,7 @@ PACKAGES=(
   python3-matplotlib python3-numpy python3-scipy ffmpeg ompl-demos
   pybind11-dev python3-dev python3-pytest python3-pandas
   clang libclang-rt-14-dev
+  openmpi-bin libopenmpi-dev
 )
 BUILD_DIR=${LCFORM_BUILD_DIR:-build}
 JOBS=${LCFORM_JOBS:-$(nproc)}
@@ -60,7 +61,8 @@ build() {
 # std::function (the sanitizers' instrumentation hides the initialisation).
 sanitized_tests() {
   echo "== building with AddressSanitizer + UndefinedBehaviorSanitizer in $ASAN_DIR ($JOBS jobs)"
-  cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=None -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF \
+  # Without MPI and Python: Open MPI's own allocations are not the suite's to check (the MPI form is tested in the plain build).
+  cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=None -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DLCFORM_WITH_MPI=OFF \
     -DCMAKE_CXX_FLAGS="-O1 -g1 $SANITIZERS -Wno-maybe-uninitialized" >/dev/null
   cmake --build "$ASAN_DIR" -j "$JOBS"
   echo "== running the test suite under the sanitizers"
@@ -84,7 +86,7 @@ fuzz() {
   [ "$each" -lt 1 ] && each=1
   echo "== building the fuzzers in $FUZZ_DIR (clang, $JOBS jobs)"
   cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ -DLCFORM_BUILD_FUZZERS=ON \
-    -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
+    -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DLCFORM_WITH_MPI=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
   cmake --build "$FUZZ_DIR" -j "$JOBS" --target "${FUZZ_TARGETS[@]}"
   mkdir -p "$FUZZ_DIR/crashes"
   for target in "${FUZZ_TARGETS[@]}"; do

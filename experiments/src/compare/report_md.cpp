@@ -59,7 +59,9 @@ void header(std::ostream& out, const Suite& suite, const SuiteResults& r) {
       << "- suite seed " << suite.seed << ", " << (suite.reproducible ? "reproducible" : "wall-clock") << " mode; "
       << r.episodes.size() << " episodes\n"
       << "- safety_distance " << short_text(suite.safety_distance) << " m (danger zone), world_clearance "
-      << short_text(suite.world_clearance) << " m, world_redraws " << suite.world_redraws << "\n";
+      << short_text(suite.world_clearance) << " m, world_redraws " << suite.world_redraws;
+  if (suite.episode_timeout > 0.0) out << ", episode_timeout " << short_text(suite.episode_timeout) << " s (wall clock)";
+  out << "\n";
   out << "- methods:";
   for (const MethodSpec& m : suite.methods) {
     out << " `" << m.name << "` (" << m.reference_type;
@@ -75,6 +77,14 @@ void header(std::ostream& out, const Suite& suite, const SuiteResults& r) {
     out << ", " << f.seeds << (f.type == FamilyType::fixed ? " files)" : " seeds)");
   }
   out << "\n\n";
+  int limited = 0;
+  for (const EpisodeResult& e : r.episodes) limited += e.wall_clock_limited() ? 1 : 0;
+  if (limited > 0)
+    out << "**Not reproducible.** " << limited << " episode(s) ran past the suite's episode_timeout of "
+        << short_text(suite.episode_timeout)
+        << " s and were ended there (status `timeout`, reason `" << kWallClockLimit
+        << "`; listed under Failures). Where such an episode stops depends on the machine and its load, so the "
+           "results of this suite are not reproducible: rerun it with a larger episode_timeout (0: none).\n\n";
 }
 
 void worlds_table(std::ostream& out, const Suite& suite, const SuiteResults& r) {
@@ -139,7 +149,8 @@ void success_table(std::ostream& out, const Suite& suite, const SuiteResults& r)
   }
   out << "\n";
   int timeouts = 0;
-  for (const EpisodeResult& e : r.episodes) timeouts += (!e.world_invalid && e.status == RunStatus::timeout) ? 1 : 0;
+  for (const EpisodeResult& e : r.episodes)
+    timeouts += (!e.world_invalid && e.status == RunStatus::timeout && !e.wall_clock_limited()) ? 1 : 0;
   if (timeouts > 0)
     out << timeouts << " episode(s) ran out of simulation.duration (the base scenario's, or the suite's `set:`). "
         << "The built-in families' length is 20 r_f (" << fixed(20.0 * suite.formation_radius, 2)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The speed-up of `lcform compare` on this machine's cores (benchmarks/README.md,
+# "Compare beyond one thread"): one worker thread against --jobs 2 and against
+# two MPI ranks (mpirun -np 2 ... --mpi), the three interleaved for REPEAT rounds
+# (default 3), the fastest wall time of each kept, with the load average
+# before and after and the CPU share each run got (/usr/bin/time):
+#   benchmarks/distributed_speedup.sh [BUILD_DIR] [SUITE.yaml] [more lcform compare options...]
+# Defaults: build, experiments/suites/baselines.yaml (600 episodes). Needs lcform
+# built with MPI for the MPI column (else it is left out).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build=$(cd "${1:-$root/build}" && pwd)
+suite=${2:-$root/experiments/suites/baselines.yaml}
+shift $(( $# > 2 ? 2 : $# ))
+repeat=${REPEAT:-3}
+mpirun_flags=(--oversubscribe -np 2)
+[ "$(id -u)" -eq 0 ] && mpirun_flags+=(--allow-run-as-root)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mpi=1
+"$build/lcform" compare "$suite" --mpi --seeds 1 --no-plots -q --out "$tmp/probe" >/dev/null 2>&1 || mpi=0
+
+# wall [s] and CPU share of one run
+measure() {
+  /usr/bin/time -f "%e %P" -o "$tmp/time" "$@" >/dev/null 2>"$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
+  cat "$tmp/time"
+}
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores)"
+best1=inf best2=inf bestm=inf
+for ((r = 1; r <= repeat; ++r)); do
+  read -r t1 c1 < <(measure "$build/lcform" compare "$suite" --jobs 1 --no-plots -q --out "$tmp/jobs1" "$@")
+  read -r t2 c2 < <(measure "$build/lcform" compare "$suite" --jobs 2 --no-plots -q --out "$tmp/jobs2" "$@")
+  line="round $r: --jobs 1 ${t1} s (CPU ${c1}), --jobs 2 ${t2} s (CPU ${c2})"
+  if [ $mpi = 1 ]; then
+    read -r tm cm < <(measure mpirun "${mpirun_flags[@]}" "$build/lcform" compare "$suite" --mpi --no-plots -q \
+      --out "$tmp/mpi2" "$@")
+    line="$line, mpirun -np 2 --mpi ${tm} s (CPU ${cm})"
+    bestm=$(python3 -c "print(min(float('$bestm'), $tm))")
+  fi
+  echo "$line"
+  best1=$(python3 -c "print(min(float('$best1'), $t1))")
+  best2=$(python3 -c "print(min(float('$best2'), $t2))")
+done
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+python3 - "$best1" "$best2" "$bestm" <<'PY'
+import sys
+one, two, mpi = (float(x) for x in sys.argv[1:4])
+print(f"fastest: --jobs 1 {one:.2f} s, --jobs 2 {two:.2f} s: speed-up {one / two:.2f}")
+if mpi != float("inf"):
+    print(f"         mpirun -np 2 --mpi {mpi:.2f} s: speed-up {one / mpi:.2f}")
+PY
