@@ -134,8 +134,11 @@ int merge_command(const MergeArgs& args) {
   Suite suite;
   if (problems.empty()) {
     try {
-      suite = detail::suite_from_json(shards.front().suite);
-      if (detail::suite_hash(suite) != shards.front().suite_hash) throw std::runtime_error("its suite does not give its hash");
+      const ShardInfo& first = shards.front();
+      if (detail::suite_hash(first.suite, first.files_digest) != first.suite_hash)
+        throw std::runtime_error("its suite does not give its hash");
+      suite = detail::suite_from_json(first.suite);
+      if (detail::suite_to_json(suite) != first.suite) throw std::runtime_error("its suite does not read back");
     } catch (const std::exception& e) {
       problems.push_back("'" + shards.front().dir.string() + "/shard.json' was edited or is damaged (" + e.what() + ")");
     }

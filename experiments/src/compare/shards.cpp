@@ -35,6 +35,7 @@ void write_shard_files(const fs::path& folder, const Suite& suite, const SuitePl
       {"version", lcform_build_version()},
       {"suite_name", suite.name},
       {"suite_hash", suite_hash(suite)},
+      {"input_files_digest", input_files_digest(suite)},
       {"shard", shard.index},
       {"shards", shard.count},
       {"slice", "the family seeds g (numbered from 0, family by family in the suite's order) with g mod " +
@@ -69,6 +70,7 @@ ShardInfo read_shard_info(const fs::path& dir) {
     info.shard.count = j.at("shards").get<int>();
     info.episodes = j.at("episodes").get<std::size_t>();
     info.suite = j.at("suite");
+    info.files_digest = j.at("input_files_digest").get<std::string>();
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("has a shard.json that is not lcform's (") + e.what() + ")");
   }

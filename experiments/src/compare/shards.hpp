@@ -23,7 +23,8 @@ struct ShardInfo {
   std::string suite_name;
   ShardSpec shard;
   std::size_t episodes = 0;
-  nlohmann::json suite;  // suite_to_json
+  nlohmann::json suite;       // suite_to_json
+  std::string files_digest;   // input_files_digest
 };
 
 /// Writes results.csv, formation_errors.csv, paths/ and shard.json into `folder`.

@@ -1,6 +1,11 @@
 #include "suite_json.hpp"
 
+#include <fstream>
+#include <sstream>
+
+#include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/compare_families.hpp"
 #include "lcform/git_info.hpp"
 
 #ifndef LCFORM_VERSION
@@ -26,10 +31,16 @@ std::vector<Override> overrides_from(const json& j) {
 }
 
 FamilyType family_type(const std::string& name) {
-  for (const FamilyType t : {FamilyType::single_obstacle, FamilyType::disc_field, FamilyType::corridor,
-                             FamilyType::u_trap, FamilyType::fixed, FamilyType::perturbed})
-    if (name == to_string(t)) return t;
+  for (const FamilyInfo& info : family_infos())
+    if (name == to_string(info.type)) return info.type;
   throw std::runtime_error("no family type '" + name + "'");
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return in ? text.str() : "(unreadable: " + path + ")";
 }
 
 }  // namespace
@@ -76,7 +87,8 @@ json suite_to_json(const Suite& s) {
                         {"seeds", f.seeds},
                         {"knobs", knobs},
                         {"scenario_files", f.scenario_files},
-                        {"scenario_texts", f.scenario_texts}});
+                        {"scenario_texts", f.scenario_texts},
+                        {"map_file", f.map_file}});
   }
   j["families"] = families;
   return j;
@@ -121,6 +133,7 @@ Suite suite_from_json(const json& j) {
     for (const auto& [k, v] : f.at("knobs").items()) spec.knobs[k] = v.get<double>();
     spec.scenario_files = f.at("scenario_files").get<std::vector<std::string>>();
     spec.scenario_texts = f.at("scenario_texts").get<std::vector<std::string>>();
+    spec.map_file = f.at("map_file").get<std::string>();
     if (spec.seeds < 0) throw std::runtime_error("a family with a negative seed count");
     s.families.push_back(std::move(spec));
   }
@@ -128,7 +141,27 @@ Suite suite_from_json(const json& j) {
   return s;
 }
 
-std::string suite_hash(const Suite& suite) { return fnv1a_hex(suite_to_json(suite).dump()); }
+std::string input_files_digest(const Suite& suite) {
+  std::string all;
+  for (const FamilySpec& f : suite.families) {
+    if (f.map_file.empty()) continue;
+    // The map file and its image, as bytes (the episodes read them at run time).
+    std::string image;
+    try {
+      image = file_bytes(load_map_file(f.map_file).image_path);
+    } catch (const std::exception& e) {
+      image = std::string("(unreadable: ") + e.what() + ")";
+    }
+    all += f.name + " " + fnv1a_hex(file_bytes(f.map_file)) + " " + fnv1a_hex(image) + "\n";
+  }
+  return fnv1a_hex(all);
+}
+
+std::string suite_hash(const nlohmann::json& suite, const std::string& files_digest) {
+  return fnv1a_hex(suite.dump() + "\n" + files_digest);
+}
+
+std::string suite_hash(const Suite& suite) { return suite_hash(suite_to_json(suite), input_files_digest(suite)); }
 
 std::string lcform_build_version() { return std::string(LCFORM_VERSION) + " (" + LCFORM_GIT_COMMIT + ")"; }
 

@@ -19,9 +19,16 @@ nlohmann::json suite_to_json(const Suite& suite);
 /// The inverse; throws std::runtime_error (nlohmann's type errors included) for what is not one.
 Suite suite_from_json(const nlohmann::json& json);
 
-/// FNV-1a 64 of suite_to_json's text (16 hex digits): equal for the same
-/// suite and the same command line, different when any of it differs.
+/// The files a suite's episodes read at run time whose text the Suite does
+/// not hold (a map family's map and its image), as one FNV-1a 64 digest of
+/// their bytes. (A map named inside a scenario file is covered by its path only.)
+std::string input_files_digest(const Suite& suite);
+
+/// FNV-1a 64 (16 hex digits) of suite_to_json's text and input_files_digest:
+/// equal for the same suite, files and command line, different when any of it differs.
 std::string suite_hash(const Suite& suite);
+/// The same from the two parts (a shard's record of them).
+std::string suite_hash(const nlohmann::json& suite, const std::string& files_digest);
 
 /// lcform's version and commit ("0.1.0 (abc123def456)"): shards and journals of another are refused.
 std::string lcform_build_version();
