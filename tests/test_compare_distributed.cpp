@@ -6,6 +6,7 @@
 // missing shard, and an edited row, naming each. (Through the program, as a
 // user runs it: the smoke suite, about a second a run.)
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -101,14 +102,17 @@ std::vector<std::string> fields(const std::string& line) {
 /// A compare output folder, every file as text, with what may differ from
 /// run to run left out: the timing columns of results.csv and the runs of
 /// benchmark.log, report.md's "Compute time" section, benchmark.log's host,
-/// date and collection time.
-std::map<std::string, std::string> outputs(const fs::path& dir) {
+/// date and collection time, and the manifest's command, host and time.
+/// With `figures` false, the figures (and their lines in the manifest) are left out too.
+std::map<std::string, std::string> outputs(const fs::path& dir, bool figures = true) {
   std::map<std::string, std::string> out;
+  auto figure = [](const std::string& name) { return name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0; };
   const std::set<std::string> timing(timing_columns().begin(), timing_columns().end());
   const std::set<std::string> log_timing = {"planning_time", "mean_step_time", "max_step_time", "wall_time"};
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const std::string name = e.path().lexically_relative(dir).generic_string();
+    if (!figures && figure(name)) continue;
     const std::string text = read_text(e.path());
     std::string kept;
     std::istringstream in(text);
@@ -159,6 +163,12 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
         }
         kept += line + "\n";
       }
+    } else if (name == ".lcform-manifest.json") {
+      // The command, host and time differ by design; the files it lists may not.
+      const nlohmann::json manifest = nlohmann::json::parse(text);
+      for (const auto& f : manifest.at("files"))
+        if (figures || !figure(f.get<std::string>())) kept += f.get<std::string>() + "\n";
+      kept += manifest.at("folders").dump();
     } else {
       kept = text;
     }
@@ -167,9 +177,9 @@ std::map<std::string, std::string> outputs(const fs::path& dir) {
   return out;
 }
 
-/// Every file of `a` and `b` the same (as outputs() keeps them).
-void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  const auto x = outputs(a), y = outputs(b);
+/// Every file of `a` and `b` the same (as outputs() keeps them); the figures byte for byte.
+void expect_same_outputs(const fs::path& a, const fs::path& b, bool figures = true) {
+  const auto x = outputs(a, figures), y = outputs(b, figures);
   std::vector<std::string> names_x, names_y;
   for (const auto& [n, t] : x) names_x.push_back(n);
   for (const auto& [n, t] : y) names_y.push_back(n);
@@ -395,9 +405,12 @@ TEST(CompareDistributed, ClusterScriptsRunTheShardsMergeAndMpiForms) {
                               .c_str()),
               0)
         << read_text(dir / "scripts.log");
-  ASSERT_EQ(std::system((env + "bash " + scripts + "/merge.sbatch " + out + " 2 --no-plots -q" + log).c_str()), 0)
+  // The merge draws the figures (the shards draw none): the PNG files are a one-process run's, byte for byte.
+  ASSERT_EQ(std::system((env + "bash " + scripts + "/merge.sbatch " + out + " 2 -q" + log).c_str()), 0)
       << read_text(dir / "scripts.log");
-  ASSERT_EQ(run(compare({"--out", (dir / "one").string()})), 0);
+  ASSERT_EQ(run({kLcform, "compare", kSmoke, "--quiet", "--out", (dir / "one").string()}), 0);
+  EXPECT_TRUE(fs::exists(fs::path(out) / "success_rates.png"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "paths_u_trap.png"));
   expect_same_outputs(dir / "one", out);
   if (!mpi_built_in()) GTEST_SKIP() << "lcform was built without MPI: mpi.sbatch not run";
   std::string launcher;
@@ -407,5 +420,5 @@ TEST(CompareDistributed, ClusterScriptsRunTheShardsMergeAndMpiForms) {
                             .c_str()),
             0)
       << read_text(dir / "scripts.log");
-  expect_same_outputs(dir / "one", dir / "mpi");
+  expect_same_outputs(dir / "one", dir / "mpi", false);
 }

@@ -10,6 +10,7 @@ reproducible: true
 base_scenario: ../../experiments/scenarios/paper.yaml
 set:
   - simulation.duration=1
+  - simulation.settling_time=0.5   # within the duration (formation errors after it)
 plot_seeds: 1
 methods:
   - name: limit_cycle

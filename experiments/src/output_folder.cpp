@@ -214,6 +214,24 @@ void keep_unlisted(const fs::path& old, const fs::path& target) {
 
 bool process_gone(long pid) { return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
 
+/// The host and process id of a staging suffix `<host>-<pid>-<token>`; false if it is not one.
+bool parse_owner(const std::string& rest, std::string* host, long* pid) {
+  const std::size_t last = rest.rfind('-');
+  if (last == std::string::npos || last == 0) return false;
+  const std::size_t before = rest.rfind('-', last - 1);
+  if (before == std::string::npos) return false;
+  const std::string pid_text = rest.substr(before + 1, last - before - 1);
+  char* pid_end = nullptr;
+  *pid = std::strtol(pid_text.c_str(), &pid_end, 10);
+  *host = rest.substr(0, before);
+  return !pid_text.empty() && *pid_end == '\0' && last + 1 < rest.size();
+}
+
+fs::path fresh_staging_path(const fs::path& target) {
+  const std::string suffix = host_name() + "-" + std::to_string(::getpid()) + "-" + random_token();
+  return target.parent_path() / (target.filename().string() + ".lcform-staging-" + suffix);
+}
+
 /// Leftovers of killed writes to `target`: staging folders (and old folders
 /// of an interrupted swap) of this host whose process is gone and that hold
 /// no journal.
@@ -234,16 +252,9 @@ void remove_leftovers(const fs::path& target) {
       }
     }
     if (rest.empty()) continue;
-    // <host>-<pid>-<token>
-    const std::size_t last = rest.rfind('-');
-    if (last == std::string::npos || last == 0) continue;
-    const std::size_t before = rest.rfind('-', last - 1);
-    if (before == std::string::npos) continue;
-    const std::string their_host = rest.substr(0, before);
-    const std::string pid_text = rest.substr(before + 1, last - before - 1);
-    char* pid_end = nullptr;
-    const long pid = std::strtol(pid_text.c_str(), &pid_end, 10);
-    if (their_host != host || pid_text.empty() || *pid_end != '\0' || !process_gone(pid)) continue;
+    std::string their_host;
+    long pid = 0;
+    if (!parse_owner(rest, &their_host, &pid) || their_host != host || !process_gone(pid)) continue;
     std::error_code e2;
     if (!fs::is_directory(fs::symlink_status(it->path(), e2))) continue;
     if (fs::exists(fs::symlink_status(it->path() / kJournalName, e2))) continue;  // a resumable command's state
@@ -262,8 +273,7 @@ void set_output_command(const std::string& command) { output_command() = command
 fs::path make_staging_folder(const fs::path& dir) {
   const fs::path target = normal(dir);
   fs::create_directories(target.parent_path());
-  const std::string suffix = host_name() + "-" + std::to_string(::getpid()) + "-" + random_token();
-  const fs::path staging = target.parent_path() / (target.filename().string() + ".lcform-staging-" + suffix);
+  const fs::path staging = fresh_staging_path(target);
   fs::create_directory(staging);
   write_text_file(staging / kStagingMarkerName, "lcform staging folder for " + target.string() + "\n");
   return staging;
@@ -325,55 +335,95 @@ void check_output_destination(const fs::path& dir) {
   if (const std::string why = output_folder_problem(target); !why.empty()) refuse(dir, why);
 }
 
+void move_staging_folder_into_place(const fs::path& dir, const fs::path& staging) {
+  const fs::path target = normal(dir);
+  const fs::path parent = target.parent_path();
+  const std::string suffix = staging.filename().string().substr(target.filename().string().size() + 16);
+  std::error_code gone;
+  fs::remove(staging / kStagingMarkerName, gone);
+  std::vector<std::string> files, folders;
+  list_tree(staging, &files, &folders);
+  write_manifest(staging, files, folders);
+  // Again, just before the move: the destination may have changed meanwhile.
+  check_output_destination(dir);
+  struct stat st {};
+  if (::lstat(target.c_str(), &st) != 0) {
+    if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
+      if (errno != EINVAL && errno != ENOSYS)
+        throw std::runtime_error("cannot move the results into " + target.string() + ": " + std::strerror(errno));
+      fs::rename(staging, target);  // a file system without renameat2 flags
+    }
+    return;
+  }
+  // Swap the complete set into place: the destination never goes missing.
+  fs::path old = staging;
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+    if (errno != EINVAL && errno != ENOSYS)
+      throw std::runtime_error("cannot move the results into " + target.string() + ": " + std::strerror(errno));
+    old = parent / (target.filename().string() + ".lcform-old-" + suffix);
+    fs::rename(target, old);
+    try {
+      fs::rename(staging, target);
+    } catch (...) {
+      fs::rename(old, target);
+      throw;
+    }
+  }
+  // `old` now holds the earlier folder: remove what its manifest lists, keep anything else.
+  if (!remove_listed(old)) keep_unlisted(old, target);
+}
+
 void write_folder_atomically(const fs::path& dir, const std::function<void(const fs::path& staging)>& fill) {
   check_output_destination(dir);
   const fs::path target = normal(dir);
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent);
+  fs::create_directories(target.parent_path());
   remove_leftovers(target);
   const fs::path staging = make_staging_folder(target);
-  const std::string suffix = staging.filename().string().substr(target.filename().string().size() + 16);
-  bool moved = false;  // once true, `staging` is no longer ours to remove
   try {
     fill(staging);
-    fs::remove(staging / kStagingMarkerName);
-    std::vector<std::string> files, folders;
-    list_tree(staging, &files, &folders);
-    write_manifest(staging, files, folders);
-    // Again, just before the move: the destination may have changed meanwhile.
-    check_output_destination(dir);
-    struct stat st {};
-    if (::lstat(target.c_str(), &st) != 0) {
-      if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
-        if (errno != EINVAL && errno != ENOSYS)
-          throw std::runtime_error("cannot move the results into " + target.string() + ": " + std::strerror(errno));
-        fs::rename(staging, target);  // a file system without renameat2 flags
-      }
-      moved = true;
-      return;
-    }
-    // Swap the complete set into place: the destination never goes missing.
-    fs::path old = staging;
-    if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
-      if (errno != EINVAL && errno != ENOSYS)
-        throw std::runtime_error("cannot move the results into " + target.string() + ": " + std::strerror(errno));
-      old = parent / (target.filename().string() + ".lcform-old-" + suffix);
-      fs::rename(target, old);
-      try {
-        fs::rename(staging, target);
-      } catch (...) {
-        fs::rename(old, target);
-        throw;
-      }
-    }
-    moved = true;
-    // `old` now holds the earlier folder: remove what its manifest lists, keep anything else.
-    if (!remove_listed(old)) keep_unlisted(old, target);
+    // Throws only while `staging` is still the staging folder (nothing after the move throws).
+    move_staging_folder_into_place(dir, staging);
   } catch (...) {
     std::error_code ignored;
-    if (!moved) fs::remove_all(staging, ignored);
+    fs::remove_all(staging, ignored);
     throw;
   }
+}
+
+void remove_staging_leftovers(const fs::path& dir) { remove_leftovers(normal(dir)); }
+
+StagingOwner staging_owner(const fs::path& dir, const fs::path& folder) {
+  StagingOwner o;
+  const std::string prefix = normal(dir).filename().string() + ".lcform-staging-";
+  const std::string name = folder.filename().string();
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return o;
+  if (!parse_owner(name.substr(prefix.size()), &o.host, &o.pid)) return o;
+  o.found = true;
+  o.this_host = o.host == host_name();
+  o.alive = o.this_host && o.pid > 0 && !process_gone(o.pid);
+  return o;
+}
+
+std::vector<fs::path> journal_staging_folders(const fs::path& dir) {
+  const fs::path target = normal(dir);
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(target.parent_path(), ec), end; !ec && it != end; it.increment(ec)) {
+    if (!staging_owner(target, it->path()).found) continue;
+    std::error_code e2;
+    if (!fs::is_directory(fs::symlink_status(it->path(), e2))) continue;
+    if (fs::is_regular_file(fs::symlink_status(it->path() / kJournalName, e2))) out.push_back(it->path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+fs::path take_over_staging_folder(const fs::path& dir, const fs::path& folder) {
+  const fs::path taken = fresh_staging_path(normal(dir));
+  std::error_code ec;
+  fs::rename(folder, taken, ec);
+  if (ec) throw std::runtime_error("cannot take over " + folder.string() + ": " + ec.message());
+  return taken;
 }
 
 void add_to_manifest(const fs::path& dir, const std::vector<std::string>& added) {

@@ -24,12 +24,14 @@
 #include <string>
 
 #include "assemble.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "engine.hpp"
 #include "plan.hpp"
 
 namespace lcform::experiments::detail {
 
-inline constexpr const char* kJournalFile = "journal";
+// The name output_folder.hpp reserves for a resumable command's state.
+inline constexpr const char* kJournalFile = kJournalName;
 
 struct JournalHeader {
   std::string version;       // lcform_build_version()

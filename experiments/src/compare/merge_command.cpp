@@ -18,6 +18,7 @@
 #include "../cli_hooks.hpp"
 #include "assemble.hpp"
 #include "lcform/experiments/compare.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "rows.hpp"
 #include "shards.hpp"
 #include "suite_json.hpp"
@@ -131,6 +132,11 @@ int merge_command(const MergeArgs& args) {
     if (fs::equivalent(s.dir, out, ec))
       problems.push_back("--out '" + args.out + "' is the shard '" + s.dir.string() + "': merge into another folder");
   }
+  try {
+    check_output_destination(args.out);  // output_folder.hpp: only a folder lcform wrote is replaced
+  } catch (const OutputRefused& e) {
+    problems.push_back(e.what());
+  }
   Suite suite;
   if (problems.empty()) {
     try {
@@ -162,7 +168,7 @@ int merge_command(const MergeArgs& args) {
     write_compare(args.out, suite, results, CompareWriteOptions{args.figures, args.format});
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\nnothing was written to " << args.out << "\n";
-    return 1;
+    return dynamic_cast<const OutputRefused*>(&e) != nullptr ? 2 : 1;
   }
   if (!args.quiet) {
     std::size_t reached = 0;

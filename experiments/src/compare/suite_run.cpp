@@ -1,9 +1,10 @@
 // The compare pipeline (suite_run.hpp).
 #include "suite_run.hpp"
 
+#include <algorithm>
 #include <iostream>
 
-#include "run_folder.hpp"
+#include "lcform/experiments/output_folder.hpp"
 #include "shards.hpp"
 #include "suite_json.hpp"
 
@@ -32,9 +33,22 @@ int SuiteRun::prepare(std::ostream& err) {
     return h.version == header.version && h.suite_hash == header.suite_hash && h.shard == header.shard;
   };
   try {
-    // Journals of earlier runs to this destination (killed, or still running).
+    check_output_destination(options_.out);  // before the run: a refused folder costs nothing
+  } catch (const OutputRefused& e) {
+    err << "error: " << e.what() << "\nnothing was run or written\n";
+    return 2;
+  }
+  try {
+    remove_staging_leftovers(options_.out);
+    // Journals of earlier runs to this destination (killed, or still running), the latest first.
+    std::vector<std::pair<fs::file_time_type, fs::path>> journals;
+    for (const fs::path& folder : journal_staging_folders(options_.out)) {
+      std::error_code ec;
+      journals.emplace_back(fs::last_write_time(folder / kJournalFile, ec), folder);
+    }
+    std::stable_sort(journals.begin(), journals.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     std::vector<fs::path> ours;
-    for (const fs::path& folder : journal_folders(options_.out)) {
+    for (const auto& [written, folder] : journals) {
       JournalHeader h;
       try {
         h = Journal::read_header(folder);
@@ -55,7 +69,7 @@ int SuiteRun::prepare(std::ostream& err) {
     }
     if (options_.resume) {
       for (const fs::path& folder : ours) {
-        const StagingOwner owner = staging_owner(folder);
+        const StagingOwner owner = staging_owner(options_.out, folder);
         if (owner.alive) {
           err << "note: " << folder.string() << " is the journal of a run still going (pid " << owner.pid
               << "): left to it\n";
@@ -73,7 +87,7 @@ int SuiteRun::prepare(std::ostream& err) {
           err << "note: resuming a journal begun on host " << owner.host << " (pid " << owner.pid
               << "); it must not be running there\n";
         // Ours now: renamed while locked, so that no other resume takes it too.
-        staging_ = claim_staging_folder(options_.out, folder);
+        staging_ = take_over_staging_folder(options_.out, folder);
         journal->moved_to(staging_);
         journal_ = std::move(journal);
         resumed_ = builder_->count();
@@ -89,7 +103,7 @@ int SuiteRun::prepare(std::ostream& err) {
           << " holds the journal of an earlier run of this suite (--resume continues it); starting afresh\n";
     }
     if (!journal_) {
-      staging_ = new_staging_folder(options_.out);
+      staging_ = make_staging_folder(options_.out);
       journal_ = Journal::create(staging_, header);
     }
   } catch (const std::exception& e) {
@@ -150,7 +164,8 @@ int SuiteRun::finish(std::ostream& out, std::ostream& err, int workers) {
   try {
     // Whatever an earlier, failed finish left beside the journal goes first.
     for (const fs::directory_entry& entry : fs::directory_iterator(staging_))
-      if (entry.path().filename() != kJournalFile) fs::remove_all(entry.path());
+      if (entry.path().filename() != kJournalFile && entry.path().filename() != kStagingMarkerName)
+        fs::remove_all(entry.path());
     if (whole) {
       write_compare_files(staging_, suite_, results);
       if (options_.figures) draw_compare_figures(staging_, options_.format);
@@ -159,22 +174,23 @@ int SuiteRun::finish(std::ostream& out, std::ostream& err, int workers) {
     }
     // The journal waits in a staging folder of its own while the outputs
     // move into place, so that it is never lost: back if the move fails.
-    holder = new_staging_folder(options_.out);
+    holder = make_staging_folder(options_.out);
     fs::rename(staging_ / kJournalFile, holder / kJournalFile);
     journal_->moved_to(holder);
     try {
-      commit_staging_folder(options_.out, staging_);
+      move_staging_folder_into_place(options_.out, staging_);
     } catch (...) {
       fs::rename(holder / kJournalFile, staging_ / kJournalFile);
       journal_->moved_to(staging_);
       std::error_code ignored;
-      fs::remove(holder, ignored);
+      fs::remove_all(holder, ignored);
       throw;
     }
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\nnothing was written to " << options_.out << "\n";
     report_kept(err);
-    return 1;
+    // A destination that became one lcform may not write is bad input, as before the run.
+    return dynamic_cast<const OutputRefused*>(&e) != nullptr ? 2 : 1;
   }
   journal_->remove();
   std::error_code ignored;

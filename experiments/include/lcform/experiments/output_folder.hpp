@@ -69,6 +69,38 @@ void write_folder_atomically(const std::filesystem::path& dir,
 /// leaves there is removed by the next write to `dir`.
 std::filesystem::path make_staging_folder(const std::filesystem::path& dir);
 
+/// Writes the manifest into a filled staging folder made by
+/// make_staging_folder and moves it into place as `dir`, replacing an earlier
+/// output folder there as write_folder_atomically does (which ends with it).
+/// On failure the staging folder is left as it is (it is the caller's) and
+/// the exception goes on (OutputRefused for a destination that changed).
+void move_staging_folder_into_place(const std::filesystem::path& dir, const std::filesystem::path& staging);
+
+/// Removes the leftovers of killed writes to `dir` that may go (see above:
+/// this host, process gone, no journal); write_folder_atomically does it first.
+void remove_staging_leftovers(const std::filesystem::path& dir);
+
+/// Who made a staging folder of `dir`, from its name. `found` is false for
+/// a path not named as one.
+struct StagingOwner {
+  bool found = false;
+  std::string host;
+  long pid = 0;
+  bool this_host = false;
+  bool alive = false;  // of this host, and its process is still there
+};
+StagingOwner staging_owner(const std::filesystem::path& dir, const std::filesystem::path& folder);
+
+/// The staging folders beside `dir` (of any host and process) that hold a
+/// journal (kJournalName): the state of resumable commands.
+std::vector<std::filesystem::path> journal_staging_folders(const std::filesystem::path& dir);
+
+/// Renames a staging folder of `dir` left by another process to a fresh
+/// staging name of this one (a resumable command taking over its state)
+/// and returns the new path; throws std::runtime_error when it is gone
+/// (another process took it first).
+std::filesystem::path take_over_staging_folder(const std::filesystem::path& dir, const std::filesystem::path& folder);
+
 /// Adds files (relative to `dir`) that were written into an existing output
 /// folder (`lcform plot` redrawing figures) to its manifest.
 void add_to_manifest(const std::filesystem::path& dir, const std::vector<std::string>& files);
