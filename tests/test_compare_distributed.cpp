@@ -347,6 +347,18 @@ TEST(CompareDistributed, ResumeAfterAKillGivesTheOutputsOfAnUnbrokenRun) {
   ASSERT_GE(journalled, 10u);
   EXPECT_FALSE(fs::exists(out)) << "a killed run wrote no outputs";
   ASSERT_TRUE(fs::exists(journal));
+  // Another write to the same destination (here `lcform run`) removes leftovers of killed writes, but never a
+  // staging folder that holds a journal: the run lands in `killed`, the journal stays beside it.
+  {
+    std::string said;
+    ASSERT_EQ(run({kLcform, "run", std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml", "--no-plots",
+                   "--out", out.string()},
+                  &said),
+              0)
+        << said;
+    EXPECT_TRUE(fs::exists(journal)) << "the journal of the killed run was removed by another write";
+    EXPECT_TRUE(fs::exists(out / "summary.json"));
+  }
   // A record cut short (as a kill in the middle of a write leaves it) is dropped on resume.
   {
     std::ofstream(journal, std::ios::app) << "{\"e\": 95, \"row\": \"ompl_path,u_tr";
