@@ -3,7 +3,9 @@
 # "Compare beyond one thread"): one worker thread against --jobs 2 and against
 # two MPI ranks (mpirun -np 2 ... --mpi), the three interleaved for REPEAT rounds
 # (default 3), the fastest wall time of each kept, with the load average
-# before and after and the CPU share each run got (/usr/bin/time):
+# before and after and the CPU share and CPU seconds each run got (/usr/bin/time;
+# on a loaded machine a share well below 100 % per worker means the cores were
+# not there to be had, and the wall-clock speed-up says nothing about the code):
 #   benchmarks/distributed_speedup.sh [BUILD_DIR] [SUITE.yaml] [more lcform compare options...]
 # Defaults: build, experiments/suites/baselines.yaml (600 episodes). Needs lcform
 # built with MPI for the MPI column (else it is left out).
@@ -21,21 +23,22 @@ trap 'rm -rf "$tmp"' EXIT
 mpi=1
 "$build/lcform" compare "$suite" --mpi --seeds 1 --no-plots -q --out "$tmp/probe" >/dev/null 2>&1 || mpi=0
 
-# wall [s] and CPU share of one run
+# wall [s], CPU share and CPU seconds (user + system) of one run
 measure() {
-  /usr/bin/time -f "%e %P" -o "$tmp/time" "$@" >/dev/null 2>"$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
-  cat "$tmp/time"
+  /usr/bin/time -f "%e %P %U %S" -o "$tmp/time" "$@" >/dev/null 2>"$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
+  read -r wall share user sys < "$tmp/time"
+  echo "$wall $share $(python3 -c "print(round($user + $sys, 2))")"
 }
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores)"
 best1=inf best2=inf bestm=inf
 for ((r = 1; r <= repeat; ++r)); do
-  read -r t1 c1 < <(measure "$build/lcform" compare "$suite" --jobs 1 --no-plots -q --out "$tmp/jobs1" "$@")
-  read -r t2 c2 < <(measure "$build/lcform" compare "$suite" --jobs 2 --no-plots -q --out "$tmp/jobs2" "$@")
-  line="round $r: --jobs 1 ${t1} s (CPU ${c1}), --jobs 2 ${t2} s (CPU ${c2})"
+  read -r t1 c1 u1 < <(measure "$build/lcform" compare "$suite" --jobs 1 --no-plots -q --out "$tmp/jobs1" "$@")
+  read -r t2 c2 u2 < <(measure "$build/lcform" compare "$suite" --jobs 2 --no-plots -q --out "$tmp/jobs2" "$@")
+  line="round $r: --jobs 1 ${t1} s (CPU ${c1}, ${u1} s), --jobs 2 ${t2} s (CPU ${c2}, ${u2} s)"
   if [ $mpi = 1 ]; then
-    read -r tm cm < <(measure mpirun "${mpirun_flags[@]}" "$build/lcform" compare "$suite" --mpi --no-plots -q \
+    read -r tm cm um < <(measure mpirun "${mpirun_flags[@]}" "$build/lcform" compare "$suite" --mpi --no-plots -q \
       --out "$tmp/mpi2" "$@")
-    line="$line, mpirun -np 2 --mpi ${tm} s (CPU ${cm})"
+    line="$line, mpirun -np 2 --mpi ${tm} s (CPU ${cm}, ${um} s)"
     bestm=$(python3 -c "print(min(float('$bestm'), $tm))")
   fi
   echo "$line"
