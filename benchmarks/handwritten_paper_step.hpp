@@ -148,23 +148,23 @@ struct HandwrittenPaperLoop {
 
   /// Reads the paper scenario's options; throws if the scenario is not of the paper's shape.
   explicit HandwrittenPaperLoop(const Scenario& s) {
-    if (s.robots.size() != kRobots || s.followers.size() != 2 || s.world.obstacles.size() != 1 ||
-        !s.world.target || s.reference.type != "limit_cycle" || s.tracking.type != "kanayama" ||
-        s.simulation.integrator != Integrator::rk4 || s.followers[0].law.type != "separation_bearing" ||
-        s.followers[1].law.type != "separation_separation" || s.followers[0].robot != 1 ||
-        s.followers[1].robot != 2 || s.followers[0].leaders != std::vector<int>{0} ||
-        s.followers[1].leaders != std::vector<int>{0, 1})
+    if (s.robots.size() != kRobots || s.teams[0].followers.size() != 2 || s.world.obstacles.size() != 1 ||
+        !s.world.target || s.teams[0].reference.type != "limit_cycle" || s.teams[0].tracking.type != "kanayama" ||
+        s.simulation.integrator != Integrator::rk4 || s.teams[0].followers[0].law.type != "separation_bearing" ||
+        s.teams[0].followers[1].law.type != "separation_separation" || s.teams[0].followers[0].robot != 1 ||
+        s.teams[0].followers[1].robot != 2 || s.teams[0].followers[0].leaders != std::vector<int>{0} ||
+        s.teams[0].followers[1].leaders != std::vector<int>{0, 1})
       throw std::invalid_argument("HandwrittenPaperLoop: not the paper scenario's shape");
     const auto* circle = std::get_if<Circle>(&s.world.obstacles[0].shape);
-    const auto lc = planners::LimitCycleGenerator::param_table().build(s.reference.params);
+    const auto lc = planners::LimitCycleGenerator::param_table().build(s.teams[0].reference.params);
     if (circle == nullptr || !(lc.r_v > 0.0) || lc.sensing_range > 0.0)
       throw std::invalid_argument("HandwrittenPaperLoop: needs one circle, a fixed r_v and unlimited sensing");
     dt = s.simulation.dt;
-    const auto k = controllers::KanayamaController::param_table().build(s.tracking.params);
+    const auto k = controllers::KanayamaController::param_table().build(s.teams[0].tracking.params);
     gains = {k.k1, k.k2, k.k3};
-    const auto b = controllers::SeparationBearingController::param_table().build(s.followers[0].law.params);
+    const auto b = controllers::SeparationBearingController::param_table().build(s.teams[0].followers[0].law.params);
     law1 = {b.l, b.psi, b.k_l, b.k_psi, controllers::singularity_guard(b)};
-    const auto c = controllers::SeparationSeparationController::param_table().build(s.followers[1].law.params);
+    const auto c = controllers::SeparationSeparationController::param_table().build(s.teams[0].followers[1].law.params);
     law2 = {c.l_a, c.l_b, c.k_a, c.k_b, controllers::singularity_guard(c)};
     for (int i = 0; i < kRobots; ++i) {
       const RobotSpec& r = s.robots[static_cast<std::size_t>(i)];

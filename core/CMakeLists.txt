@@ -6,6 +6,8 @@ add_library(lcform_core
   src/polygon.cpp
   src/occupancy_map.cpp
   src/occupancy_map_reader.cpp
+  src/motion.cpp
+  src/scenario.cpp
   src/params.cpp
   src/names.cpp
   src/scenario_error.cpp
@@ -15,6 +17,7 @@ add_library(lcform_core
   src/scenario_checks.cpp
   src/scenario_writer.cpp
   src/simulator.cpp
+  src/simulator_world.cpp
   src/fault_model.cpp
   src/recorder.cpp
   src/trajectory_hash.cpp

@@ -61,6 +61,7 @@ TEST(CoreNamesNoStrategy, NoStrategyOrOptionNameInCoreSources) {
   add(r.trackers);
   add(r.formations);
   add(r.faults);
+  add(r.filters);
   for (const auto& [name, preset] : r.formation_presets) {
     names.insert(name);
     for (const ParamInfo& p : preset.params) names.insert(p.name);
@@ -70,9 +71,10 @@ TEST(CoreNamesNoStrategy, NoStrategyOrOptionNameInCoreSources) {
   // `circle` (also an analytic reference), the reference mode `limit_cycle`
   // of leader.csv (also the generator), a robot's limit `wheel_speed_max`
   // (also the actuation fault's clamp), the simulation's stuck check
-  // `stuck_window`, `stuck_progress` (also the potential field's own).
+  // `stuck_window`, `stuck_progress` (also the potential field's own), the
+  // obstacle motion `waypoints` (also an analytic reference).
   const std::set<std::string> format_words = {"circle", "limit_cycle", "wheel_speed_max", "stuck_window",
-                                               "stuck_progress", "radius", "center", "points", "time", "robot",
+                                               "stuck_progress", "radius", "center", "points", "time", "robot", "waypoints",
                                                "mode", "speed", "l", "latency", "dt"};
   ASSERT_GT(names.size(), 20u);
   int checked = 0;

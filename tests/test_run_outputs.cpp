@@ -77,8 +77,8 @@ TEST(RunOutputs, SetReachesAnyKey) {
   EXPECT_EQ(s.simulation.dt, 0.02);
   EXPECT_EQ(s.robots[0].initial_pose.y, 0.5);
   EXPECT_EQ(s.robots[0].initial_pose.theta, 1.57);
-  EXPECT_EQ(std::get<double>(s.tracking.params.at("k1")), 3.0);
-  EXPECT_EQ(std::get<double>(s.followers[0].law.params.at("psi_deg")), 250.0);
+  EXPECT_EQ(std::get<double>(s.teams[0].tracking.params.at("k1")), 3.0);
+  EXPECT_EQ(std::get<double>(s.teams[0].followers[0].law.params.at("psi_deg")), 250.0);
 }
 
 TEST(RunOutputs, RunWritesEveryFileWithTheDocumentedColumns) {
@@ -90,8 +90,8 @@ TEST(RunOutputs, RunWritesEveryFileWithTheDocumentedColumns) {
   ASSERT_EQ(experiments::run_command(args, out, err), 0) << err.str();
   EXPECT_NE(out.str().find("reached"), std::string::npos);
   EXPECT_EQ(read(dir / "trajectory.csv").rfind("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right", 0), 0u);
-  EXPECT_EQ(read(dir / "leader.csv").rfind("t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle\n", 0), 0u);
-  EXPECT_EQ(read(dir / "formation.csv").rfind("t,follower,leader,kind,value,setpoint\n", 0), 0u);
+  EXPECT_EQ(read(dir / "leader.csv").rfind("t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle,team\n", 0), 0u);
+  EXPECT_EQ(read(dir / "formation.csv").rfind("t,follower,leader,kind,value,setpoint,team\n", 0), 0u);
   for (const char* png : {"paths.png", "tracking_errors.png", "distances.png", "bearing.png"})
     EXPECT_TRUE(fs::exists(dir / png)) << png;
   const std::string csv = read(dir / "trajectory.csv") + read(dir / "leader.csv") + read(dir / "formation.csv");

@@ -57,8 +57,8 @@ void expect_issue(const ScenarioIssue& issue, const std::string& key, ErrorKind 
 TEST(ScenarioErrors, TheBaseScenarioIsValid) {
   const Scenario s = load_scenario_text(kValid, "good.yaml", experiments::strategies());
   EXPECT_EQ(s.robots.size(), 2u);
-  EXPECT_EQ(s.followers.size(), 1u);
-  EXPECT_EQ(s.reference.type, "limit_cycle");
+  EXPECT_EQ(s.teams[0].followers.size(), 1u);
+  EXPECT_EQ(s.teams[0].reference.type, "limit_cycle");
 }
 
 TEST(ScenarioErrors, MalformedYaml) {

@@ -1,6 +1,7 @@
 // Registers the controllers of this library by name (see register.hpp).
 #include "lcform/controllers/register.hpp"
 
+#include "lcform/controllers/cbf_filter.hpp"
 #include "lcform/controllers/faults.hpp"
 #include "lcform/controllers/kanayama_controller.hpp"
 #include "lcform/controllers/separation_bearing_controller.hpp"
@@ -21,6 +22,9 @@ void register_strategies(StrategyRegistry& registry) {
   // A follower that loses a leader keeps (l, psi) to the nearest one left.
   registry.dropout_fallback = "separation_bearing";
   register_faults(registry);
+  registry.filters.add_templated<CbfFilter_>(
+      "cbf", "control-barrier-function filter on the head point: the smallest change of (v, omega) that keeps "
+             "B' >= -gamma B for every neighbour, within the drive limits (docs/equations.md section 14)");
 }
 
 }  // namespace lcform::controllers

@@ -15,6 +15,9 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       setpoint_(simulator.constraint_labels().size(), 0.0),
       constraint_ended_(simulator.constraint_labels().size()),
       fault_steps_(simulator.scenario().robots.size(), 0) {
+  position_.resize(simulator.num_teams());
+  heading_.resize(simulator.num_teams());
+  final_tracking_.resize(simulator.num_teams());
   // Room for every fallback event, so that the run does not allocate.
   fallback_l_.reserve(simulator.max_fallback_events());
   fallback_psi_.reserve(simulator.max_fallback_events());
@@ -30,6 +33,9 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     if (rf.limit_flags != kLimitNone) ++m.limited_steps;
     if (rf.singular) ++m.singular_steps;
     if (rf.fault_flags != 0) ++fault_steps_[i];
+    if (rf.filter_flags & kFilterActed) ++m.filter_steps;
+    if (rf.filter_flags & kFilterInfeasible) ++m.filter_infeasible_steps;
+    m.min_filter_margin = std::min(m.min_filter_margin, rf.filter_margin);
     // Safety: one source, the probe's samples (FCL for obstacles).
     const SafetySample& safety = rf.safety;
     if (safety.obstacle >= 0 && safety.obstacle_clearance < m.min_obstacle_clearance) {
@@ -73,12 +79,14 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
   if (any_collision) ++safety_.collision_steps;
   if (any_swept) ++safety_.swept_collision_steps;
   first_ = false;
-  const TrackingError& e = frame.leader.error;
-  final_tracking_ = e;
   const bool settled = frame.t >= settling_time_;
-  if (settled) {
-    position_.add(std::hypot(e.e1, e.e2));
-    heading_.add(e.e3);
+  for (std::size_t k = 0; k < frame.leaders.size(); ++k) {
+    const TrackingError& e = frame.leaders[k].error;
+    final_tracking_[k] = e;
+    if (settled) {
+      position_[k].add(std::hypot(e.e1, e.e2));
+      heading_[k].add(e.e3);
+    }
   }
   const auto& labels = simulator.constraint_labels();
   for (std::size_t c = 0; c < labels.size(); ++c) {
@@ -118,9 +126,13 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   s.settling_time = settling_time_;
   s.time_to_target = simulator.time_to_target();
   s.end_without_collision = simulator.end_without_collision();
-  s.planning_time = simulator.setup_result().planning_time;
-  if (!simulator.setup_result().ok) {
-    s.reason = simulator.setup_result().message;
+  const SetupResult* failed = nullptr;
+  for (std::size_t k = 0; k < simulator.num_teams(); ++k) {
+    s.planning_time += simulator.setup_result(k).planning_time;
+    if (!simulator.setup_result(k).ok && failed == nullptr) failed = &simulator.setup_result(k);
+  }
+  if (failed != nullptr) {
+    s.reason = failed->message;
   } else if (s.status == RunStatus::collision && safety_.first_collision_robot >= 0) {
     const Scenario& sc = simulator.scenario();
     const RobotMetrics& r = robots_[static_cast<std::size_t>(safety_.first_collision_robot)];
@@ -141,16 +153,32 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   s.mean_step_time = simulator.timing().mean();
   s.max_step_time = simulator.timing().max;
   s.safety.measured = simulator.safety_probe() != nullptr;
-  s.tracking.rms_position_error = position_.rms();
-  s.tracking.max_position_error = position_.max();
-  s.tracking.rms_heading_error = heading_.rms();
-  s.tracking.final_error = final_tracking_;
-  s.tracking.settled_samples = position_.count;
   s.robots = robots_;
   for (const RobotMetrics& r : robots_) {
     s.singular_steps += r.singular_steps;
     s.limited_steps += r.limited_steps;
+    s.filter_steps += r.filter_steps;
+    s.filter_infeasible_steps += r.filter_infeasible_steps;
   }
+  const Scenario& scenario = simulator.scenario();
+  for (std::size_t k = 0; k < simulator.num_teams(); ++k) {
+    TeamSummary t;
+    t.name = scenario.teams[k].name;
+    t.status = simulator.team_status(k);
+    t.end_without_collision = simulator.team_end_without_collision(k);
+    t.time_to_target = simulator.team_time_to_target(k);
+    t.first_collision_time = simulator.team_collision_time(k);
+    if (!simulator.setup_result(k).ok) t.reason = simulator.setup_result(k).message;
+    else t.reason = simulator.team_end_reason(k);
+    t.leader_path_length = robots_[static_cast<std::size_t>(scenario.teams[k].leader())].path_length;
+    t.tracking.rms_position_error = position_[k].rms();
+    t.tracking.max_position_error = position_[k].max();
+    t.tracking.rms_heading_error = heading_[k].rms();
+    t.tracking.final_error = final_tracking_[k];
+    t.tracking.settled_samples = position_[k].count;
+    s.teams.push_back(t);
+  }
+  s.tracking = s.teams.front().tracking;
   const auto& labels = simulator.constraint_labels();
   for (std::size_t c = 0; c < labels.size(); ++c) {
     ConstraintMetrics m;
@@ -207,7 +235,24 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
   }
   if (!reason.empty()) o << " (" << reason << ")";
   o << "\n";
-  if (!robots.empty()) {
+  if (teams.size() > 1) {
+    for (const TeamSummary& t : teams) {
+      std::snprintf(line, sizeof line, "  team %s: %s", t.name.c_str(), std::string(to_string(t.status)).c_str());
+      o << line;
+      if (t.time_to_target) {
+        std::snprintf(line, sizeof line, " in %.2f s", *t.time_to_target);
+        o << line;
+      }
+      std::snprintf(line, sizeof line, "; leader path %.3f m; tracking error after %.1f s: ", t.leader_path_length,
+                    settling_time);
+      o << line;
+      if (t.tracking.rms_position_error)
+        o << "RMS " << figure(t.tracking.rms_position_error) << " m, max " << figure(t.tracking.max_position_error)
+          << " m\n";
+      else
+        o << "n/a (no sample after the settling time)\n";
+    }
+  } else if (!robots.empty()) {
     std::snprintf(line, sizeof line, "  leader path %.3f m; tracking error after %.1f s: ", robots[0].path_length,
                   settling_time);
     o << line;
@@ -252,6 +297,11 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
     std::snprintf(line, sizeof line, "  collision: %lld steps, first at %.3f s (%lld seen only by the continuous check)\n",
                   static_cast<long long>(safety.collision_steps), safety.first_collision_time.value_or(0.0),
                   static_cast<long long>(safety.swept_collision_steps));
+    o << line;
+  }
+  if (filter_steps > 0) {
+    std::snprintf(line, sizeof line, "  safety filters acted in %lld robot-steps (%lld infeasible: fallback)\n",
+                  static_cast<long long>(filter_steps), static_cast<long long>(filter_infeasible_steps));
     o << line;
   }
   for (const DropoutEvent& d : faults.dropouts) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <set>
 
 namespace lcform::detail {
 
@@ -19,7 +20,7 @@ std::string num(double v) {
   return buf;
 }
 
-std::string robot_key(int i) { return index_key("robots", static_cast<std::size_t>(i)) + ".pose"; }
+std::string robot_key(const CheckContext& ctx, int i) { return ctx.robot_key[static_cast<std::size_t>(i)] + ".pose"; }
 
 /// One distance or bearing constraint of a follower, with its set-point.
 struct Constraint {
@@ -51,26 +52,29 @@ std::vector<Constraint> constraints_of(const FollowerConfig& f, const Scenario& 
   return out;
 }
 
-/// The key that holds follower entry `e`'s set-point towards robot `leader`:
-/// the law (`formation.followers[i].law`), or for a preset its l<leader><robot>
-/// parameter where it has one (`formation.l23`), else `formation.preset`.
-std::string setpoint_key(const Scenario& sc, const CheckContext& ctx, std::size_t e, int leader) {
-  if (!ctx.preset) return ctx.law_key[e];
-  const std::string name = "l" + std::to_string(leader + 1) + std::to_string(sc.followers[e].robot + 1);
-  for (const ParamInfo& p : ctx.preset_params)
-    if (p.name == name) return "formation." + name;
-  return "formation.preset";
+/// The key that holds robot `robot`'s set-point towards robot `leader`: its
+/// law (`formation.followers[i].law`), or for a preset its l<leader><robot>
+/// parameter where it has one (`formation.l23`, robots numbered within the
+/// team), else the preset's `.preset`.
+std::string setpoint_key(const Scenario& sc, const CheckContext& ctx, int robot, int leader) {
+  const int k = sc.team_of(robot);
+  const TeamCheck& team = ctx.teams[static_cast<std::size_t>(k)];
+  if (!team.preset) return ctx.law_key[static_cast<std::size_t>(robot)];
+  const int first = sc.teams[static_cast<std::size_t>(k)].first_robot;
+  const std::string name = "l" + std::to_string(leader - first + 1) + std::to_string(robot - first + 1);
+  for (const ParamInfo& p : team.preset_params)
+    if (p.name == name) return child_key(team.preset_key, name);
+  return child_key(team.preset_key, "preset");
 }
 
 const std::string& robot_name(const Scenario& sc, int i) { return sc.robots[static_cast<std::size_t>(i)].name; }
 
-/// The entry of robot `robot` in Scenario::followers (robot order: robot - 1).
-std::optional<std::size_t> entry_of(const Scenario& sc, int robot) {
-  const auto guess = static_cast<std::size_t>(robot - 1);
-  if (robot >= 1 && guess < sc.followers.size() && sc.followers[guess].robot == robot) return guess;
-  for (std::size_t e = 0; e < sc.followers.size(); ++e)
-    if (sc.followers[e].robot == robot) return e;
-  return std::nullopt;
+/// Every follower of every team, in team and robot order.
+std::vector<const FollowerConfig*> all_followers(const Scenario& sc) {
+  std::vector<const FollowerConfig*> out;
+  for (const TeamConfig& t : sc.teams)
+    for (const FollowerConfig& f : t.followers) out.push_back(&f);
+  return out;
 }
 
 /// Discs indexed for "which discs come within `reach` of a point": a grid per
@@ -150,9 +154,8 @@ class DiscIndex {
 std::optional<std::pair<double, double>> held_distance(const Scenario& sc, const std::vector<std::vector<Constraint>>& cs,
                                                        int a, int b, std::string* why) {
   for (const auto& [follower, leader] : {std::pair{a, b}, std::pair{b, a}}) {
-    const auto e = entry_of(sc, follower);
-    if (!e) continue;
-    for (const Constraint& c : cs[*e]) {
+    if (sc.follower_of(follower) == nullptr) continue;
+    for (const Constraint& c : cs[static_cast<std::size_t>(follower)]) {
       if (c.kind != ConstraintKind::distance || c.leader != leader) continue;
       const double d = sc.robots[static_cast<std::size_t>(follower)].head_offset;
       *why = "robot '" + robot_name(sc, follower) + "' keeps l = " + num(c.setpoint) + " m from '" +
@@ -167,14 +170,16 @@ std::optional<std::pair<double, double>> held_distance(const Scenario& sc, const
 }  // namespace
 
 void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
-  std::vector<std::vector<Constraint>> cs;
-  for (const FollowerConfig& f : sc.followers) cs.push_back(constraints_of(f, sc, *ctx.registry));
-  for (std::size_t e = 0; e < sc.followers.size(); ++e) {
-    const FollowerConfig& f = sc.followers[e];
+  std::vector<std::vector<Constraint>> cs(sc.robots.size());  // per robot
+  const std::vector<const FollowerConfig*> followers = all_followers(sc);
+  for (const FollowerConfig* f : followers) cs[static_cast<std::size_t>(f->robot)] = constraints_of(*f, sc, *ctx.registry);
+  for (const FollowerConfig* fp : followers) {
+    const FollowerConfig& f = *fp;
+    const int e = f.robot;
     const RobotSpec& self = sc.robots[static_cast<std::size_t>(f.robot)];
     const double d = self.head_offset;
     std::vector<const Constraint*> distances;
-    for (const Constraint& c : cs[e]) {
+    for (const Constraint& c : cs[static_cast<std::size_t>(e)]) {
       if (c.kind != ConstraintKind::distance) continue;
       distances.push_back(&c);
       // Footprints on top of each other for every heading: the centre is at
@@ -221,8 +226,9 @@ void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
     for (int k : obstacles.near(pa, a.radius)) {
       const Obstacle& o = sc.world.obstacles[static_cast<std::size_t>(k)];
       if (surface_distance(o, pa) <= a.radius)
-        r.error(robot_key(i), ErrorKind::infeasible,
+        r.error(robot_key(ctx, i), ErrorKind::infeasible,
                 "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'" +
+                    (o.motion ? " (where it is at t = 0)" : "") +
                     (ctx.on_setpoints[static_cast<std::size_t>(i)] ? " (placed on its set-points)" : ""));
     }
     for (int j : robots.near(pa, a.radius)) {
@@ -230,23 +236,26 @@ void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
       const RobotSpec& b = sc.robots[static_cast<std::size_t>(j)];
       const double gap = norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y});
       if (gap > a.radius + b.radius) continue;
-      const auto e = entry_of(sc, i);
-      if (ctx.on_setpoints[static_cast<std::size_t>(i)] && e) {
+      const FollowerConfig* f = sc.follower_of(i);
+      if (ctx.on_setpoints[static_cast<std::size_t>(i)] && f != nullptr && sc.team_of(i) == sc.team_of(j)) {
         // Placed by its set-points: they are what to change.
-        const std::vector<int>& leaders = sc.followers[*e].leaders;
+        const std::vector<int>& leaders = f->leaders;
         const int towards = std::find(leaders.begin(), leaders.end(), j) != leaders.end() ? j : leaders.front();
-        r.error(setpoint_key(sc, ctx, *e, towards), ErrorKind::infeasible,
+        r.error(setpoint_key(sc, ctx, i, towards), ErrorKind::infeasible,
                 "the set-points put robot '" + a.name + "'s footprint on robot '" + b.name + "'s: placed on them, its centre is " +
                     num(gap) + " m from '" + b.name + "'s, within the sum of their radii " + num(a.radius + b.radius) + " m");
       } else {
-        r.error(robot_key(i), ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
+        r.error(robot_key(ctx, i), ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
       }
     }
   }
-  if (sc.world.target) {
+  for (std::size_t k = 0; k < sc.teams.size(); ++k) {
+    const TeamConfig& team = sc.teams[k];
+    if (!team.target) continue;
+    // A moving obstacle over the target moves on: only the static ones make it unreachable.
     for (const Obstacle& o : sc.world.obstacles) {
-      if (surface_distance(o, *sc.world.target) <= 0.0)
-        r.error("world.target", ErrorKind::infeasible, "the target lies inside obstacle '" + o.name + "'");
+      if (!o.motion && surface_distance(o, *team.target) <= 0.0)
+        r.error(ctx.teams[k].target_key, ErrorKind::infeasible, "the target lies inside obstacle '" + o.name + "'");
     }
   }
 }
@@ -280,20 +289,33 @@ void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamI
 void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   const double dt = sc.simulation.dt;
   const StrategyRegistry& reg = *ctx.registry;
-  // The leader's tracking law: its rates [1/s] (Kanayama's k1: e1' = -k1 e1).
-  // Gains per metre (Kanayama's k2, k3) act through v_r, which changes over
-  // a run and is zero where the lateral error has no dynamics; they are not
-  // bounded here.
-  if (const auto* tracker = reg.trackers.find(sc.tracking.type))
-    check_rates(r, "leader.tracking", tracker->params, sc.tracking.params, dt);
-  // The formation laws: a preset's own gains, or each follower's law.
-  if (ctx.preset) {
-    check_rates(r, "formation", ctx.preset_params, ctx.preset_values, dt);
-    return;
+  std::set<std::string> checked;  // a default shared by several teams or robots is reported once
+  for (std::size_t k = 0; k < sc.teams.size(); ++k) {
+    const TeamConfig& team = sc.teams[k];
+    const TeamCheck& tc = ctx.teams[k];
+    // The leader's tracking law: its rates [1/s] (Kanayama's k1: e1' = -k1 e1).
+    // Gains per metre (Kanayama's k2, k3) act through v_r, which changes over
+    // a run and is zero where the lateral error has no dynamics; they are not
+    // bounded here.
+    const std::string tracking_key = child_key(tc.leader_key, "tracking");
+    if (const auto* tracker = reg.trackers.find(team.tracking.type); tracker && checked.insert(tracking_key).second)
+      check_rates(r, tracking_key, tracker->params, team.tracking.params, dt);
+    // The formation laws: a preset's own gains, or each follower's law.
+    if (tc.preset) {
+      if (checked.insert(tc.preset_key).second) check_rates(r, tc.preset_key, tc.preset_params, tc.preset_values, dt);
+      continue;
+    }
+    for (const FollowerConfig& f : team.followers) {
+      const std::string& key = ctx.law_key[static_cast<std::size_t>(f.robot)];
+      if (const auto* law = reg.formations.find(f.law.type); law && checked.insert(key).second)
+        check_rates(r, key, law->params, f.law.params, dt);
+    }
   }
-  for (std::size_t e = 0; e < sc.followers.size(); ++e) {
-    const FollowerConfig& f = sc.followers[e];
-    if (const auto* law = reg.formations.find(f.law.type)) check_rates(r, ctx.law_key[e], law->params, f.law.params, dt);
+  // Safety filters' rates (the barrier gain: B' >= -gamma B).
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const StrategyConfig& filter = sc.robots[i].safety_filter;
+    if (filter.type.empty() || !checked.insert(ctx.filter_key[i]).second) continue;
+    if (const auto* entry = reg.filters.find(filter.type)) check_rates(r, ctx.filter_key[i], entry->params, filter.params, dt);
   }
 }
 
@@ -303,40 +325,45 @@ void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext
   // geometry (the limit cycle: the target inside an r_v circle). A planner's
   // (or a trajectory's) failure is a run outcome, no_path, and its set-up may
   // be a search under a time budget: it is not run here.
-  const auto* entry = ctx.registry->references.find(sc.reference.type);
-  if (entry == nullptr) return;
-  auto generator = entry->create(sc.reference.params);
-  const GeneratorSpecs specs = generator->specs();
-  if (!specs.reactive || !specs.can_fail || specs.plans_ahead) return;
-  if (specs.needs_target && !sc.world.target) return;
-  PlanningProblem problem = planning_problem(sc);
-  problem.world = &sc.world;
-  const SetupResult setup = generator->setup(problem);
-  if (!setup.ok) {
-    r.error("leader.reference", ErrorKind::infeasible,
-            setup.message + " (formation radius r_r = " + num(problem.formation_radius) + " m at the start)");
-    return;
-  }
-  // The circle the generator keeps the reference outside of (the limit
-  // cycle's r_v, seed eq. 15) against the obstacle: one that lies within the
-  // obstacle leads the formation into it; one that leaves less room than the
-  // formation's radius beside it is allowed, with a warning.
-  const auto& avoidance = setup.avoidance_radius;
-  for (std::size_t i = 0; i < avoidance.size() && i < sc.world.obstacles.size(); ++i) {
-    const Obstacle& o = sc.world.obstacles[i];
-    const Circle c = bounding_circle(o);
-    const double depth = -surface_distance(o, c.center);  // the circle's radius for a disc; half the short side of a box
-    const double r_v = avoidance[i];
-    if (!(r_v > depth)) {
-      r.error("leader.reference", ErrorKind::infeasible,
-              "r_v = " + num(r_v) + " m is not larger than obstacle '" + o.name + "'s radius " + num(depth) +
-                  " m: its cycle lies inside the obstacle (give r_v > " + num(depth) +
-                  " m, or r_v: 0 for r_r + r_o + delta)");
-    } else if (warnings != nullptr && r_v - c.radius < problem.formation_radius) {
-      warnings->push_back(r.issue("leader.reference", ErrorKind::infeasible,
-                                  "r_v = " + num(r_v) + " m leaves " + num(r_v - c.radius) + " m between the cycle and obstacle '" +
-                                      o.name + "' (radius " + num(c.radius) + " m), less than the formation's radius r_r = " +
-                                      num(problem.formation_radius) + " m: followers may touch it"));
+  for (std::size_t k = 0; k < sc.teams.size(); ++k) {
+    const TeamConfig& team = sc.teams[k];
+    const std::string key = child_key(ctx.teams[k].leader_key, "reference");
+    const auto* entry = ctx.registry->references.find(team.reference.type);
+    if (entry == nullptr) continue;
+    auto generator = entry->create(team.reference.params);
+    const GeneratorSpecs specs = generator->specs();
+    if (!specs.reactive || !specs.can_fail || specs.plans_ahead) continue;
+    if (specs.needs_target && !team.target) continue;
+    const World world = team_world(sc, k);
+    PlanningProblem problem = planning_problem(sc, k);
+    problem.world = &world;
+    const SetupResult setup = generator->setup(problem);
+    if (!setup.ok) {
+      r.error(key, ErrorKind::infeasible,
+              setup.message + " (formation radius r_r = " + num(problem.formation_radius) + " m at the start)");
+      continue;
+    }
+    // The circle the generator keeps the reference outside of (the limit
+    // cycle's r_v, seed eq. 15) against the obstacle: one that lies within the
+    // obstacle leads the formation into it; one that leaves less room than the
+    // formation's radius beside it is allowed, with a warning.
+    const auto& avoidance = setup.avoidance_radius;
+    for (std::size_t i = 0; i < avoidance.size() && i < world.obstacles.size(); ++i) {
+      const Obstacle& o = world.obstacles[i];
+      const Circle c = bounding_circle(o);
+      const double depth = -surface_distance(o, c.center);  // the circle's radius for a disc; half the short side of a box
+      const double r_v = avoidance[i];
+      if (!(r_v > depth)) {
+        r.error(key, ErrorKind::infeasible,
+                "r_v = " + num(r_v) + " m is not larger than obstacle '" + o.name + "'s radius " + num(depth) +
+                    " m: its cycle lies inside the obstacle (give r_v > " + num(depth) +
+                    " m, or r_v: 0 for r_r + r_o + delta)");
+      } else if (warnings != nullptr && r_v - c.radius < problem.formation_radius) {
+        warnings->push_back(r.issue(key, ErrorKind::infeasible,
+                                    "r_v = " + num(r_v) + " m leaves " + num(r_v - c.radius) + " m between the cycle and obstacle '" +
+                                        o.name + "' (radius " + num(c.radius) + " m), less than the formation's radius r_r = " +
+                                        num(problem.formation_radius) + " m: followers may touch it"));
+      }
     }
   }
 }

@@ -15,18 +15,30 @@
 
 namespace lcform::detail {
 
-/// What the checks need beyond the Scenario: where each follower's law was
-/// written (so that a message names the key to change) and which robots are
-/// placed on their set-points.
-struct CheckContext {
-  const StrategyRegistry* registry = nullptr;
-  /// Per entry of Scenario::followers (robot order): the key of its law,
-  /// e.g. `formation.followers[2].law`; for a preset `formation`.
-  std::vector<std::string> law_key;
-  bool preset = false;
+/// What the checks know of one team's file keys.
+struct TeamCheck {
+  bool preset = false;                   // its formation is a preset
+  std::string preset_key;                // where: `formation` or `teams[k].formation`
   std::vector<ParamInfo> preset_params;  // the preset's declared parameters (empty without a preset)
   ParamValues preset_values;             // and their values
+  std::string leader_key;                // `leader` or `teams[k].leader` (a team's own, else the default)
+  std::string target_key;                // `world.target` or `teams[k].target`
+};
+
+/// What the checks need beyond the Scenario: where each robot's law, pose
+/// and safety filter were written (so that a message names the key to
+/// change) and which robots are placed on their set-points.
+struct CheckContext {
+  const StrategyRegistry* registry = nullptr;
+  /// Per robot: the key of its law, e.g. `formation.followers[2].law`; for a
+  /// preset its formation's key; empty for a team's leader.
+  std::vector<std::string> law_key;
+  /// Per team, per follower entry in the order read: the key of its law.
+  std::vector<std::vector<std::string>> team_law_key;
+  std::vector<TeamCheck> teams;          // per team
   std::vector<bool> on_setpoints;        // per robot: `pose: setpoints`
+  std::vector<std::string> robot_key;    // per robot: `robots[i]` or `teams[k].robots[i]`
+  std::vector<std::string> filter_key;   // per robot: where its safety filter is given (empty: none)
 };
 
 /// Set-points no geometry can meet, whatever the start: l-l distances that

@@ -15,6 +15,7 @@
 #include <unordered_set>
 
 #include "lcform/core/divergence.hpp"
+#include "lcform/core/moving_world.hpp"
 #include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/polygon.hpp"
 #include "lcform/core/run_size.hpp"
@@ -31,7 +32,7 @@ namespace {
 // `plugins:` is read by the program before the file (lcform::experiments::declared_plugins).
 const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
                                            "robots", "robot_defaults", "leader", "formation", "faults",
-                                           "plugins"};
+                                           "plugins", "teams"};
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -41,19 +42,26 @@ std::string num(double v) {
 // Positions within +-kMaxCoordinate, lengths in (0, kMaxCoordinate] [m] (README "Caps").
 const Range kCoordinate = Range::closed(-kMaxCoordinate, kMaxCoordinate);
 const Range kLength = {0.0, kMaxCoordinate, true, false};
+// An obstacle's speed [m/s]: at most the physical envelope of a run (divergence.hpp).
+const Range kObstacleSpeed = {0.0, kDivergenceSpeed, true, false};
+// Teams in one file (README "Caps"): each has at least one robot, so kMaxRobots bounds them too.
+constexpr std::size_t kMaxTeams = 1000;
+// Points of a polygon or of an obstacle's path.
+constexpr std::size_t kMaxPoints = 10000;
 
-/// Empty if `name` may name a robot: not empty or blank, no control
+/// Empty if `name` may name a robot or a team: not empty or blank, no control
 /// characters (it is printed in messages and written into CSV and JSON,
 /// where it is quoted by each format's rules). Else why not.
-std::string robot_name_problem(const std::string& name) {
-  if (name.find_first_not_of(" \t") == std::string::npos) return "a robot's name must not be empty or blank";
+std::string name_problem(const std::string& name, const char* what) {
+  const std::string w(what);
+  if (name.find_first_not_of(" \t") == std::string::npos) return "a " + w + "'s name must not be empty or blank";
   for (unsigned char c : name)
-    if (c < 0x20 || c == 0x7f) return "a robot's name must not hold control characters (newlines, tabs, ...)";
-  if (name.size() > 200) return "a robot's name has at most 200 characters";
+    if (c < 0x20 || c == 0x7f) return "a " + w + "'s name must not hold control characters (newlines, tabs, ...)";
+  if (name.size() > 200) return "a " + w + "'s name has at most 200 characters";
   return {};
 }
-
-const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel_separation", "limits"};
+const std::vector<std::string> kRobotBodyKeys = {"radius", "head_offset", "wheel_separation", "limits", "safety_filter"};
+const std::vector<std::string> kTeamKeys = {"name", "robots", "leader", "formation", "target", "arrival_radius"};
 const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
                                              "wheel_speed_max"};
 
@@ -127,9 +135,15 @@ std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& nod
   return cfg;
 }
 
+/// `node` if the file has it, else an undefined node (a missing key's node
+/// cannot be kept: yaml-cpp's reset() refuses it).
+YAML::Node kept(const YAML::Node& node) { return node ? node : YAML::Node(YAML::NodeType::Undefined); }
+
 /// A robot as read, before followers placed on set-points get their pose.
 struct RobotDraft {
   RobotSpec spec;
+  std::string key;         // `robots[i]`, or `teams[k].robots[i]`
+  std::string filter_key;  // where its safety filter is given (empty: none)
   bool on_setpoints = false;
   bool mirror = false;
   bool has_pose = false;
@@ -144,18 +158,35 @@ class Loader {
   Scenario load(const YAML::Node& root, const LoadOptions& options);
 
  private:
+  /// Where the team being read comes from in the file: its keys' prefix
+  /// ("" for a single-formation file, else `teams[k].`), and the nodes of its
+  /// leader and formation (its own, or the file's defaults at the top level).
+  struct TeamSource {
+    std::string prefix;
+    YAML::Node node;           // the team's map (teams form), else undefined
+    YAML::Node leader;         // the leader: map that applies to it
+    std::string leader_key;    // its key: `leader` or `teams[k].leader`
+    YAML::Node formation;
+    std::string formation_key;
+    bool formation_is_preset = false;
+  };
+
   void read_simulation(const YAML::Node& node);
-  void read_world(const YAML::Node& node);
+  void read_world(const YAML::Node& node, bool teams);
   void read_map(const YAML::Node& node);
   std::optional<Obstacle> read_obstacle(const YAML::Node& node, const std::string& key, std::size_t index);
-  void read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec);
-  void read_robots(const YAML::Node& node, const YAML::Node& defaults);
-  void read_formation(const YAML::Node& node);
-  void read_followers(const YAML::Node& node, const std::string& key);
-  void read_preset(const YAML::Node& node, const std::string& key);
-  std::optional<int> robot_index(const YAML::Node& node, const std::string& key);
-  bool check_graph(std::vector<int>* entry_of);
+  std::optional<ObstacleMotion> read_motion(const YAML::Node& node, const std::string& key);
+  void read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec, std::string* filter_key);
+  void read_robots(const YAML::Node& node, const std::string& key);
+  void read_teams(const YAML::Node& root);
+  void read_leader(std::size_t team);
+  void read_formation(std::size_t team);
+  void read_followers(std::size_t team, const YAML::Node& node, const std::string& key);
+  void read_preset(std::size_t team, const YAML::Node& node, const std::string& key);
+  std::optional<int> robot_index(std::size_t team, const YAML::Node& node, const std::string& key);
+  bool check_graph(std::size_t team, std::vector<int>* entry_of);
   void place_and_check();
+  void run_strategy_checks(const YAML::Node& root);
   void check_arrival();
   void check_size(const LoadOptions& options);
 
@@ -164,11 +195,13 @@ class Loader {
   std::set<std::string> overridden_;
   std::string file_name_;  // the scenario file: world.map is relative to it
   Scenario sc_;
+  RobotSpec defaults_;             // robot_defaults
+  std::string default_filter_key_; // `robot_defaults.safety_filter` if it gives one
   std::vector<RobotDraft> drafts_;
   std::unordered_map<std::string, int> robot_of_name_;  // name -> index into drafts_ (first of a name)
   int unknown_names_ = 0;
-  bool formation_is_preset_ = false;
-  detail::CheckContext checks_;  // keys of the laws, the preset's values: for the physical checks
+  std::vector<TeamSource> sources_;  // per team
+  detail::CheckContext checks_;  // keys of the laws, the presets' values: for the physical checks
 };
 
 void Loader::read_simulation(const YAML::Node& node) {
@@ -215,7 +248,7 @@ void Loader::read_simulation(const YAML::Node& node) {
              &node);
 }
 
-void Loader::read_world(const YAML::Node& node) {
+void Loader::read_world(const YAML::Node& node, bool teams) {
   if (!node) {
     r_.error("world", ErrorKind::missing_key, "required: the world's target and obstacles");
     return;
@@ -223,7 +256,10 @@ void Loader::read_world(const YAML::Node& node) {
   if (!r_.check_map(node, "world", {"target", "arrival_radius", "obstacles", "map"})) return;
   World& w = sc_.world;
   if (const YAML::Node t = node["target"]) {
-    if (!t.IsNull()) w.target = r_.point(t, "world.target", kCoordinate);
+    if (teams && !t.IsNull())
+      r_.error("world.target", ErrorKind::infeasible, "with `teams:` each team gives its own target (teams[k].target)", &t);
+    else if (!t.IsNull())
+      w.target = r_.point(t, "world.target", kCoordinate);
   }
   r_.optional_number(node, "world", "arrival_radius", kLength, &w.arrival_radius);
   const YAML::Node obstacles = node["obstacles"];
@@ -287,13 +323,13 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
     return std::nullopt;
   };
   if (type == "circle") {
-    r_.check_map(o, key, {"name", "type", "center", "radius"});
+    r_.check_map(o, key, {"name", "type", "center", "radius", "motion"});
     const auto center = required_point("center");
     const auto radius = r_.required_number(o, key, "radius", kLength);
     if (!center || !radius) return std::nullopt;
     obstacle.shape = Circle{*center, *radius};
   } else if (type == "box") {
-    r_.check_map(o, key, {"name", "type", "center", "size", "angle", "angle_deg"});
+    r_.check_map(o, key, {"name", "type", "center", "size", "angle", "angle_deg", "motion"});
     const auto center = required_point("center");
     const auto size = required_point("size");
     // The angle in degrees (angle_deg) or radians (angle, as the resolved file writes it).
@@ -314,13 +350,13 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
     }
     obstacle.shape = Box{*center, *size, angle};
   } else if (type == "polygon") {
-    r_.check_map(o, key, {"name", "type", "points"});
+    r_.check_map(o, key, {"name", "type", "points", "motion"});
     const YAML::Node pts = o["points"];
     if (!pts) {
       r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the vertices [[x, y], ...] of a simple polygon (convex or concave)", &o);
       return std::nullopt;
     }
-    auto vertices = r_.points(pts, child_key(key, "points"), kCoordinate, 10000);
+    auto vertices = r_.points(pts, child_key(key, "points"), kCoordinate, kMaxPoints);
     if (!vertices) return std::nullopt;
     if (const std::string why = simple_polygon_problem(*vertices); !why.empty()) {
       r_.error(child_key(key, "points"), ErrorKind::infeasible, why, &pts);
@@ -332,10 +368,130 @@ std::optional<Obstacle> Loader::read_obstacle(const YAML::Node& o, const std::st
              "obstacle type must be circle, box or polygon, got '" + type + "'", &o);
     return std::nullopt;
   }
+  if (const YAML::Node m = o["motion"]; m && !m.IsNull()) {
+    obstacle.motion = read_motion(m, child_key(key, "motion"));
+    if (!obstacle.motion) return std::nullopt;
+    if (const std::string why = motion_start_problem(*obstacle.motion, obstacle_reference_point(obstacle)); !why.empty()) {
+      r_.error(child_key(key, "motion"), ErrorKind::infeasible, why, &m);
+      return std::nullopt;
+    }
+    if (auto* c = std::get_if<CircularMotion>(&*obstacle.motion)) {
+      const Vec2 from = obstacle_reference_point(obstacle) - c->center;
+      c->phase = std::atan2(from.y, from.x);
+    }
+  }
   return obstacle;
 }
 
-void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec) {
+/// An obstacle's `motion:` (motion.hpp): constant_velocity, waypoints or circle.
+std::optional<ObstacleMotion> Loader::read_motion(const YAML::Node& m, const std::string& key) {
+  if (!m.IsMap()) {
+    r_.error(key, ErrorKind::wrong_type, "expected a map: {type: constant_velocity|waypoints|circle, ...}", &m);
+    return std::nullopt;
+  }
+  const YAML::Node type_node = m["type"];
+  if (!type_node) {
+    r_.error(child_key(key, "type"), ErrorKind::missing_key, "required: constant_velocity, waypoints or circle", &m);
+    return std::nullopt;
+  }
+  const auto type = r_.text(type_node, child_key(key, "type"));
+  if (!type) return std::nullopt;
+  if (*type == "constant_velocity") {
+    if (!r_.check_map(m, key, {"type", "velocity"})) return std::nullopt;
+    const YAML::Node v = m["velocity"];
+    if (!v) {
+      r_.error(child_key(key, "velocity"), ErrorKind::missing_key, "required: [vx, vy] in m/s", &m);
+      return std::nullopt;
+    }
+    const auto velocity = r_.point(v, child_key(key, "velocity"), Range::closed(-kDivergenceSpeed, kDivergenceSpeed));
+    if (!velocity) return std::nullopt;
+    if (!(norm(*velocity) <= kDivergenceSpeed)) {
+      r_.error(child_key(key, "velocity"), ErrorKind::out_of_range,
+               "a speed of at most " + num(kDivergenceSpeed) + " m/s (the physical envelope of a run), got " +
+                   num(norm(*velocity)) + " m/s",
+               &v);
+      return std::nullopt;
+    }
+    return ObstacleMotion{ConstantVelocityMotion{*velocity}};
+  }
+  if (*type == "waypoints") {
+    if (!r_.check_map(m, key, {"type", "points", "speed", "loop"})) return std::nullopt;
+    WaypointMotion w;
+    const YAML::Node pts = m["points"];
+    if (!pts) {
+      r_.error(child_key(key, "points"), ErrorKind::missing_key, "required: the path [[x, y], ...], at least two points", &m);
+      return std::nullopt;
+    }
+    const auto points = r_.points(pts, child_key(key, "points"), kCoordinate, kMaxPoints);
+    const auto speed = r_.required_number(m, key, "speed", kObstacleSpeed);
+    if (const YAML::Node l = m["loop"]) {
+      if (const auto v = r_.boolean(l, child_key(key, "loop"))) w.loop = *v;
+    }
+    if (!points || !speed) return std::nullopt;
+    if (points->size() < 2) {
+      r_.error(child_key(key, "points"), ErrorKind::infeasible,
+               "a path needs at least two points (the first is where the obstacle starts)", &pts);
+      return std::nullopt;
+    }
+    for (std::size_t i = 1; i < points->size(); ++i) {
+      if (norm((*points)[i] - (*points)[i - 1]) <= 0.0) {
+        r_.error(index_key(child_key(key, "points"), i), ErrorKind::infeasible, "the same point as the one before", &pts);
+        return std::nullopt;
+      }
+    }
+    if (w.loop && norm(points->back() - points->front()) <= 0.0) {
+      r_.error(child_key(key, "points"), ErrorKind::infeasible,
+               "with loop: true the path closes itself back to the first point: leave the last point out", &pts);
+      return std::nullopt;
+    }
+    w.points = *points;
+    w.speed = *speed;
+    prepare_waypoints(w);
+    return ObstacleMotion{w};
+  }
+  if (*type == "circle") {
+    if (!r_.check_map(m, key, {"type", "center", "radius", "angular_speed"})) return std::nullopt;
+    CircularMotion c;
+    const YAML::Node centre = m["center"];
+    if (!centre) {
+      r_.error(child_key(key, "center"), ErrorKind::missing_key, "required: the circle's centre [x, y] in metres", &m);
+      return std::nullopt;
+    }
+    const auto at = r_.point(centre, child_key(key, "center"), kCoordinate);
+    const auto radius = r_.required_number(m, key, "radius", kLength);
+    const auto w = r_.required_number(m, key, "angular_speed", Range::closed(-kDivergenceSpeed, kDivergenceSpeed));
+    if (!at || !radius || !w) return std::nullopt;
+    if (!(*radius * std::abs(*w) <= kDivergenceSpeed)) {
+      r_.error(child_key(key, "angular_speed"), ErrorKind::out_of_range,
+               "radius times angular speed is the obstacle's speed: at most " + num(kDivergenceSpeed) +
+                   " m/s (the physical envelope of a run), got " + num(*radius * std::abs(*w)) + " m/s",
+               &m);
+      return std::nullopt;
+    }
+    c.center = *at;
+    c.radius = *radius;
+    c.angular_speed = *w;
+    return ObstacleMotion{c};
+  }
+  std::string reason = "motion type must be constant_velocity, waypoints or circle, got '" + *type + "'";
+  if (const auto guess = closest_match(*type, {"constant_velocity", "waypoints", "circle"}))
+    reason += " (did you mean '" + *guess + "'?)";
+  r_.error(child_key(key, "type"), ErrorKind::out_of_range, reason, &type_node);
+  return std::nullopt;
+}
+
+void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec* spec, std::string* filter_key) {
+  if (const YAML::Node f = node["safety_filter"]) {
+    // null: no filter (a robot that opts out of robot_defaults' one).
+    spec->safety_filter = StrategyConfig{};
+    *filter_key = "";
+    if (!f.IsNull()) {
+      if (auto cfg = read_strategy(r_, f, child_key(key, "safety_filter"), registry_.filters, "safety filter")) {
+        spec->safety_filter = *cfg;
+        *filter_key = child_key(key, "safety_filter");
+      }
+    }
+  }
   r_.optional_number(node, key, "radius", kLength, &spec->radius);
   r_.optional_number(node, key, "head_offset", kLength, &spec->head_offset);
   r_.optional_number(node, key, "wheel_separation", kLength, &spec->wheel_separation);
@@ -352,49 +508,61 @@ void Loader::read_body(const YAML::Node& node, const std::string& key, RobotSpec
   }
 }
 
-void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
-  RobotSpec base;
-  if (defaults && r_.check_map(defaults, "robot_defaults", kRobotBodyKeys)) read_body(defaults, "robot_defaults", &base);
+/// The robots of the team being read (the last of sources_), appended to drafts_.
+void Loader::read_robots(const YAML::Node& node, const std::string& key) {
   if (!node) {
-    r_.error("robots", ErrorKind::missing_key, "required: a list of robots, the leader first");
+    r_.error(key, ErrorKind::missing_key, "required: a list of robots, the leader first");
     return;
   }
-  if (!r_.check_sequence(node, "robots", kMaxRobots)) return;
+  if (!r_.check_sequence(node, key, kMaxRobots)) return;
   if (node.size() == 0) {
-    r_.error("robots", ErrorKind::out_of_range, "at least one robot (the leader) is needed", &node);
+    r_.error(key, ErrorKind::out_of_range, "at least one robot (the leader) is needed", &node);
     return;
   }
+  if (drafts_.size() + node.size() > kMaxRobots) {
+    r_.error(key, ErrorKind::out_of_range,
+             "the teams have more than " + std::to_string(kMaxRobots) + " robots in all", &node);
+    return;
+  }
+  drafts_.reserve(drafts_.size() + node.size());
+  const std::size_t first = drafts_.size();
   std::vector<std::string> allowed = {"name", "pose", "pose_deg", "mirror"};
   allowed.insert(allowed.end(), kRobotBodyKeys.begin(), kRobotBodyKeys.end());
-  drafts_.reserve(node.size());
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node n = node[i];
-    const std::string key = index_key("robots", i);
+    const std::string rkey = index_key(key, i);
     RobotDraft d;
-    d.spec = base;
-    d.spec.name = "r" + std::to_string(i + 1);
+    d.spec = defaults_;
+    d.filter_key = default_filter_key_;
+    d.key = rkey;
+    // Default names r1, r2, ... run over every robot of the file.
+    d.spec.name = "r" + std::to_string(drafts_.size() + 1);
     d.node.reset(n);
-    if (!r_.check_map(n, key, allowed)) {
+    if (!r_.check_map(n, rkey, allowed)) {
       drafts_.push_back(d);
       continue;
     }
     if (const YAML::Node v = n["name"]) {
-      if (const auto name = r_.text(v, child_key(key, "name"))) {
-        if (const std::string why = robot_name_problem(*name); !why.empty())
-          r_.error(child_key(key, "name"), ErrorKind::out_of_range, why, &v);
+      if (const auto name = r_.text(v, child_key(rkey, "name"))) {
+        if (const std::string why = name_problem(*name, "robot"); !why.empty())
+          r_.error(child_key(rkey, "name"), ErrorKind::out_of_range, why, &v);
         else
           d.spec.name = *name;
       }
     }
-    if (const auto [it, fresh] = robot_of_name_.emplace(d.spec.name, static_cast<int>(i)); !fresh)
-      r_.error(child_key(key, "name"), ErrorKind::infeasible,
-               "robot name '" + d.spec.name + "' is already used by robots[" + std::to_string(it->second) + "]", &n);
-    read_body(n, key, &d.spec);
+    if (const auto [it, fresh] = robot_of_name_.emplace(d.spec.name, static_cast<int>(drafts_.size())); !fresh) {
+      const std::size_t j = static_cast<std::size_t>(it->second);
+      r_.error(child_key(rkey, "name"), ErrorKind::infeasible,
+               "robot name '" + d.spec.name + "' is already used by " + drafts_[j].key +
+                   (j < first ? " (robot names are unique across teams)" : ""),
+               &n);
+    }
+    read_body(n, rkey, &d.spec, &d.filter_key);
     YAML::Node pose = n["pose"];
     YAML::Node pose_deg = n["pose_deg"];
     // Both given: an override on the command line wins over the file's other form.
-    const bool pose_set = overridden_.count(child_key(key, "pose")) > 0;
-    const bool pose_deg_set = overridden_.count(child_key(key, "pose_deg")) > 0;
+    const bool pose_set = overridden_.count(child_key(rkey, "pose")) > 0;
+    const bool pose_deg_set = overridden_.count(child_key(rkey, "pose_deg")) > 0;
     if (pose && pose_deg && pose_set != pose_deg_set) {
       (pose_set ? pose_deg : pose).reset(YAML::Node(YAML::NodeType::Undefined));
     }
@@ -402,18 +570,18 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
     // An explicit pose set on the command line wins over the file's `mirror:`
     // as it does over the file's other pose form.
     const bool explicit_pose_set = (pose_set && !(pose && pose.IsScalar() && pose.Scalar() == "setpoints")) || pose_deg_set;
-    if (mirror && explicit_pose_set && overridden_.count(child_key(key, "mirror")) == 0)
+    if (mirror && explicit_pose_set && overridden_.count(child_key(rkey, "mirror")) == 0)
       mirror.reset(YAML::Node(YAML::NodeType::Undefined));
     if (pose && pose_deg) {
-      r_.error(child_key(key, "pose_deg"), ErrorKind::infeasible, "give either pose (radians) or pose_deg, not both", &n);
+      r_.error(child_key(rkey, "pose_deg"), ErrorKind::infeasible, "give either pose (radians) or pose_deg, not both", &n);
     } else if (pose && pose.IsScalar() && pose.Scalar() == "setpoints") {
       d.on_setpoints = true;
       d.has_pose = true;
       if (i == 0)
-        r_.error(child_key(key, "pose"), ErrorKind::infeasible, "the leader has no set-points: give [x, y, theta]", &pose);
+        r_.error(child_key(rkey, "pose"), ErrorKind::infeasible, "the leader has no set-points: give [x, y, theta]", &pose);
     } else if (pose || pose_deg) {
       const bool degrees = static_cast<bool>(pose_deg);
-      const std::string pkey = child_key(key, degrees ? "pose_deg" : "pose");
+      const std::string pkey = child_key(rkey, degrees ? "pose_deg" : "pose");
       if (const auto v = r_.numbers(degrees ? pose_deg : pose, pkey, 3, kCoordinate)) {
         // An angle already in (-pi, pi] is kept bit for bit, so a resolved file reloads exactly.
         const double theta = degrees ? deg_to_rad((*v)[2]) : (*v)[2];
@@ -421,14 +589,14 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
         d.has_pose = true;
       }
     } else {
-      r_.error(child_key(key, "pose"), ErrorKind::missing_key,
+      r_.error(child_key(rkey, "pose"), ErrorKind::missing_key,
                "required: [x, y, theta] (radians), pose_deg: [x, y, theta_deg], or pose: setpoints for a follower", &n);
     }
     if (mirror) {
-      if (const auto v = r_.boolean(mirror, child_key(key, "mirror"))) d.mirror = *v;
+      if (const auto v = r_.boolean(mirror, child_key(rkey, "mirror"))) d.mirror = *v;
       // mirror: false says nothing; mirror: true only means something with set-points.
       if (!d.on_setpoints && d.mirror)
-        r_.error(child_key(key, "mirror"), ErrorKind::infeasible,
+        r_.error(child_key(rkey, "mirror"), ErrorKind::infeasible,
                  "mirror only applies with pose: setpoints (with --set, robots[i].mirror=false, or a --set pose, "
                  "overrides it)",
                  &mirror);
@@ -437,22 +605,96 @@ void Loader::read_robots(const YAML::Node& node, const YAML::Node& defaults) {
   }
 }
 
-std::optional<int> Loader::robot_index(const YAML::Node& node, const std::string& key) {
+/// `teams:`: every team's map, its robots read in order (the team's leader,
+/// its strategies and formation later, once every robot's name is known).
+void Loader::read_teams(const YAML::Node& root) {
+  const YAML::Node teams = root["teams"];
+  if (!r_.check_sequence(teams, "teams", kMaxTeams)) return;
+  if (teams.size() == 0) {
+    r_.error("teams", ErrorKind::out_of_range, "at least one team", &teams);
+    return;
+  }
+  for (const char* top : {"robots"}) {
+    if (root[top]) r_.error(top, ErrorKind::infeasible, "with `teams:` every team lists its own robots (teams[k].robots)", &root);
+  }
+  for (std::size_t k = 0; k < teams.size(); ++k) {
+    const YAML::Node t = teams[k];
+    const std::string key = index_key("teams", k);
+    TeamConfig team;
+    team.name = "team" + std::to_string(k + 1);
+    team.arrival_radius = sc_.world.arrival_radius;
+    TeamSource src;
+    src.prefix = key + ".";
+    src.node.reset(t);
+    team.first_robot = static_cast<int>(drafts_.size());
+    if (!r_.check_map(t, key, kTeamKeys)) {
+      sc_.teams.push_back(team);
+      sources_.push_back(src);
+      continue;
+    }
+    if (const YAML::Node n = t["name"]) {
+      if (const auto v = r_.text(n, child_key(key, "name"))) {
+        if (const std::string why = name_problem(*v, "team"); !why.empty())
+          r_.error(child_key(key, "name"), ErrorKind::out_of_range, why, &n);
+        else
+          team.name = *v;
+      }
+    }
+    for (std::size_t j = 0; j < sc_.teams.size(); ++j)
+      if (sc_.teams[j].name == team.name)
+        r_.error(child_key(key, "name"), ErrorKind::infeasible,
+                 "team name '" + team.name + "' is already used by " + index_key("teams", j), &t);
+    if (const YAML::Node n = t["target"]) {
+      if (!n.IsNull()) team.target = r_.point(n, child_key(key, "target"), kCoordinate);
+    }
+    r_.optional_number(t, key, "arrival_radius", kLength, &team.arrival_radius);
+    // Its own leader and formation, or the file's defaults for every team.
+    src.leader.reset(kept(t["leader"] ? t["leader"] : root["leader"]));
+    src.leader_key = t["leader"] ? child_key(key, "leader") : "leader";
+    src.formation.reset(kept(t["formation"] ? t["formation"] : root["formation"]));
+    src.formation_key = t["formation"] ? child_key(key, "formation") : "formation";
+    read_robots(t["robots"], child_key(key, "robots"));
+    team.num_robots = static_cast<int>(drafts_.size()) - team.first_robot;
+    sc_.teams.push_back(team);
+    sources_.push_back(src);
+  }
+}
+
+void Loader::read_leader(std::size_t k) {
+  const TeamSource& src = sources_[k];
+  TeamConfig& team = sc_.teams[k];
+  const YAML::Node& leader = src.leader;
+  const std::string& key = src.leader_key;
+  if (!leader) {
+    r_.error(key, ErrorKind::missing_key, "required: the leader's reference and tracking strategies");
+  } else if (r_.check_map(leader, key, {"reference", "tracking"})) {
+    if (auto s = read_strategy(r_, leader["reference"], child_key(key, "reference"), registry_.references, "reference generator"))
+      team.reference = *s;
+    if (auto s = read_strategy(r_, leader["tracking"], child_key(key, "tracking"), registry_.trackers, "tracking controller"))
+      team.tracking = *s;
+  }
+}
+
+std::optional<int> Loader::robot_index(std::size_t k, const YAML::Node& node, const std::string& key) {
   const auto name = r_.text(node, key);
   if (!name) return std::nullopt;
-  if (const auto it = robot_of_name_.find(*name); it != robot_of_name_.end()) return it->second;
-  std::string reason = "no robot named '" + *name + "'";
-  // A guess costs a pass over every name: for the first few unknown names only.
+  const TeamConfig& team = sc_.teams[k];
+  const int end = team.first_robot + team.num_robots;
+  const auto it = robot_of_name_.find(*name);
+  if (it != robot_of_name_.end() && it->second >= team.first_robot && it->second < end) return it->second;
+  std::string reason = "no robot named '" + *name + "'" + (sc_.teams.size() > 1 ? " in team '" + team.name + "'" : "");
+  if (it != robot_of_name_.end()) reason += " (it is in " + drafts_[static_cast<std::size_t>(it->second)].key + ")";
+  // A guess costs a pass over the team's names: for the first few unknown names only.
   if (++unknown_names_ <= 20) {
     std::vector<std::string> names;
-    for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
+    for (int i = team.first_robot; i < end; ++i) names.push_back(drafts_[static_cast<std::size_t>(i)].spec.name);
     if (const auto guess = closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
   }
   r_.error(key, ErrorKind::infeasible, reason, &node);
   return std::nullopt;
 }
 
-void Loader::read_followers(const YAML::Node& node, const std::string& key) {
+void Loader::read_followers(std::size_t k, const YAML::Node& node, const std::string& key) {
   if (!r_.check_sequence(node, key)) return;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node f = node[i];
@@ -460,7 +702,7 @@ void Loader::read_followers(const YAML::Node& node, const std::string& key) {
     if (!r_.check_map(f, fkey, {"robot", "leaders", "law"})) continue;
     FollowerConfig cfg;
     if (const YAML::Node n = f["robot"]) {
-      if (const auto idx = robot_index(n, child_key(fkey, "robot"))) cfg.robot = *idx;
+      if (const auto idx = robot_index(k, n, child_key(fkey, "robot"))) cfg.robot = *idx;
     } else {
       r_.error(child_key(fkey, "robot"), ErrorKind::missing_key, "required: the follower's robot name", &f);
     }
@@ -469,8 +711,7 @@ void Loader::read_followers(const YAML::Node& node, const std::string& key) {
       r_.error(child_key(fkey, "leaders"), ErrorKind::missing_key, "required: the names of the robots it follows", &f);
     } else if (r_.check_sequence(leaders, child_key(fkey, "leaders"))) {
       for (std::size_t j = 0; j < leaders.size(); ++j)
-        if (const auto idx = robot_index(leaders[j], index_key(child_key(fkey, "leaders"), j)))
-          cfg.leaders.push_back(*idx);
+        if (const auto idx = robot_index(k, leaders[j], index_key(child_key(fkey, "leaders"), j))) cfg.leaders.push_back(*idx);
     }
     if (const auto law = read_strategy(r_, f["law"], child_key(fkey, "law"), registry_.formations, "formation law")) {
       cfg.law = *law;
@@ -481,12 +722,12 @@ void Loader::read_followers(const YAML::Node& node, const std::string& key) {
                      std::to_string(leaders.size()),
                  &leaders);
     }
-    sc_.followers.push_back(cfg);
-    checks_.law_key.push_back(child_key(fkey, "law"));
+    sc_.teams[k].followers.push_back(cfg);
+    checks_.team_law_key[k].push_back(child_key(fkey, "law"));
   }
 }
 
-void Loader::read_preset(const YAML::Node& node, const std::string& key) {
+void Loader::read_preset(std::size_t k, const YAML::Node& node, const std::string& key) {
   const YAML::Node preset_node = node["preset"];
   const auto name = r_.text(preset_node, child_key(key, "preset"));
   if (!name) return;
@@ -516,56 +757,75 @@ void Loader::read_preset(const YAML::Node& node, const std::string& key) {
       values[p.name] = *pv;
     }
   }
-  if (static_cast<int>(drafts_.size()) != preset.num_robots) {
+  TeamConfig& team = sc_.teams[k];
+  if (team.num_robots != preset.num_robots) {
     r_.error(child_key(key, "preset"), ErrorKind::infeasible,
-             "preset '" + *name + "' is for " + std::to_string(preset.num_robots) + " robots, the scenario has " +
-                 std::to_string(drafts_.size()),
+             "preset '" + *name + "' is for " + std::to_string(preset.num_robots) + " robots, " +
+                 (sc_.teams.size() > 1 ? "team '" + team.name + "'" : std::string("the scenario")) + " has " +
+                 std::to_string(team.num_robots),
              &node);
     return;
   }
   if (!r_.ok()) return;
-  sc_.followers = preset.expand(values, registry_.formations);
-  checks_.law_key.assign(sc_.followers.size(), "formation");
-  checks_.preset = true;
-  checks_.preset_params = preset.params;
-  checks_.preset_values = values;
+  // The preset names robots by position (robot 1 leads): shift its indices to the team's.
+  team.followers = preset.expand(values, registry_.formations);
+  for (FollowerConfig& f : team.followers) {
+    f.robot += team.first_robot;
+    for (int& l : f.leaders) l += team.first_robot;
+  }
+  checks_.team_law_key[k].assign(team.followers.size(), key);
+  detail::TeamCheck& tc = checks_.teams[k];
+  tc.preset = true;
+  tc.preset_key = key;
+  tc.preset_params = preset.params;
+  tc.preset_values = values;
 }
 
-void Loader::read_formation(const YAML::Node& node) {
-  formation_is_preset_ = node && node.IsMap() && node["preset"];
+void Loader::read_formation(std::size_t k) {
+  TeamSource& src = sources_[k];
+  const YAML::Node& node = src.formation;
+  const std::string& key = src.formation_key;
+  src.formation_is_preset = node && node.IsMap() && node["preset"];
   if (!node || node.IsNull()) {
-    if (drafts_.size() > 1)
-      r_.error("formation", ErrorKind::missing_key, "required when there is more than one robot: a preset or followers");
+    if (sc_.teams[k].num_robots > 1)
+      r_.error(key, ErrorKind::missing_key, "required when there is more than one robot: a preset or followers");
     return;
   }
   if (!node.IsMap()) {
-    r_.error("formation", ErrorKind::wrong_type, "expected a map with `preset:` or `followers:`", &node);
+    r_.error(key, ErrorKind::wrong_type, "expected a map with `preset:` or `followers:`", &node);
     return;
   }
   if (node["preset"] && node["followers"]) {
-    r_.error("formation.followers", ErrorKind::infeasible, "give either a preset or followers, not both", &node);
+    r_.error(child_key(key, "followers"), ErrorKind::infeasible, "give either a preset or followers, not both", &node);
   } else if (node["preset"]) {
-    read_preset(node, "formation");
+    read_preset(k, node, key);
   } else {
-    r_.check_map(node, "formation", {"preset", "followers"});
-    if (const YAML::Node f = node["followers"]) read_followers(f, "formation.followers");
+    r_.check_map(node, key, {"preset", "followers"});
+    if (const YAML::Node f = node["followers"]) read_followers(k, f, child_key(key, "followers"));
   }
 }
 
-/// The formation graph: exactly one entry per follower robot, each leader
-/// before its follower in `robots` (so no cycles). Fills `entry_of` (robot ->
-/// entry of Scenario::followers); false if the graph is broken.
-bool Loader::check_graph(std::vector<int>* entry_of) {
+/// A team's formation graph: exactly one entry per follower robot of the
+/// team, each leader before its follower in the team's robots (so no
+/// cycles). Fills `entry_of` (robot -> entry of the team's followers); false
+/// if the graph is broken.
+bool Loader::check_graph(std::size_t k, std::vector<int>* entry_of) {
+  const TeamConfig& team = sc_.teams[k];
   const int n = static_cast<int>(drafts_.size());
+  const int first = team.first_robot;
+  const int end = team.first_robot + team.num_robots;
   entry_of->assign(static_cast<std::size_t>(n), -1);
-  const std::string fkey = formation_is_preset_ ? "formation.preset" : "formation.followers";
+  const TeamSource& src = sources_[k];
+  const std::string fkey = child_key(src.formation_key, src.formation_is_preset ? "preset" : "followers");
+  const std::string robots_key = sources_[k].prefix + "robots";
   auto name = [&](int robot) { return "'" + drafts_[static_cast<std::size_t>(robot)].spec.name + "'"; };
-  for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
-    const FollowerConfig& f = sc_.followers[i];
+  const std::size_t errors_before = r_.issues().size();
+  for (std::size_t i = 0; i < team.followers.size(); ++i) {
+    const FollowerConfig& f = team.followers[i];
     const std::string key = index_key(fkey, i);
     if (f.robot < 0) continue;
-    if (f.robot == 0) {
-      r_.error(key + ".robot", ErrorKind::infeasible, "robots[0] is the leader and follows no one");
+    if (f.robot == first) {
+      r_.error(key + ".robot", ErrorKind::infeasible, robots_key + "[0] is the leader and follows no one");
       continue;
     }
     if ((*entry_of)[static_cast<std::size_t>(f.robot)] >= 0) {
@@ -576,9 +836,9 @@ bool Loader::check_graph(std::vector<int>* entry_of) {
   }
   // The leaders of each robot (its first entry), to name a cycle by its robots.
   std::vector<std::vector<int>> leaders_of(static_cast<std::size_t>(n));
-  for (int robot = 1; robot < n; ++robot)
+  for (int robot = first + 1; robot < end; ++robot)
     if (const int e = (*entry_of)[static_cast<std::size_t>(robot)]; e >= 0)
-      leaders_of[static_cast<std::size_t>(robot)] = sc_.followers[static_cast<std::size_t>(e)].leaders;
+      leaders_of[static_cast<std::size_t>(robot)] = team.followers[static_cast<std::size_t>(e)].leaders;
   // A path from `from` along "follows" to `to`, appended to `trail`:
   // depth-first with an explicit stack (a chain of 10^5 robots would
   // overflow the call stack by recursion).
@@ -607,55 +867,62 @@ bool Loader::check_graph(std::vector<int>* entry_of) {
     return false;
   };
   int searched = 0;  // each search is O(n): the cycle is named for the first few entries only
-  for (std::size_t i = 0; i < sc_.followers.size(); ++i) {
-    const FollowerConfig& f = sc_.followers[i];
-    if (f.robot <= 0) continue;
+  for (std::size_t i = 0; i < team.followers.size(); ++i) {
+    const FollowerConfig& f = team.followers[i];
+    if (f.robot <= first) continue;
     for (int leader : f.leaders) {
       if (leader < f.robot) continue;
       const std::string key = index_key(fkey, i) + ".leaders";
       std::vector<int> trail{f.robot};
       if (leader == f.robot) {
         r_.error(key, ErrorKind::infeasible,
-                 "robot " + name(f.robot) + " follows itself: a loop in the formation graph (a follower's leaders are other robots, before it in `robots`)");
+                 "robot " + name(f.robot) + " follows itself: a loop in the formation graph (a follower's leaders are other robots, before it in `" + robots_key + "`)");
       } else if (++searched <= 20 && path(leader, f.robot, trail)) {
         std::string cycle;
-        for (std::size_t k = 0; k + 1 < trail.size(); ++k)
-          cycle += name(trail[k]) + " follows " + name(trail[k + 1]) + (k + 2 < trail.size() ? ", " : "");
+        for (std::size_t c = 0; c + 1 < trail.size(); ++c)
+          cycle += name(trail[c]) + " follows " + name(trail[c + 1]) + (c + 2 < trail.size() ? ", " : "");
         r_.error(key, ErrorKind::infeasible,
-                 "the formation graph has a cycle: " + cycle + "; every follower's leaders must come before it in `robots`");
+                 "the formation graph has a cycle: " + cycle + "; every follower's leaders must come before it in `" + robots_key + "`");
       } else {
         r_.error(key, ErrorKind::infeasible,
                  "leader " + name(leader) + " does not come before its follower " + name(f.robot) +
-                     " in `robots` (the graph must be ordered, without cycles)");
+                     " in `" + robots_key + "` (the graph must be ordered, without cycles)");
       }
     }
   }
-  for (int i = 1; i < n; ++i) {
+  for (int i = first + 1; i < end; ++i) {
     if ((*entry_of)[static_cast<std::size_t>(i)] < 0)
       r_.error(fkey, ErrorKind::missing_key, "robot " + name(i) + " has no formation law");
   }
-  return r_.ok();
+  return r_.issues().size() == errors_before;
 }
 
 void Loader::place_and_check() {
-  const int n = static_cast<int>(drafts_.size());
-  std::vector<int> entry_of;
-  if (!check_graph(&entry_of)) return;
-
-  // Order followers (and their keys) by robot.
-  std::vector<FollowerConfig> ordered;
-  std::vector<std::string> keys;
-  for (int i = 1; i < n; ++i) {
-    const auto e = static_cast<std::size_t>(entry_of[static_cast<std::size_t>(i)]);
-    ordered.push_back(sc_.followers[e]);
-    keys.push_back(checks_.law_key[e]);
-  }
-  sc_.followers = ordered;
-  checks_.law_key = keys;
   checks_.registry = &registry_;
+  checks_.law_key.assign(drafts_.size(), std::string());
+  bool graphs_ok = true;
+  for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
+    std::vector<int> entry_of;
+    if (!check_graph(k, &entry_of)) {
+      graphs_ok = false;
+      continue;
+    }
+    // Order the team's followers (and their keys) by robot.
+    TeamConfig& team = sc_.teams[k];
+    std::vector<FollowerConfig> ordered;
+    for (int i = team.first_robot + 1; i < team.first_robot + team.num_robots; ++i) {
+      const auto e = static_cast<std::size_t>(entry_of[static_cast<std::size_t>(i)]);
+      ordered.push_back(team.followers[e]);
+      checks_.law_key[static_cast<std::size_t>(i)] = checks_.team_law_key[k][e];
+    }
+    team.followers = ordered;
+  }
+  if (!graphs_ok) return;
   for (const RobotDraft& d : drafts_) {
     sc_.robots.push_back(d.spec);
     checks_.on_setpoints.push_back(d.on_setpoints);
+    checks_.robot_key.push_back(d.key);
+    checks_.filter_key.push_back(d.filter_key);
   }
 
   // Set-points no start can meet, then the gains against dt.
@@ -664,54 +931,61 @@ void Loader::place_and_check() {
   if (!r_.ok()) return;
 
   // Place those that start on their set-points, in robot order (leaders first).
-  for (const FollowerConfig& f : sc_.followers) {
-    RobotDraft& d = drafts_[static_cast<std::size_t>(f.robot)];
-    if (!d.on_setpoints) continue;
-    auto law = registry_.formations.find(f.law.type)->create(f.law.params);
-    law->setup(FollowerGeometry{d.spec.head_offset});
-    std::vector<Pose> leader_poses;
-    for (int leader : f.leaders) leader_poses.push_back(sc_.robots[static_cast<std::size_t>(leader)].initial_pose);
-    const auto placed = law->place_on_setpoints(leader_poses, leader_poses.front().theta, d.mirror);
-    if (!placed) {
-      r_.error(index_key("robots", static_cast<std::size_t>(f.robot)) + ".pose", ErrorKind::infeasible,
-               "no pose of '" + d.spec.name + "' with its leader's heading meets its set-points from where its leaders start "
-               "(mind that l runs from a leader's centre to the follower's head, d = " + std::to_string(d.spec.head_offset) + " m)",
-               &d.node);
-    } else {
-      sc_.robots[static_cast<std::size_t>(f.robot)].initial_pose = *placed;
+  for (const TeamConfig& team : sc_.teams) {
+    for (const FollowerConfig& f : team.followers) {
+      RobotDraft& d = drafts_[static_cast<std::size_t>(f.robot)];
+      if (!d.on_setpoints) continue;
+      auto law = registry_.formations.find(f.law.type)->create(f.law.params);
+      law->setup(FollowerGeometry{d.spec.head_offset});
+      std::vector<Pose> leader_poses;
+      for (int leader : f.leaders) leader_poses.push_back(sc_.robots[static_cast<std::size_t>(leader)].initial_pose);
+      const auto placed = law->place_on_setpoints(leader_poses, leader_poses.front().theta, d.mirror);
+      if (!placed) {
+        r_.error(d.key + ".pose", ErrorKind::infeasible,
+                 "no pose of '" + d.spec.name + "' with its leader's heading meets its set-points from where its leaders start "
+                 "(mind that l runs from a leader's centre to the follower's head, d = " + std::to_string(d.spec.head_offset) + " m)",
+                 &d.node);
+      } else {
+        sc_.robots[static_cast<std::size_t>(f.robot)].initial_pose = *placed;
+      }
     }
   }
   if (!r_.ok()) return;
   detail::check_start(r_, sc_, checks_);
 }
 
-/// A target the leader starts at, or an arrival radius the size of the world,
-/// makes "reached" mean nothing: reached in 0 s.
+/// A target a team's leader starts at, or an arrival radius the size of the
+/// world, makes "reached" mean nothing: reached in 0 s.
 void Loader::check_arrival() {
-  const World& w = sc_.world;
-  if (!w.target) return;
-  const Pose& p0 = sc_.robots[0].initial_pose;
-  const double distance = std::hypot(p0.x - w.target->x, p0.y - w.target->y);
   const double world_size = world_extent(sc_).diagonal();
-  if (w.arrival_radius > world_size) {
-    r_.error("world.arrival_radius", ErrorKind::out_of_range,
-             "the arrival radius " + num((w.arrival_radius)) +
-                 " m is larger than the whole world (the box of the start, the obstacles and the target is " +
-                 num((world_size)) + " m across): every position would count as reached");
-  } else if (distance <= w.arrival_radius) {
-    r_.error("world.target", ErrorKind::infeasible,
-             "the leader starts " + num((distance)) + " m from the target, within the arrival radius " +
-                 num((w.arrival_radius)) + " m: the run would be reached in 0 s");
+  for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
+    const TeamConfig& team = sc_.teams[k];
+    if (!team.target) continue;
+    const bool own = sources_[k].node.IsDefined() && sources_[k].node["arrival_radius"];
+    const std::string radius_key = own ? sources_[k].prefix + "arrival_radius" : "world.arrival_radius";
+    const Pose& p0 = sc_.robots[static_cast<std::size_t>(team.leader())].initial_pose;
+    const double distance = std::hypot(p0.x - team.target->x, p0.y - team.target->y);
+    if (team.arrival_radius > world_size) {
+      r_.error(radius_key, ErrorKind::out_of_range,
+               "the arrival radius " + num(team.arrival_radius) +
+                   " m is larger than the whole world (the box of the start, the obstacles and the target is " +
+                   num(world_size) + " m across): every position would count as reached");
+    } else if (distance <= team.arrival_radius) {
+      r_.error(checks_.teams[k].target_key, ErrorKind::infeasible,
+               "the leader starts " + num(distance) + " m from the target, within the arrival radius " +
+                   num(team.arrival_radius) + " m: the run would be reached in 0 s");
+    }
   }
 }
 
 /// Memory and output estimated before the run (run_size.hpp), against the cap.
 void Loader::check_size(const LoadOptions& options) {
   double constraints = 0.0;
-  for (const FollowerConfig& f : sc_.followers) {
-    if (const auto* entry = registry_.formations.find(f.law.type))
-      constraints += entry->create(f.law.params)->num_constraints();
-  }
+  for (const TeamConfig& team : sc_.teams)
+    for (const FollowerConfig& f : team.followers) {
+      if (const auto* entry = registry_.formations.find(f.law.type))
+        constraints += entry->create(f.law.params)->num_constraints();
+    }
   bool dropouts = false;
   for (const StrategyConfig& f : sc_.faults)
     if (const auto* entry = registry_.faults.find(f.type)) dropouts = dropouts || entry->create(f.params)->has_dropouts();
@@ -727,7 +1001,7 @@ void Loader::check_size(const LoadOptions& options) {
   std::snprintf(frames, sizeof frames, "%.4g", e.recorded_frames);
   std::string reason = "the run would hold about " + gb(e.memory_bytes()) + " in memory (" +
                        std::to_string(sc_.robots.size()) + " robots x " + frames + " recorded steps x " +
-                       std::to_string(sizeof(RobotRow)) + " bytes a row, plus the leader's and " +
+                       std::to_string(sizeof(RobotRow)) + " bytes a row, plus the leaders', the moving obstacles' and " +
                        num((constraints)) + " constraints' rows" +
                        (e.setup_bytes > 0.0 ? ", and " + gb(e.setup_bytes) + " of fault buffers" : std::string()) +
                        ") and write about " + gb(e.output_bytes) + " of CSV, above the cap of " +
@@ -807,53 +1081,88 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
     if (const auto seed = r_.seed(n, "seed")) sc_.seed = *seed;
   }
   if (options.seed) sc_.seed = *options.seed;
+  const bool teams = static_cast<bool>(root["teams"]) && !root["teams"].IsNull();
   read_simulation(root["simulation"]);
-  read_world(root["world"]);
-  read_robots(root["robots"], root["robot_defaults"]);
+  read_world(root["world"], teams);
+  if (const YAML::Node defaults = root["robot_defaults"]) {
+    if (r_.check_map(defaults, "robot_defaults", kRobotBodyKeys))
+      read_body(defaults, "robot_defaults", &defaults_, &default_filter_key_);
+  }
+  if (teams) {
+    read_teams(root);
+  } else {
+    // A single-formation file: one team of every robot.
+    TeamConfig team;
+    team.name = "team1";
+    TeamSource src;
+    src.leader.reset(kept(root["leader"]));
+    src.leader_key = "leader";
+    src.formation.reset(kept(root["formation"]));
+    src.formation_key = "formation";
+    read_robots(root["robots"], "robots");
+    team.num_robots = static_cast<int>(drafts_.size());
+    team.target = sc_.world.target;
+    team.arrival_radius = sc_.world.arrival_radius;
+    sc_.teams.push_back(team);
+    sources_.push_back(src);
+  }
+  checks_.team_law_key.assign(sc_.teams.size(), {});
+  checks_.teams.assign(sc_.teams.size(), detail::TeamCheck{});
+  for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
+    checks_.teams[k].leader_key = sources_[k].leader_key;
+    checks_.teams[k].target_key = teams ? index_key("teams", k) + ".target" : "world.target";
+  }
   {
     std::vector<std::string> names;
     for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
     r_.set_robot_names(std::move(names));  // for options that name a robot
   }
-  const YAML::Node leader = root["leader"];
-  if (!leader) {
-    r_.error("leader", ErrorKind::missing_key, "required: the leader's reference and tracking strategies");
-  } else if (r_.check_map(leader, "leader", {"reference", "tracking"})) {
-    if (auto s = read_strategy(r_, leader["reference"], "leader.reference", registry_.references, "reference generator"))
-      sc_.reference = *s;
-    if (auto s = read_strategy(r_, leader["tracking"], "leader.tracking", registry_.trackers, "tracking controller"))
-      sc_.tracking = *s;
+  for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
+    read_leader(k);
+    read_formation(k);
   }
-  read_formation(root["formation"]);
   read_faults(r_, root["faults"], registry_, &sc_);
   if (!r_.ok()) return sc_;
-  // The strategies' own checks, which see the scenario (dt, robot names).
-  {
-    StrategyCheckContext context;
-    context.dt = sc_.simulation.dt;
-    for (const RobotDraft& d : drafts_) context.robot_names.push_back(d.spec.name);
-    if (const auto* e = registry_.trackers.find(sc_.tracking.type))
-      check_strategy(r_, *e, sc_.tracking.params, "leader.tracking", context, root["leader"]);
-    if (const auto* e = registry_.references.find(sc_.reference.type))
-      check_strategy(r_, *e, sc_.reference.params, "leader.reference", context, root["leader"]);
-    for (std::size_t i = 0; i < sc_.followers.size(); ++i)
-      if (const auto* e = registry_.formations.find(sc_.followers[i].law.type))
-        check_strategy(r_, *e, sc_.followers[i].law.params, checks_.law_key[i], context, root["formation"]);
-    for (const StrategyConfig& f : sc_.faults)
-      check_strategy(r_, *registry_.faults.find(f.type), f.params, child_key("faults", f.type), context, root["faults"]);
-  }
+  run_strategy_checks(root);
   if (!r_.ok()) return sc_;
   place_and_check();
-  if (!sc_.reference.type.empty() && r_.ok()) {
-    const auto generator = registry_.references.find(sc_.reference.type)->create(sc_.reference.params);
-    if (generator->specs().needs_target && !sc_.world.target)
-      r_.error("world.target", ErrorKind::missing_key, "reference '" + sc_.reference.type + "' needs a target");
+  for (std::size_t k = 0; k < sc_.teams.size() && r_.ok(); ++k) {
+    const TeamConfig& team = sc_.teams[k];
+    if (team.reference.type.empty()) continue;
+    const auto generator = registry_.references.find(team.reference.type)->create(team.reference.params);
+    if (generator->specs().needs_target && !team.target)
+      r_.error(checks_.teams[k].target_key, ErrorKind::missing_key, "reference '" + team.reference.type + "' needs a target");
   }
   if (r_.ok()) check_arrival();
-  if (options.check_reference && !sc_.reference.type.empty() && r_.ok())
-    detail::check_reference_setup(r_, sc_, checks_, options.warnings);
+  if (options.check_reference && r_.ok()) detail::check_reference_setup(r_, sc_, checks_, options.warnings);
   if (r_.ok()) check_size(options);
   return sc_;
+}
+
+/// The strategies' own checks, which see the scenario (dt, robot names).
+void Loader::run_strategy_checks(const YAML::Node& root) {
+  StrategyCheckContext context;
+  context.dt = sc_.simulation.dt;
+  for (const RobotDraft& d : drafts_) context.robot_names.push_back(d.spec.name);
+  for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
+    const TeamConfig& team = sc_.teams[k];
+    const TeamSource& src = sources_[k];
+    if (const auto* e = registry_.trackers.find(team.tracking.type))
+      check_strategy(r_, *e, team.tracking.params, child_key(src.leader_key, "tracking"), context, src.leader);
+    if (const auto* e = registry_.references.find(team.reference.type))
+      check_strategy(r_, *e, team.reference.params, child_key(src.leader_key, "reference"), context, src.leader);
+    for (std::size_t i = 0; i < team.followers.size(); ++i)
+      if (const auto* e = registry_.formations.find(team.followers[i].law.type))
+        check_strategy(r_, *e, team.followers[i].law.params, checks_.team_law_key[k][i], context, src.formation);
+  }
+  std::set<std::string> filters_checked;  // robot_defaults' filter once, not per robot
+  for (const RobotDraft& d : drafts_) {
+    if (d.spec.safety_filter.type.empty() || !filters_checked.insert(d.filter_key).second) continue;
+    if (const auto* e = registry_.filters.find(d.spec.safety_filter.type))
+      check_strategy(r_, *e, d.spec.safety_filter.params, d.filter_key, context, d.node);
+  }
+  for (const StrategyConfig& f : sc_.faults)
+    check_strategy(r_, *registry_.faults.find(f.type), f.params, child_key("faults", f.type), context, root["faults"]);
 }
 
 }  // namespace

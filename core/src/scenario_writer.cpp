@@ -58,9 +58,82 @@ void emit_strategy(YAML::Emitter& out, const StrategyConfig& s) {
   out << YAML::EndMap;
 }
 
+void emit_point(YAML::Emitter& out, Vec2 p) { out << YAML::Flow << YAML::BeginSeq << p.x << p.y << YAML::EndSeq; }
+
+void emit_motion(YAML::Emitter& out, const ObstacleMotion& motion) {
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value << motion_name(motion);
+  if (const auto* c = std::get_if<ConstantVelocityMotion>(&motion)) {
+    out << YAML::Key << "velocity" << YAML::Value;
+    emit_point(out, c->velocity);
+  } else if (const auto* w = std::get_if<WaypointMotion>(&motion)) {
+    out << YAML::Key << "points" << YAML::Value;
+    emit_value(out, ParamValue{w->points});
+    out << YAML::Key << "speed" << YAML::Value << w->speed << YAML::Key << "loop" << YAML::Value << w->loop;
+  } else if (const auto* r = std::get_if<CircularMotion>(&motion)) {
+    out << YAML::Key << "center" << YAML::Value;
+    emit_point(out, r->center);
+    out << YAML::Key << "radius" << YAML::Value << r->radius << YAML::Key << "angular_speed" << YAML::Value
+        << r->angular_speed;
+  }
+  out << YAML::EndMap;
+}
+
 void emit_limit(YAML::Emitter& out, const char* name, double value) {
   // Infinite limits are simply absent (absent means unlimited).
   if (value < std::numeric_limits<double>::infinity()) out << YAML::Key << name << YAML::Value << value;
+}
+
+/// A team's robots, in full (a single team: every robot).
+void emit_robots(YAML::Emitter& out, const Scenario& sc, const TeamConfig& team) {
+  out << YAML::BeginSeq;
+  for (int i = team.first_robot; i < team.first_robot + team.num_robots; ++i) {
+    const RobotSpec& r = sc.robots[static_cast<std::size_t>(i)];
+    out << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << r.name;
+    out << YAML::Key << "pose" << YAML::Value << YAML::Flow << YAML::BeginSeq << r.initial_pose.x << r.initial_pose.y
+        << r.initial_pose.theta << YAML::EndSeq;
+    out << YAML::Key << "radius" << YAML::Value << r.radius;
+    out << YAML::Key << "head_offset" << YAML::Value << r.head_offset;
+    out << YAML::Key << "wheel_separation" << YAML::Value << r.wheel_separation;
+    out << YAML::Key << "limits" << YAML::Value << YAML::BeginMap;
+    emit_limit(out, "v_max", r.limits.v_max);
+    emit_limit(out, "omega_max", r.limits.omega_max);
+    emit_limit(out, "accel_max", r.limits.accel_max);
+    emit_limit(out, "angular_accel_max", r.limits.angular_accel_max);
+    emit_limit(out, "wheel_speed_max", r.limits.wheel_speed_max);
+    out << YAML::EndMap;
+    // Written only when the robot has one, so a file without filters resolves as before.
+    if (!r.safety_filter.type.empty()) {
+      out << YAML::Key << "safety_filter" << YAML::Value;
+      emit_strategy(out, r.safety_filter);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+/// A team's leader: and formation: maps.
+void emit_team_strategies(YAML::Emitter& out, const Scenario& sc, const TeamConfig& team) {
+  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "reference" << YAML::Value;
+  emit_strategy(out, team.reference);
+  out << YAML::Key << "tracking" << YAML::Value;
+  emit_strategy(out, team.tracking);
+  out << YAML::EndMap;
+  if (team.followers.empty()) return;
+  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap << YAML::Key << "followers" << YAML::Value
+      << YAML::BeginSeq;
+  for (const FollowerConfig& f : team.followers) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "robot" << YAML::Value << sc.robots[static_cast<std::size_t>(f.robot)].name;
+    out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int l : f.leaders) out << sc.robots[static_cast<std::size_t>(l)].name;
+    out << YAML::EndSeq;
+    out << YAML::Key << "law" << YAML::Value;
+    emit_strategy(out, f.law);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
 }
 
 }  // namespace
@@ -86,11 +159,13 @@ std::string write_scenario_yaml(const Scenario& sc) {
   out << YAML::EndMap;
 
   out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "target" << YAML::Value;
-  if (sc.world.target) {
-    out << YAML::Flow << YAML::BeginSeq << sc.world.target->x << sc.world.target->y << YAML::EndSeq;
-  } else {
-    out << YAML::Null;
+  if (sc.teams.size() <= 1) {  // with several teams each gives its own
+    out << YAML::Key << "target" << YAML::Value;
+    if (sc.world.target) {
+      out << YAML::Flow << YAML::BeginSeq << sc.world.target->x << sc.world.target->y << YAML::EndSeq;
+    } else {
+      out << YAML::Null;
+    }
   }
   out << YAML::Key << "arrival_radius" << YAML::Value << sc.world.arrival_radius;
   if (sc.world.map) out << YAML::Key << "map" << YAML::Value << sc.world.map->yaml_path;  // absolute: reruns from anywhere
@@ -111,50 +186,33 @@ std::string write_scenario_yaml(const Scenario& sc) {
       out << YAML::Key << "points" << YAML::Value;
       emit_value(out, ParamValue{p->vertices});
     }
+    if (o.motion) {
+      out << YAML::Key << "motion" << YAML::Value;
+      emit_motion(out, *o.motion);
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
 
-  out << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
-  for (const RobotSpec& r : sc.robots) {
-    out << YAML::BeginMap;
-    out << YAML::Key << "name" << YAML::Value << r.name;
-    out << YAML::Key << "pose" << YAML::Value << YAML::Flow << YAML::BeginSeq << r.initial_pose.x << r.initial_pose.y
-        << r.initial_pose.theta << YAML::EndSeq;
-    out << YAML::Key << "radius" << YAML::Value << r.radius;
-    out << YAML::Key << "head_offset" << YAML::Value << r.head_offset;
-    out << YAML::Key << "wheel_separation" << YAML::Value << r.wheel_separation;
-    out << YAML::Key << "limits" << YAML::Value << YAML::BeginMap;
-    emit_limit(out, "v_max", r.limits.v_max);
-    emit_limit(out, "omega_max", r.limits.omega_max);
-    emit_limit(out, "accel_max", r.limits.accel_max);
-    emit_limit(out, "angular_accel_max", r.limits.angular_accel_max);
-    emit_limit(out, "wheel_speed_max", r.limits.wheel_speed_max);
-    out << YAML::EndMap << YAML::EndMap;
-  }
-  out << YAML::EndSeq;
-
-  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "reference" << YAML::Value;
-  emit_strategy(out, sc.reference);
-  out << YAML::Key << "tracking" << YAML::Value;
-  emit_strategy(out, sc.tracking);
-  out << YAML::EndMap;
-
-  if (!sc.followers.empty()) {
-    out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap << YAML::Key << "followers" << YAML::Value
-        << YAML::BeginSeq;
-    for (const FollowerConfig& f : sc.followers) {
-      out << YAML::BeginMap;
-      out << YAML::Key << "robot" << YAML::Value << sc.robots[static_cast<std::size_t>(f.robot)].name;
-      out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (int l : f.leaders) out << sc.robots[static_cast<std::size_t>(l)].name;
-      out << YAML::EndSeq;
-      out << YAML::Key << "law" << YAML::Value;
-      emit_strategy(out, f.law);
+  const bool teams = sc.teams.size() > 1;
+  if (!teams) {
+    out << YAML::Key << "robots" << YAML::Value;
+    emit_robots(out, sc, sc.teams[0]);
+    emit_team_strategies(out, sc, sc.teams[0]);
+  } else {
+    out << YAML::Key << "teams" << YAML::Value << YAML::BeginSeq;
+    for (const TeamConfig& team : sc.teams) {
+      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << team.name;
+      out << YAML::Key << "target" << YAML::Value;
+      if (team.target) emit_point(out, *team.target);
+      else out << YAML::Null;
+      out << YAML::Key << "arrival_radius" << YAML::Value << team.arrival_radius;
+      out << YAML::Key << "robots" << YAML::Value;
+      emit_robots(out, sc, team);
+      emit_team_strategies(out, sc, team);
       out << YAML::EndMap;
     }
-    out << YAML::EndSeq << YAML::EndMap;
+    out << YAML::EndSeq;
   }
   // Faults: written only when the scenario has any, so a file without faults resolves as before.
   if (!sc.faults.empty()) {

@@ -2,6 +2,8 @@
 // faults' stages around it (fault_model.hpp), instantiated for double and Jet.
 #include "lcform/core/simulator.hpp"
 
+#include "lcform/core/moving_world.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,23 +14,52 @@ namespace lcform {
 // ---------------------------------------------------------------------------
 // Set-up shared by every caller.
 
-double formation_radius(const Scenario& scenario) {
-  const Pose& p0 = scenario.robots[0].initial_pose;
-  double radius = scenario.robots[0].radius;
-  for (std::size_t i = 1; i < scenario.robots.size(); ++i) {
-    const Pose& p = scenario.robots[i].initial_pose;
-    radius = std::max(radius, std::hypot(p.x - p0.x, p.y - p0.y) + scenario.robots[i].radius);
+double formation_radius(const Scenario& scenario, std::size_t team) {
+  const TeamConfig& t = scenario.teams[team];
+  const Pose& p0 = scenario.robots[static_cast<std::size_t>(t.leader())].initial_pose;
+  double radius = scenario.robots[static_cast<std::size_t>(t.leader())].radius;
+  for (int i = t.first_robot + 1; i < t.first_robot + t.num_robots; ++i) {
+    const RobotSpec& r = scenario.robots[static_cast<std::size_t>(i)];
+    radius = std::max(radius, std::hypot(r.initial_pose.x - p0.x, r.initial_pose.y - p0.y) + r.radius);
   }
   return radius;
 }
 
-PlanningProblem planning_problem(const Scenario& scenario) {
+PlanningProblem planning_problem(const Scenario& scenario, std::size_t team) {
   PlanningProblem problem;
-  problem.leader_start = scenario.robots[0].initial_pose;
-  problem.formation_radius = formation_radius(scenario);
+  problem.leader_start = scenario.robots[static_cast<std::size_t>(scenario.teams[team].leader())].initial_pose;
+  problem.formation_radius = formation_radius(scenario, team);
   problem.dt = scenario.simulation.dt;
   problem.seed = scenario.seed;
-  return problem;  // world: the caller's copy of the scenario's (it must outlive the generator)
+  std::size_t moving = 0;
+  for (const Obstacle& o : scenario.world.obstacles) moving += o.motion ? 1 : 0;
+  problem.max_moving = moving + scenario.robots.size() - static_cast<std::size_t>(scenario.teams[team].num_robots);
+  return problem;  // world: the caller's copy of team_world (it must outlive the generator)
+}
+
+World team_world(const Scenario& scenario, std::size_t team) {
+  World world = scenario.world;
+  world.target = scenario.teams[team].target;
+  world.arrival_radius = scenario.teams[team].arrival_radius;
+  return world;
+}
+
+RunStatus worse_status(RunStatus a, RunStatus b) {
+  // Rank: larger is worse.
+  auto rank = [](RunStatus s) {
+    switch (s) {
+      case RunStatus::running: return 0;
+      case RunStatus::reached: return 1;
+      case RunStatus::completed: return 2;
+      case RunStatus::timeout: return 3;
+      case RunStatus::stuck: return 4;
+      case RunStatus::collision: return 5;
+      case RunStatus::no_path: return 6;
+      case RunStatus::invalid: return 7;
+    }
+    return 7;
+  };
+  return rank(b) > rank(a) ? b : a;
 }
 
 namespace {
@@ -44,19 +75,32 @@ bool any_dropouts(const Scenario& scenario, const StrategyRegistry& registry) {
 }  // namespace
 
 std::string jet_blocker(const Scenario& scenario, const StrategyRegistry& registry) {
-  const auto* reference = registry.references.find(scenario.reference.type);
-  if (reference == nullptr) return "no reference generator '" + scenario.reference.type + "'";
-  if (reference->create(scenario.reference.params)->specs().uses_leader_pose)
-    return "reference generator '" + scenario.reference.type +
-           "' uses the leader's measured pose (its reference depends on the gains)";
-  const auto* tracker = registry.trackers.find(scenario.tracking.type);
-  if (tracker == nullptr || !tracker->templated())
-    return "tracking controller '" + scenario.tracking.type + "' is not written on the scalar template";
-  for (const FollowerConfig& f : scenario.followers) {
-    const auto* law = registry.formations.find(f.law.type);
-    if (law == nullptr || !law->templated())
-      return "formation law '" + f.law.type + "' of robot '" + scenario.robots[static_cast<std::size_t>(f.robot)].name +
-             "' is not written on the scalar template";
+  for (const TeamConfig& team : scenario.teams) {
+    const std::string of_team = scenario.teams.size() > 1 ? " of team '" + team.name + "'" : "";
+    const auto* reference = registry.references.find(team.reference.type);
+    if (reference == nullptr) return "no reference generator '" + team.reference.type + "'";
+    const GeneratorSpecs specs = reference->create(team.reference.params)->specs();
+    if (specs.uses_leader_pose)
+      return "reference generator '" + team.reference.type + "'" + of_team +
+             " uses the leader's measured pose (its reference depends on the gains)";
+    if (specs.observes_moving && scenario.teams.size() > 1)
+      return "reference generator '" + team.reference.type + "'" + of_team +
+             " reacts to the other teams' robots (its reference depends on the gains)";
+    const auto* tracker = registry.trackers.find(team.tracking.type);
+    if (tracker == nullptr || !tracker->templated())
+      return "tracking controller '" + team.tracking.type + "'" + of_team + " is not written on the scalar template";
+    for (const FollowerConfig& f : team.followers) {
+      const auto* law = registry.formations.find(f.law.type);
+      if (law == nullptr || !law->templated())
+        return "formation law '" + f.law.type + "' of robot '" +
+               scenario.robots[static_cast<std::size_t>(f.robot)].name + "' is not written on the scalar template";
+    }
+  }
+  for (const RobotSpec& r : scenario.robots) {
+    if (r.safety_filter.type.empty()) continue;
+    const auto* filter = registry.filters.find(r.safety_filter.type);
+    if (filter == nullptr || !filter->templated())
+      return "safety filter '" + r.safety_filter.type + "' of robot '" + r.name + "' is not written on the scalar template";
   }
   for (const StrategyConfig& f : scenario.faults) {
     const auto* fault = registry.faults.find(f.type);
@@ -137,22 +181,55 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
     const Pose& p = scenario_.robots[i].initial_pose;
     poses_[i] = Pose_<T>{T(p.x), T(p.y), T(p.theta)};
   }
+  team_of_.assign(n, 0);
 
-  reference_ = registry.references.find(scenario_.reference.type)->create(scenario_.reference.params);
-  tracking_ = create_on<T>(*registry.trackers.find(scenario_.tracking.type), scenario_.tracking.params, seeds,
-                           StrategySlot{StrategySlot::Kind::tracking, 0});
+  // Moving obstacles, in World order.
+  obstacle_offset_.assign(scenario_.world.obstacles.size(), Vec2{});
+  moving_index_.assign(scenario_.world.obstacles.size(), -1);
+  std::vector<ObstacleObservation> moving_at_start;
+  for (std::size_t o = 0; o < scenario_.world.obstacles.size(); ++o) {
+    const Obstacle& obstacle = scenario_.world.obstacles[o];
+    obstacle_circle_.push_back(bounding_circle(obstacle));
+    if (!obstacle.motion) continue;
+    moving_index_[o] = static_cast<int>(moving_.size());
+    moving_.push_back(static_cast<int>(o));
+    moving_origin_.push_back(obstacle_reference_point(obstacle));
+    const MotionState start = motion_state(*obstacle.motion, moving_origin_.back(), 0.0);
+    moving_start_.push_back(start.position);
+    moving_at_start.push_back(ObstacleObservation{moving_origin_.back(), start.velocity});
+  }
+  moving_seen_ = moving_at_start;
+  frame_.obstacles.resize(moving_.size());
+  for (std::size_t m = 0; m < moving_.size(); ++m) frame_.obstacles[m].obstacle = moving_[m];
+
+  // Teams: each leader's generator and tracking law; the followers of every team in robot order.
   std::size_t max_leaders = 1;
-  for (const FollowerConfig& f : scenario_.followers) {
-    auto law = create_on<T>(*registry.formations.find(f.law.type), f.law.params, seeds,
-                            StrategySlot{StrategySlot::Kind::follower_law, f.robot});
-    law->setup(FollowerGeometry{scenario_.robots[static_cast<std::size_t>(f.robot)].head_offset});
+  teams_.resize(scenario_.teams.size());
+  frame_.leaders.resize(scenario_.teams.size());
+  for (std::size_t k = 0; k < scenario_.teams.size(); ++k) {
+    const TeamConfig& tc = scenario_.teams[k];
+    Team& team = teams_[k];
+    team.leader = tc.leader();
+    for (int i = tc.first_robot; i < tc.first_robot + tc.num_robots; ++i) team_of_[static_cast<std::size_t>(i)] = static_cast<int>(k);
+    team.world = team_world(scenario_, k);
+    team.reference = registry.references.find(tc.reference.type)->create(tc.reference.params);
+    team.tracking = create_on<T>(*registry.trackers.find(tc.tracking.type), tc.tracking.params, seeds,
+                                 StrategySlot{StrategySlot::Kind::tracking, static_cast<int>(k)});
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const FollowerConfig* f = scenario_.follower_of(static_cast<int>(i));
+    if (f == nullptr) continue;
+    auto law = create_on<T>(*registry.formations.find(f->law.type), f->law.params, seeds,
+                            StrategySlot{StrategySlot::Kind::follower_law, f->robot});
+    law->setup(FollowerGeometry{scenario_.robots[i].head_offset});
     constraint_offset_.push_back(static_cast<int>(labels_.size()));
     for (int c = 0; c < law->num_constraints(); ++c) {
       const ConstraintInfo info = law->constraint(c);
-      labels_.push_back({f.robot, f.leaders[static_cast<std::size_t>(info.leader_slot)], info.kind});
+      labels_.push_back({f->robot, f->leaders[static_cast<std::size_t>(info.leader_slot)], info.kind});
     }
-    max_leaders = std::max(max_leaders, f.leaders.size());
+    max_leaders = std::max(max_leaders, f->leaders.size());
     laws_.push_back(std::move(law));
+    followers_.push_back(f);
   }
   leader_buffer_.resize(max_leaders);
   frame_.constraints.resize(labels_.size());
@@ -169,6 +246,7 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
     context.dt = dt_;
     context.robots = scenario_.robots;
     context.robot_names = names;
+    context.moving_obstacles = moving_at_start;
     bool dropouts = false;
     for (std::size_t i = 0; i < scenario_.faults.size(); ++i) {
       const StrategyConfig& f = scenario_.faults[i];
@@ -191,20 +269,52 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
     fallback_events_.reserve(n * (n + 1));
     if (dropouts) make_fallback_laws(seeds);
   }
+  make_filters(seeds);
 
-  PlanningProblem problem = planning_problem(scenario_);
-  problem.world = &scenario_.world;
-  setup_ = reference_->setup(problem);
-  if (!setup_.ok) status_ = reference_->specs().can_fail ? RunStatus::no_path : RunStatus::invalid;
+  // The generators' set-up, each on its team's world; the worst failure stops the run before it starts.
+  const bool anything_moves = !moving_.empty() || teams_.size() > 1;
+  for (std::size_t k = 0; k < teams_.size(); ++k) {
+    Team& team = teams_[k];
+    PlanningProblem problem = planning_problem(scenario_, k);
+    problem.world = &team.world;
+    team.setup = team.reference->setup(problem);
+    const GeneratorSpecs specs = team.reference->specs();
+    team.observes = specs.observes_moving && anything_moves;
+    if (team.observes) team.perceived.reserve(problem.max_moving);
+    if (!team.setup.ok) {
+      team.status = team.end = specs.can_fail ? RunStatus::no_path : RunStatus::invalid;
+      team.ended = true;
+      status_ = worse_status(status_, team.status);
+    }
+  }
+  if (status_ != RunStatus::running)
+    for (Team& team : teams_)
+      if (!team.ended) team.end_reason = "the run did not start: another team's generator failed its set-up";
 }
 
 template <class T>
 BasicSimulator<T>::~BasicSimulator() = default;
 
-// Fallback laws: the registry's dropout_fallback law from every follower to
-// every robot before it, with the start geometry as set-points (measured with
-// the law's own definitions of its constraints) and the follower's own gains
-// (read through the roles its law declares).
+// Safety filters: one per robot that names one, set up on the robot's body and limits.
+template <class T>
+void BasicSimulator<T>::make_filters(const ScalarSeeds& seeds) {
+  const std::size_t n = scenario_.robots.size();
+  filters_.resize(n);
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotSpec& spec = scenario_.robots[i];
+    if (spec.safety_filter.type.empty()) continue;
+    auto filter = create_on<T>(*registry_.filters.find(spec.safety_filter.type), spec.safety_filter.params, seeds,
+                               StrategySlot{StrategySlot::Kind::filter, static_cast<int>(i)});
+    filter->setup(SafetyFilterSetup{spec.radius, spec.head_offset, spec.half_wheel_separation(), spec.limits, dt_});
+    most = std::max(most, static_cast<std::size_t>(std::max(filter->max_neighbours(), 1)));
+    filters_[i] = std::move(filter);
+    any_filter_ = true;
+  }
+  neighbours_.assign(most, FilterNeighbour_<T>{});
+  neighbour_distance_.assign(most, 0.0);
+}
+
 template <class T>
 void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
   const auto* fb = registry_.formations.find(registry_.dropout_fallback);
@@ -217,7 +327,8 @@ void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
   const ParamInfo* fb_psi = with_role(fb->params, kRoleBearingSetpoint);
   const ParamInfo* fb_kl = with_role(fb->params, kRoleDistanceGain);
   const ParamInfo* fb_kpsi = with_role(fb->params, kRoleBearingGain);
-  for (const FollowerConfig& f : scenario_.followers) {
+  for (const FollowerConfig* fp : followers_) {
+    const FollowerConfig& f = *fp;
     const std::size_t j = static_cast<std::size_t>(f.robot);
     const RobotSpec& spec = scenario_.robots[j];
     const auto* own = registry_.formations.find(f.law.type);
@@ -237,7 +348,8 @@ void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
     };
     take_gain(own_kl, fb_kl);
     take_gain(own_kpsi, fb_kpsi);
-    for (std::size_t x = 0; x < j; ++x) {
+    // Every robot of its team before it.
+    for (auto x = static_cast<std::size_t>(scenario_.teams[static_cast<std::size_t>(team_of_[j])].first_robot); x < j; ++x) {
       auto probe = fb->create(values);
       probe->setup(FollowerGeometry{spec.head_offset});
       std::vector<ConstraintSample> samples(static_cast<std::size_t>(probe->num_constraints()));
@@ -309,7 +421,8 @@ template <class T>
 void BasicSimulator<T>::update_fallbacks(double t) {
   if (fallback_law_.empty()) return;
   const std::size_t n = scenario_.robots.size();
-  for (const FollowerConfig& f : scenario_.followers) {
+  for (const FollowerConfig* fp : followers_) {
+    const FollowerConfig& f = *fp;
     const std::size_t j = static_cast<std::size_t>(f.robot);
     if (dropped(j)) continue;
     const int current = active_fallback_[j];
@@ -327,7 +440,7 @@ void BasicSimulator<T>::update_fallbacks(double t) {
       if (lost < 0) continue;  // every leader is still there
     }
     // The new leader: the first of its own leaders still there, else the
-    // nearest ancestor along first leaders (robots[0] never drops out).
+    // nearest ancestor along first leaders (a team's leader never drops out).
     int leader = -1;
     for (int l : f.leaders)
       if (!dropped(static_cast<std::size_t>(l))) {
@@ -337,10 +450,8 @@ void BasicSimulator<T>::update_fallbacks(double t) {
     if (leader < 0) {
       leader = f.leaders.front();
       while (dropped(static_cast<std::size_t>(leader))) {
-        const FollowerConfig* up = nullptr;
-        for (const FollowerConfig& g : scenario_.followers)
-          if (g.robot == leader) up = &g;
-        leader = up != nullptr ? up->leaders.front() : 0;
+        const FollowerConfig* up = scenario_.follower_of(leader);
+        leader = up != nullptr ? up->leaders.front() : scenario_.teams[static_cast<std::size_t>(team_of_[j])].leader();
       }
     }
     const std::size_t link = j * n + static_cast<std::size_t>(leader);
@@ -360,7 +471,7 @@ LeaderState_<T> BasicSimulator<T>::leader_state(std::size_t follower, std::size_
 }
 
 template <class T>
-FormationOutput_<T> BasicSimulator<T>::follower_command(std::size_t /*k*/, std::size_t j, const FormationOutput_<T>& own) {
+FormationOutput_<T> BasicSimulator<T>::follower_command(std::size_t j, const FormationOutput_<T>& own) {
   if (dropped(j)) {
     fault_flags_[j] |= kFaultDropped;
     return FormationOutput_<T>{};
@@ -401,6 +512,46 @@ void BasicSimulator<T>::actuate(std::size_t robot, RobotFrame_<T>& rf) {
   rf.fault_flags = fault_flags_[robot];
 }
 
+// The limits, the frame and the communication record of robot `robot`'s command of this step.
+template <class T>
+void BasicSimulator<T>::finish_command(std::size_t robot, const Twist_<T>& command, bool singular, bool faulty,
+                                       const Pose_<T>& seen) {
+  const RobotSpec& spec = scenario_.robots[robot];
+  RobotFrame_<T>& rf = frame_.robots[robot];
+  const Twist_<T> filtered = any_filter_ ? filter_command(robot, command, rf) : command;
+  const LimitedTwist_<T> limited =
+      apply_limits(filtered, previous_applied_[robot], dt_, spec.limits, spec.half_wheel_separation());
+  rf.pose = poses_[robot];
+  rf.command = command;
+  rf.filtered = filtered;
+  rf.applied = limited.applied;
+  rf.limit_flags = limited.flags;
+  rf.singular = singular;
+  rf.wheels = to_wheels(limited.applied, spec.half_wheel_separation());
+  rf.limited = limited.applied;
+  rf.sensed = seen;
+  rf.fault_flags = 0;
+  if (faulty) {
+    sent_[robot] = limited.applied;
+    for (auto& f : faults_) f->sent(robot, step_, limited.applied);
+  }
+}
+
+// A team's leader: what its generator perceives, its reference (on values), its tracking law.
+template <class T>
+void BasicSimulator<T>::command_leader(std::size_t k, double t, bool faulty) {
+  Team& team = teams_[k];
+  const std::size_t leader = static_cast<std::size_t>(team.leader);
+  const Pose_<T>& seen = faulty ? sensed_[leader] : poses_[leader];
+  if (team.observes) perceive(k);
+  const Reference ref = team.reference->reference(t, value_pose(seen));
+  const TrackingOutput_<T> tracked = team.tracking->command(seen, lift_reference<T>(ref));
+  finish_command(leader, tracked.command, false, faulty, seen);
+  frame_.leaders[k].reference = ref;
+  frame_.leaders[k].error = tracked.error;
+  team.last_reference = ref;
+}
+
 template <class T>
 void BasicSimulator<T>::compute_controls() {
   const double t = time();
@@ -408,37 +559,13 @@ void BasicSimulator<T>::compute_controls() {
   frame_.t = t;
   const bool faulty = !faults_.empty();
   if (faulty) begin_faults();  // dropouts, and every robot's sensed pose
+  if (!moving_.empty()) update_obstacles(t);
 
-  // Leader: reference (on values), tracking law, limits.
-  const RobotSpec& leader_spec = scenario_.robots[0];
-  const Pose_<T>& leader_seen = faulty ? sensed_[0] : poses_[0];
-  const Reference ref = reference_->reference(t, value_pose(leader_seen));
-  const TrackingOutput_<T> tracked = tracking_->command(leader_seen, lift_reference<T>(ref));
-  {
-    RobotFrame_<T>& rf = frame_.robots[0];
-    const LimitedTwist_<T> limited =
-        apply_limits(tracked.command, previous_applied_[0], dt_, leader_spec.limits, leader_spec.half_wheel_separation());
-    rf.pose = poses_[0];
-    rf.command = tracked.command;
-    rf.applied = limited.applied;
-    rf.limit_flags = limited.flags;
-    rf.singular = false;
-    rf.wheels = to_wheels(limited.applied, leader_spec.half_wheel_separation());
-    rf.limited = limited.applied;
-    rf.sensed = leader_seen;
-    rf.fault_flags = 0;
-    if (faulty) {
-      sent_[0] = limited.applied;
-      for (auto& f : faults_) f->sent(0, step_, limited.applied);
-    }
-  }
-  frame_.leader.reference = ref;
-  frame_.leader.error = tracked.error;
-  last_reference_ = ref;
-
-  // Followers in graph order, each with its leaders' applied commands of this step.
+  // Every team's leader first, then the followers of every team in robot
+  // order, each with its leaders' applied commands of this step.
+  for (std::size_t k = 0; k < teams_.size(); ++k) command_leader(k, t, faulty);
   for (std::size_t k = 0; k < laws_.size(); ++k) {
-    const FollowerConfig& f = scenario_.followers[k];
+    const FollowerConfig& f = *followers_[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
     for (std::size_t s = 0; s < f.leaders.size(); ++s)
       leader_buffer_[s] = leader_state(j, static_cast<std::size_t>(f.leaders[s]));
@@ -447,24 +574,8 @@ void BasicSimulator<T>::compute_controls() {
                                                   static_cast<std::size_t>(laws_[k]->num_constraints()));
     const Pose_<T>& self_seen = faulty ? sensed_[j] : poses_[j];
     FormationOutput_<T> out = laws_[k]->command(self_seen, leaders, samples);
-    if (faulty) out = follower_command(k, j, out);  // dropped: zero; lost a leader: the fallback law
-    const RobotSpec& spec = scenario_.robots[j];
-    const LimitedTwist_<T> limited =
-        apply_limits(out.command, previous_applied_[j], dt_, spec.limits, spec.half_wheel_separation());
-    RobotFrame_<T>& rf = frame_.robots[j];
-    rf.pose = poses_[j];
-    rf.command = out.command;
-    rf.applied = limited.applied;
-    rf.limit_flags = limited.flags;
-    rf.singular = out.singular;
-    rf.wheels = to_wheels(limited.applied, spec.half_wheel_separation());
-    rf.limited = limited.applied;
-    rf.sensed = self_seen;
-    rf.fault_flags = 0;
-    if (faulty) {
-      sent_[j] = limited.applied;
-      for (auto& fm : faults_) fm->sent(j, step_, limited.applied);
-    }
+    if (faulty) out = follower_command(j, out);  // dropped: zero; lost a leader: the fallback law
+    finish_command(j, out.command, out.singular, faulty, self_seen);
   }
   // Actuation faults: what the wheels do with each limited command (sets applied).
   if (faulty)
@@ -508,11 +619,13 @@ bool BasicSimulator<T>::remove_left_robots(bool any_collision) {
 // 1. a failed setup (no_path, invalid) was decided before the first step;
 // 2. invalid: a robot's state or command became non-finite;
 // 3. collision with stop_on_collision: the run ends at its first collision;
-// 4. whatever ends the run (reached, stuck, timeout, completed) is kept in
-//    end_without_collision(), and the status is collision if any robot
-//    collided during the run (time_to_target is still reported). With
-//    stop_at_target false a run that reached its target goes on to its
-//    duration and ends `reached` (time_to_target: the first arrival).
+// 4. each team ends on its own (reached, stuck, timeout, completed: its
+//    `end`); the run ends when every team has. A team's status is collision
+//    if one of its robots collided during the run (its time_to_target is
+//    still reported), else its end. With stop_at_target false a team that
+//    reached its target goes on to the duration and ends `reached`. The
+//    run's status is the worst team's (worse_status): `reached` only when
+//    every team reached its target.
 template <class T>
 void BasicSimulator<T>::conclude_step() {
   const double t = time();
@@ -520,7 +633,12 @@ void BasicSimulator<T>::conclude_step() {
     divergence_ = first_divergence(frame_.robots, envelope_, t);  // divergence.hpp: no allocation, no text
     if (divergence_.robot >= 0) {
       status_ = RunStatus::invalid;
-      end_reason_ = "diverged";  // the full reason: format_divergence, in the summary
+      for (Team& team : teams_) {
+        if (team.ended) continue;
+        team.ended = true;
+        team.status = team.end = RunStatus::invalid;
+        team.end_reason = "diverged";  // the full reason: format_divergence, in the summary
+      }
       return;  // nothing to measure
     }
   }
@@ -528,54 +646,116 @@ void BasicSimulator<T>::conclude_step() {
     if (probe_ != nullptr) {
       bool collided = probe_->measure(frame_);
       collided = remove_left_robots(collided);  // robots that left are not obstacles
-      if (collided && !first_collision_time_) first_collision_time_ = t;
+      if (collided) {
+        if (!first_collision_time_) first_collision_time_ = t;
+        for (std::size_t i = 0; i < frame_.robots.size(); ++i) {
+          Team& team = teams_[static_cast<std::size_t>(team_of_[i])];
+          if (frame_.robots[i].safety.in_collision && !team.first_collision) team.first_collision = t;
+        }
+      }
     }
   }
   if (status_ != RunStatus::running) return;
   if (first_collision_time_ && scenario_.simulation.stop_on_collision) {
-    status_ = RunStatus::collision;
+    for (Team& team : teams_) {
+      if (team.ended) continue;
+      team.ended = true;  // `end` stays running: the collision stopped it
+      if (!team.first_collision) team.end_reason = "the run stopped at another team's collision (simulation.stop_on_collision)";
+    }
+    finish_run();
     return;
   }
-
-  RunStatus end = RunStatus::running;
-  const double lx = value_of(poses_[0].x), ly = value_of(poses_[0].y);
-  if (scenario_.world.target && !time_to_target_) {
-    const Vec2 target = *scenario_.world.target;
-    if (std::hypot(lx - target.x, ly - target.y) <= scenario_.world.arrival_radius) time_to_target_ = t;
+  bool all_ended = true;
+  for (Team& team : teams_) {
+    conclude_team(team, t);
+    all_ended = all_ended && team.ended;
   }
-  if (time_to_target_ && scenario_.simulation.stop_at_target) end = RunStatus::reached;
-  if (end == RunStatus::running) {
-    if (time_to_target_) {
-      // Reached, running on to the horizon: only the duration ends it.
-      if (step_ >= max_steps_) end = RunStatus::reached;
-    } else if (last_reference_.mode == ReferenceMode::stuck) {
-      end = RunStatus::stuck;
-      end_reason_ = "the reference generator reports that it cannot make progress";
-    } else if (stuck_without_progress(t)) {
-      end = RunStatus::stuck;
-      end_reason_ = "the leader made no progress towards the target within simulation.stuck_window";
-    } else if (step_ >= max_steps_) {
-      end = scenario_.world.target ? RunStatus::timeout : RunStatus::completed;
-    }
-  }
-  if (end == RunStatus::running) return;
-  end_without_collision_ = end;
-  status_ = first_collision_time_ ? RunStatus::collision : end;
+  if (all_ended) finish_run();
 }
 
 template <class T>
-bool BasicSimulator<T>::stuck_without_progress(double t) {
+void BasicSimulator<T>::conclude_team(Team& team, double t) {
+  if (team.ended) return;
+  RunStatus end = RunStatus::running;
+  const std::size_t leader = static_cast<std::size_t>(team.leader);
+  const double lx = value_of(poses_[leader].x), ly = value_of(poses_[leader].y);
+  if (team.world.target && !team.time_to_target) {
+    const Vec2 target = *team.world.target;
+    if (std::hypot(lx - target.x, ly - target.y) <= team.world.arrival_radius) team.time_to_target = t;
+  }
+  if (team.time_to_target && scenario_.simulation.stop_at_target) end = RunStatus::reached;
+  if (end == RunStatus::running) {
+    if (team.time_to_target) {
+      // Reached, running on to the horizon: only the duration ends it.
+      if (step_ >= max_steps_) end = RunStatus::reached;
+    } else if (team.last_reference.mode == ReferenceMode::stuck) {
+      end = RunStatus::stuck;
+      team.end_reason = "the reference generator reports that it cannot make progress";
+    } else if (stuck_without_progress(team, t)) {
+      end = RunStatus::stuck;
+      team.end_reason = "the leader made no progress towards the target within simulation.stuck_window";
+    } else if (step_ >= max_steps_) {
+      end = team.world.target ? RunStatus::timeout : RunStatus::completed;
+    }
+  }
+  if (end == RunStatus::running) return;
+  team.ended = true;
+  team.end = end;
+}
+
+template <class T>
+void BasicSimulator<T>::finish_run() {
+  RunStatus worst = RunStatus::running;
+  for (Team& team : teams_) {
+    team.status = team.first_collision ? RunStatus::collision : team.end;
+    worst = worse_status(worst, team.status);
+  }
+  status_ = worst == RunStatus::running ? RunStatus::collision : worst;
+}
+
+template <class T>
+std::optional<double> BasicSimulator<T>::time_to_target() const {
+  std::optional<double> last;
+  for (const Team& team : teams_) {
+    if (!team.time_to_target) return std::nullopt;
+    last = last ? std::max(*last, *team.time_to_target) : *team.time_to_target;
+  }
+  return last;
+}
+
+template <class T>
+RunStatus BasicSimulator<T>::end_without_collision() const {
+  RunStatus worst = RunStatus::running;
+  for (const Team& team : teams_) {
+    if (team.end == RunStatus::running) return RunStatus::running;  // a collision stopped it (or it goes on)
+    worst = worse_status(worst, team.end);
+  }
+  return worst;
+}
+
+template <class T>
+const char* BasicSimulator<T>::end_reason() const {
+  for (const Team& team : teams_)
+    if (team.status == status_ && team.end_reason[0] != '\0') return team.end_reason;
+  for (const Team& team : teams_)
+    if (team.end_reason[0] != '\0') return team.end_reason;
+  return "";
+}
+
+template <class T>
+bool BasicSimulator<T>::stuck_without_progress(Team& team, double t) {
   const SimulationConfig& sim = scenario_.simulation;
-  if (!scenario_.world.target || !(sim.stuck_window > 0.0) || !(sim.stuck_progress > 0.0)) return false;
-  const Vec2 target = *scenario_.world.target;
-  const double d = std::hypot(value_of(poses_[0].x) - target.x, value_of(poses_[0].y) - target.y);
-  if (d <= best_target_distance_ - sim.stuck_progress || !std::isfinite(best_target_distance_)) {
-    best_target_distance_ = d;
-    best_target_time_ = t;
+  if (!team.world.target || !(sim.stuck_window > 0.0) || !(sim.stuck_progress > 0.0)) return false;
+  const Vec2 target = *team.world.target;
+  const std::size_t leader = static_cast<std::size_t>(team.leader);
+  const double d = std::hypot(value_of(poses_[leader].x) - target.x, value_of(poses_[leader].y) - target.y);
+  if (d <= team.best_target_distance - sim.stuck_progress || !std::isfinite(team.best_target_distance)) {
+    team.best_target_distance = d;
+    team.best_target_time = t;
     return false;
   }
   // Gains smaller than stuck_progress do not restart the window.
-  return t - best_target_time_ >= sim.stuck_window;
+  return t - team.best_target_time >= sim.stuck_window;
 }
 
 template <class T>
@@ -585,7 +765,7 @@ void BasicSimulator<T>::integrate() {
     poses_[i] = lcform::integrate(method, poses_[i], frame_.robots[i].applied, dt_);
     previous_applied_[i] = frame_.robots[i].limited;  // the drive limits act on what the robot sent
   }
-  reference_->advance(time(), dt_);
+  for (Team& team : teams_) team.reference->advance(time(), dt_);
   ++step_;
 }
 
@@ -598,9 +778,14 @@ RunStatus BasicSimulator<T>::run(std::span<BasicStepObserver<T>* const> observer
     const auto t1 = Clock::now();
     conclude_step();
     if (t1 >= deadline_ && status_ == RunStatus::running) {
-      // The wall-clock limit (set_deadline): this frame is the last.
-      status_ = end_without_collision_ = RunStatus::timeout;
-      end_reason_ = "wall-clock limit";
+      // The wall-clock limit (set_deadline): this frame is the last, for every team still running.
+      for (Team& team : teams_) {
+        if (team.ended) continue;
+        team.ended = true;
+        team.end = RunStatus::timeout;
+        team.end_reason = "wall-clock limit";
+      }
+      finish_run();
       stopped_by_deadline_ = true;
     }
     for (BasicStepObserver<T>* o : observers) o->on_step(*this, frame_);

@@ -200,7 +200,7 @@ ValidatedFile validate_file(const std::string& file, const std::vector<std::stri
   }
   const Scenario s = load_scenario_file(file, strategies(), scenario_load_options(sets, std::nullopt, params, warnings));
   text << file << ": valid scenario '" << s.name << "' (" << s.robots.size() << " robots, " << s.world.obstacles.size()
-       << " obstacles, reference " << s.reference.type << ")";
+       << " obstacles, reference " << s.teams[0].reference.type << ")";
   return {"scenario", s.name, text.str()};
 }
 

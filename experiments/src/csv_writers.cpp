@@ -68,8 +68,11 @@ void write_trajectory_csv(const std::filesystem::path& path, const RunResult& ru
   const Scenario& sc = run.simulator->scenario();
   CsvFile f(path);
   // clearance_*: signed [m] from the safety monitor, empty when there is nothing to clear.
+  // team: the robot's team (TeamConfig::name); v_filtered, omega_filtered: the
+  // command after the safety filter (= v_cmd, omega_cmd without one); filter:
+  // 0 the filter left the command, 1 it changed it, 2 it used its fallback (infeasible).
   f.text("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,singular,limited,clearance_obstacle,clearance_robot,"
-         "in_collision\n");
+         "in_collision,team,v_filtered,omega_filtered,filter\n");
   for (const RobotRow& row : run.recorder->robots()) {
     const RobotFrame& r = row.frame;
     f.number(row.t);
@@ -87,14 +90,20 @@ void write_trajectory_csv(const std::filesystem::path& path, const RunResult& ru
     f.integer(r.limit_flags != 0 ? 1 : 0);
     f.number(r.safety.obstacle_clearance);
     f.number(r.safety.robot_clearance);
-    f.integer(r.safety.in_collision ? 1 : 0, true);
+    f.integer(r.safety.in_collision ? 1 : 0);
+    f.field(sc.teams[static_cast<std::size_t>(sc.team_of(row.robot))].name);
+    f.number(r.filtered.v);
+    f.number(r.filtered.omega);
+    f.integer((r.filter_flags & kFilterInfeasible) ? 2 : (r.filter_flags & kFilterActed) ? 1 : 0, true);
   }
   f.close();
 }
 
 void write_leader_csv(const std::filesystem::path& path, const RunResult& run) {
+  const Scenario& sc = run.simulator->scenario();
   CsvFile f(path);
-  f.text("t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle\n");
+  // One row per team and step (team: its name); a single formation has one team.
+  f.text("t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle,team\n");
   for (const LeaderRow& row : run.recorder->leader()) {
     const Reference& ref = row.frame.reference;
     const TrackingError& e = row.frame.error;
@@ -108,7 +117,8 @@ void write_leader_csv(const std::filesystem::path& path, const RunResult& run) {
     f.number(e.e2);
     f.number(e.e3);
     f.field(std::string(to_string(ref.mode)));
-    f.integer(ref.obstacle, true);
+    f.integer(ref.obstacle);
+    f.field(sc.teams[static_cast<std::size_t>(row.team)].name, true);
   }
   f.close();
 }
@@ -117,7 +127,7 @@ void write_formation_csv(const std::filesystem::path& path, const RunResult& run
   const Scenario& sc = run.simulator->scenario();
   const auto& labels = run.simulator->constraint_labels();
   CsvFile f(path);
-  f.text("t,follower,leader,kind,value,setpoint\n");
+  f.text("t,follower,leader,kind,value,setpoint,team\n");
   for (const ConstraintRow& row : run.recorder->constraints()) {
     const ConstraintLabel& label = labels[static_cast<std::size_t>(row.constraint)];
     f.number(row.t);
@@ -125,7 +135,24 @@ void write_formation_csv(const std::filesystem::path& path, const RunResult& run
     f.field(sc.robots[static_cast<std::size_t>(label.leader)].name);
     f.field(std::string(to_string(label.kind)));
     f.number(row.sample.value);
-    f.number(row.sample.setpoint, true);
+    f.number(row.sample.setpoint);
+    f.field(sc.teams[static_cast<std::size_t>(sc.team_of(label.follower))].name, true);
+  }
+  f.close();
+}
+
+void write_obstacles_csv(const std::filesystem::path& path, const RunResult& run) {
+  const Scenario& sc = run.simulator->scenario();
+  CsvFile f(path);
+  // Every moving obstacle at every recorded step: its reference point [m]
+  // and its direction of motion [rad] (the shape translates, it does not turn).
+  f.text("t,obstacle,x,y,theta\n");
+  for (const ObstacleRow& row : run.recorder->obstacles()) {
+    f.number(row.t);
+    f.field(sc.world.obstacles[static_cast<std::size_t>(row.obstacle)].name);
+    f.number(row.state.position.x);
+    f.number(row.state.position.y);
+    f.number(row.state.heading, true);
   }
   f.close();
 }

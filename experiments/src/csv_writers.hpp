@@ -15,5 +15,7 @@ std::string csv_field(const std::string& text);
 void write_trajectory_csv(const std::filesystem::path& path, const RunResult& run);
 void write_leader_csv(const std::filesystem::path& path, const RunResult& run);
 void write_formation_csv(const std::filesystem::path& path, const RunResult& run);
+/// obstacles.csv: written only for a world with moving obstacles.
+void write_obstacles_csv(const std::filesystem::path& path, const RunResult& run);
 
 }  // namespace lcform::experiments

@@ -44,6 +44,34 @@ std::string summary_json(const RunResult& run) {
   outcome["leader_path_length"] = s.robots.empty() ? nlohmann::json(nullptr) : number(s.robots[0].path_length);
   j["outcome"] = outcome;
 
+  // teams: each formation's own outcome; outcome.status is `reached` only when
+  // every team reached its target, else the worst team's status in the order
+  // invalid, no_path, collision, stuck, timeout, completed (worse_status).
+  j["teams"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < s.teams.size() && k < sc.teams.size(); ++k) {
+    const TeamSummary& t = s.teams[k];
+    const TeamConfig& tc = sc.teams[k];
+    nlohmann::json robots = nlohmann::json::array();
+    for (int i = tc.first_robot; i < tc.first_robot + tc.num_robots; ++i) robots.push_back(sc.robots[static_cast<std::size_t>(i)].name);
+    j["teams"].push_back(
+        {{"name", t.name},
+         {"robots", robots},
+         {"leader", sc.robots[static_cast<std::size_t>(tc.leader())].name},
+         {"target", tc.target ? point(*tc.target) : nlohmann::json(nullptr)},
+         {"status", std::string(to_string(t.status))},
+         {"reason", t.reason},
+         {"end_without_collision", t.status == RunStatus::collision && t.end_without_collision != RunStatus::running
+                                       ? nlohmann::json(std::string(to_string(t.end_without_collision)))
+                                       : nlohmann::json(nullptr)},
+         {"time_to_target", t.time_to_target ? nlohmann::json(*t.time_to_target) : nlohmann::json(nullptr)},
+         {"first_collision_time", t.first_collision_time ? nlohmann::json(*t.first_collision_time) : nlohmann::json(nullptr)},
+         {"leader_path_length", number(t.leader_path_length)},
+         {"tracking", {{"rms_position_error", number(t.tracking.rms_position_error)},
+                       {"max_position_error", number(t.tracking.max_position_error)},
+                       {"rms_heading_error", number(t.tracking.rms_heading_error)},
+                       {"settled_samples", t.tracking.settled_samples}}}});
+  }
+
   nlohmann::json world;
   world["target"] = sc.world.target ? point(*sc.world.target) : nlohmann::json(nullptr);
   world["arrival_radius"] = sc.world.arrival_radius;
@@ -65,6 +93,12 @@ std::string summary_json(const RunResult& run) {
     if (!vertices.empty()) {
       entry["points"] = nlohmann::json::array();
       for (const Vec2& v : vertices) entry["points"].push_back(point(v));
+    }
+    if (o.motion) {
+      // A moving obstacle: its shape is given where it is at t = 0; obstacles.csv has where it went.
+      entry["motion"] = {{"type", motion_name(*o.motion)}, {"max_speed", motion_max_speed(*o.motion)}};
+    } else {
+      entry["motion"] = nullptr;
     }
     world["obstacles"].push_back(entry);
   }
@@ -108,7 +142,12 @@ std::string summary_json(const RunResult& run) {
                            {"min_robot", name_of(m.min_robot)},
                            {"min_robot_time", m.min_robot >= 0 ? nlohmann::json(m.min_robot_time) : nlohmann::json(nullptr)},
                            {"limited_steps", m.limited_steps},
-                           {"singular_steps", m.singular_steps}});
+                           {"singular_steps", m.singular_steps},
+                           {"team", sc.teams[static_cast<std::size_t>(sc.team_of(static_cast<int>(i)))].name},
+                           {"safety_filter", r.safety_filter.type.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.safety_filter.type)},
+                           {"filter_steps", m.filter_steps},
+                           {"filter_infeasible_steps", m.filter_infeasible_steps},
+                           {"min_filter_margin", r.safety_filter.type.empty() ? nlohmann::json(nullptr) : number(m.min_filter_margin)}});
   }
 
   // safety: from the FCL safety monitor, the same for every method.
@@ -183,7 +222,10 @@ std::string summary_json(const RunResult& run) {
     }
     j["formation"].push_back(e);
   }
-  j["counts"] = {{"singular_steps", s.singular_steps}, {"limited_steps", s.limited_steps}};
+  j["counts"] = {{"singular_steps", s.singular_steps},
+                 {"limited_steps", s.limited_steps},
+                 {"filter_steps", s.filter_steps},
+                 {"filter_infeasible_steps", s.filter_infeasible_steps}};
 
   // faults: what the faults in the loop did (README "Faults"); constraints of a
   // follower that dropped out or fell back leave the metrics at formation[].ended.

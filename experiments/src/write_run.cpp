@@ -86,6 +86,7 @@ void write_run(const fs::path& dir, const RunResult& run, const WriteOptions& op
     write_trajectory_csv(staging / "trajectory.csv", run);
     write_leader_csv(staging / "leader.csv", run);
     write_formation_csv(staging / "formation.csv", run);
+    if (!run.simulator->moving_obstacles().empty()) write_obstacles_csv(staging / "obstacles.csv", run);
     write_text_file(staging / "scenario.resolved.yaml", run.resolved_yaml);
     write_text_file(staging / "summary.json", summary_json(run));
     if (const auto& map = run.simulator->scenario().world.map) write_map_png(staging / "map.png", *map);

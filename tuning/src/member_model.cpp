@@ -28,7 +28,11 @@ Scenario load_member(const ScenarioMember& member, const std::vector<Override>& 
                      const StrategyRegistry& registry) {
   LoadOptions o;
   o.overrides = overrides;
-  return load_scenario_text(member.text, member.file_name, registry, o);
+  Scenario s = load_scenario_text(member.text, member.file_name, registry, o);
+  if (s.teams.size() != 1)
+    throw ScenarioError({ScenarioIssue{member.file_name, "teams", ErrorKind::infeasible,
+                                       "the tuner takes single-formation scenarios: its cost follows one leader", -1, -1}});
+  return s;
 }
 
 namespace {
@@ -73,7 +77,7 @@ const ParamInfo* declared(const Registry& registry, const std::string& type, con
 class ReferenceArrival final : public StepObserver {
  public:
   void on_step(const Simulator& /*simulator*/, const StepFrame& frame) override {
-    const Reference& r = frame.leader.reference;
+    const Reference& r = frame.leader().reference;
     if (arrival < 0 && frame.step > 0) length += std::hypot(r.pose.x - last.x, r.pose.y - last.y);
     if (arrival < 0 && r.mode == ReferenceMode::arrived) arrival = frame.step;
     if (frame.step == 0) first_speed = r.v;
@@ -97,8 +101,9 @@ Binding bind_parameter(const ScenarioMember& member, const std::vector<Override>
   };
   const Scenario sa = at(a);
   Scenario sb = at(b);
-  if (sa.tracking.type != sb.tracking.type || sa.reference.type != sb.reference.type ||
-      sa.followers.size() != sb.followers.size() || sa.faults.size() != sb.faults.size()) {
+  if (sa.teams[0].tracking.type != sb.teams[0].tracking.type || sa.teams[0].reference.type != sb.teams[0].reference.type ||
+      sa.teams[0].followers.size() != sb.teams[0].followers.size() || sa.faults.size() != sb.faults.size() ||
+      sa.robots.size() != sb.robots.size()) {
     out.error = "the keys change which strategies the scenario uses";
     return out;
   }
@@ -126,20 +131,28 @@ Binding bind_parameter(const ScenarioMember& member, const std::vector<Override>
     }
     return true;
   };
-  bool same_types = collect(std::nullopt, sa.reference, sb.reference,
+  const TeamConfig& ta = sa.teams[0];
+  TeamConfig& tb = sb.teams[0];
+  bool same_types = collect(std::nullopt, ta.reference, tb.reference,
                             [](const StrategyRegistry& r, const std::string& t, const std::string& n) {
                               return declared(r.references, t, n);
                             });
-  same_types = same_types && collect(StrategySlot{StrategySlot::Kind::tracking, 0}, sa.tracking, sb.tracking,
+  same_types = same_types && collect(StrategySlot{StrategySlot::Kind::tracking, 0}, ta.tracking, tb.tracking,
                                      [](const StrategyRegistry& r, const std::string& t, const std::string& n) {
                                        return declared(r.trackers, t, n);
                                      });
-  for (std::size_t f = 0; f < sa.followers.size(); ++f)
-    same_types = same_types && sa.followers[f].robot == sb.followers[f].robot &&
-                 collect(StrategySlot{StrategySlot::Kind::follower_law, sa.followers[f].robot}, sa.followers[f].law,
-                         sb.followers[f].law, [](const StrategyRegistry& r, const std::string& t, const std::string& n) {
+  for (std::size_t f = 0; f < ta.followers.size(); ++f)
+    same_types = same_types && ta.followers[f].robot == tb.followers[f].robot &&
+                 collect(StrategySlot{StrategySlot::Kind::follower_law, ta.followers[f].robot}, ta.followers[f].law,
+                         tb.followers[f].law, [](const StrategyRegistry& r, const std::string& t, const std::string& n) {
                            return declared(r.formations, t, n);
                          });
+  for (std::size_t i = 0; i < sa.robots.size(); ++i)
+    same_types = same_types && collect(StrategySlot{StrategySlot::Kind::filter, static_cast<int>(i)},
+                                       sa.robots[i].safety_filter, sb.robots[i].safety_filter,
+                                       [](const StrategyRegistry& r, const std::string& t, const std::string& n) {
+                                         return declared(r.filters, t, n);
+                                       });
   for (std::size_t f = 0; f < sa.faults.size(); ++f)
     same_types = same_types && collect(StrategySlot{StrategySlot::Kind::fault, static_cast<int>(f)}, sa.faults[f],
                                        sb.faults[f], [](const StrategyRegistry& r, const std::string& t,
@@ -171,9 +184,10 @@ Binding bind_parameter(const ScenarioMember& member, const std::vector<Override>
     identity = identity && c.value_a == a && c.value_b == b;
     reference = reference || !c.slot;
   }
-  sb.reference = sa.reference;
-  sb.tracking = sa.tracking;
-  for (std::size_t f = 0; f < sa.followers.size(); ++f) sb.followers[f].law = sa.followers[f].law;
+  tb.reference = ta.reference;
+  tb.tracking = ta.tracking;
+  for (std::size_t f = 0; f < ta.followers.size(); ++f) tb.followers[f].law = ta.followers[f].law;
+  for (std::size_t i = 0; i < sa.robots.size(); ++i) sb.robots[i].safety_filter = sa.robots[i].safety_filter;
   for (std::size_t f = 0; f < sa.faults.size(); ++f) sb.faults[f] = sa.faults[f];
   const bool only_options = write_scenario_yaml(sa) == write_scenario_yaml(sb);
   if (reference) {

@@ -49,13 +49,15 @@ void parallel_for(std::size_t count, int threads, Fn fn) {
 
 StrategyConfig& config_of(Scenario& s, const StrategySlot& slot) {
   switch (slot.kind) {
-    case StrategySlot::Kind::tracking: return s.tracking;
+    case StrategySlot::Kind::tracking: return s.teams[static_cast<std::size_t>(slot.index)].tracking;
     case StrategySlot::Kind::fault: return s.faults[static_cast<std::size_t>(slot.index)];
+    case StrategySlot::Kind::filter: return s.robots[static_cast<std::size_t>(slot.index)].safety_filter;
     case StrategySlot::Kind::follower_law: break;
   }
-  for (FollowerConfig& f : s.followers)
-    if (f.robot == slot.index) return f.law;
-  return s.tracking;  // never: bindings name followers of the scenario
+  for (TeamConfig& team : s.teams)
+    for (FollowerConfig& f : team.followers)
+      if (f.robot == slot.index) return f.law;
+  return s.teams[0].tracking;  // never: bindings name followers of the scenario
 }
 
 }  // namespace

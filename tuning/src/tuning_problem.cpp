@@ -79,12 +79,12 @@ std::vector<ScenarioMember> with_noise_draws(const std::vector<ScenarioMember>& 
 
 const StrategyConfig* config_in(const Scenario& s, const StrategySlot& slot) {
   switch (slot.kind) {
-    case StrategySlot::Kind::tracking: return &s.tracking;
+    case StrategySlot::Kind::tracking: return &s.teams[static_cast<std::size_t>(slot.index)].tracking;
     case StrategySlot::Kind::fault: return &s.faults[static_cast<std::size_t>(slot.index)];
+    case StrategySlot::Kind::filter: return &s.robots[static_cast<std::size_t>(slot.index)].safety_filter;
     case StrategySlot::Kind::follower_law: break;
   }
-  for (const FollowerConfig& f : s.followers)
-    if (f.robot == slot.index) return &f.law;
+  if (const FollowerConfig* f = s.follower_of(slot.index)) return &f->law;
   return nullptr;
 }
 

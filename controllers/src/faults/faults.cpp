@@ -13,6 +13,7 @@ namespace {
 
 constexpr std::uint64_t kSensingStream = 1;
 constexpr std::uint64_t kCommunicationStream = 2;
+constexpr std::uint64_t kObstacleSensingStream = 3;
 
 /// Whole steps of a duration [s] (rounded to the nearest step).
 std::int64_t steps_of(double seconds, double dt) { return seconds > 0.0 ? std::llround(seconds / dt) : 0; }
@@ -91,6 +92,47 @@ void SensingFault<T>::setup(const FaultContext& context) {
     held_[i] = Pose_<T>{T(p.x), T(p.y), T(p.theta)};
   }
   delivered_.assign(n, 0);
+  const std::size_t m = context.moving_obstacles.size();
+  obstacle_rng_.clear();
+  for (std::size_t k = 0; k < m; ++k) obstacle_rng_.emplace_back(fault_stream_seed(context.seed, kObstacleSensingStream, k));
+  obstacle_ring_.assign(m * frames, ObstacleObservation{});
+  obstacle_ring_step_.assign(m * frames, -1);
+  obstacle_held_.assign(context.moving_obstacles.begin(), context.moving_obstacles.end());
+}
+
+template <class T>
+void SensingFault<T>::sense_obstacle(std::size_t k, std::int64_t step, ObstacleObservation& seen, SenseResult& result) {
+  if (!active() || k >= obstacle_held_.size()) return;
+  const std::int64_t ring = latency_ + 1;
+  ObstacleObservation* frames = obstacle_ring_.data() + k * static_cast<std::size_t>(ring);
+  std::int64_t* frame_steps = obstacle_ring_step_.data() + k * static_cast<std::size_t>(ring);
+  const std::size_t in = slot(step, ring);
+  frame_steps[in] = -1;
+  if (step % period_ == 0) {
+    // A fixed number of draws per frame: two normals and one uniform.
+    double nx, ny;
+    FaultRng& rng = obstacle_rng_[k];
+    rng.normal_pair(&nx, &ny);
+    if (rng.uniform() < o_.drop_probability) {
+      result.flags |= kFaultFrameLost;
+    } else {
+      frames[in] = ObstacleObservation{
+          Vec2{seen.position.x + o_.pose_noise_std[0] * nx, seen.position.y + o_.pose_noise_std[1] * ny}, seen.velocity};
+      frame_steps[in] = step;
+    }
+  }
+  const std::int64_t due = step - latency_;
+  if (due >= 0 && frame_steps[slot(due, ring)] == due) {
+    obstacle_held_[k] = frames[slot(due, ring)];
+    result.captured = due;
+    if (due != step) result.flags |= kFaultSensingStale;
+  } else {
+    // Nothing new arrived: hold the last delivered observation (the start before the first).
+    result.flags |= kFaultSensingStale;
+    result.captured = -1;
+  }
+  if (noisy_) result.flags |= kFaultSensingNoise;
+  seen = obstacle_held_[k];
 }
 
 template <class T>

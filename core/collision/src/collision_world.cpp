@@ -280,8 +280,11 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
   }
   // userData points into infos, complete from here on.
   for (std::size_t k = 0; k < im.objects.size(); ++k) im.objects[k]->setUserData(&im.infos[k]);
+  // Moving obstacles stay out of the tree: they are queried one by one where
+  // they are (obstacle_distance, obstacle_swept_collides; the safety monitor).
   std::vector<fcl::CollisionObjectd*> objects;
-  for (auto& o : im.objects) objects.push_back(o.get());
+  for (std::size_t k = 0; k < im.objects.size(); ++k)
+    if (!world.obstacles[static_cast<std::size_t>(im.infos[k].obstacle)].motion) objects.push_back(im.objects[k].get());
   // Build the tree by the split that balances the boxes' centres (FCL's
   // topdown_1). The default (topdown_0) splits along the longest extent of
   // the boxes, which for these tall prisms is z, where every centre is 0: the
@@ -315,21 +318,43 @@ bool CollisionWorld::disc_collides(Vec2 centre, double radius) const {
   return query.hit;
 }
 
-bool CollisionWorld::swept_disc_collides(Vec2 from, Vec2 to, double radius) const {
-  Impl& im = *impl_;
+namespace {
+
+/// Places the capsule swept by a disc of `radius` from `from` to `to` (length > 0).
+void place_capsule(fcl::Capsuled& capsule, fcl::CollisionObjectd& object, Vec2 from, Vec2 to, double radius) {
   const Vec2 d = to - from;
   const double length = norm(d);
-  if (!(length > 0.0)) return disc_collides(to, radius);
   // The capsule's axis is its local z: turn z onto the direction of motion.
-  im.capsule->radius = radius;
-  im.capsule->lz = length;
-  im.capsule->computeLocalAABB();
+  capsule.radius = radius;
+  capsule.lz = length;
+  capsule.computeLocalAABB();
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.translation() = fcl::Vector3d(0.5 * (from.x + to.x), 0.5 * (from.y + to.y), 0.0);
   tf.linear() = Eigen::Quaterniond::FromTwoVectors(fcl::Vector3d::UnitZ(), fcl::Vector3d(d.x, d.y, 0.0) / length)
                     .toRotationMatrix();
-  im.capsule_object.setTransform(tf);
-  im.capsule_object.computeAABB();
+  object.setTransform(tf);
+  object.computeAABB();
+}
+
+}  // namespace
+
+bool CollisionWorld::obstacle_swept_collides(std::size_t obstacle, Vec2 from, Vec2 to, double radius) const {
+  Impl& im = *impl_;
+  if (obstacle >= im.objects_of.size()) throw std::out_of_range("CollisionWorld::obstacle_swept_collides: no such obstacle");
+  if (!(norm(to - from) > 0.0)) return obstacle_distance(obstacle, to, radius) <= 0.0;
+  place_capsule(*im.capsule, im.capsule_object, from, to, radius);
+  Impl::SweptQuery query{&im};
+  for (int k : im.objects_of[obstacle]) {  // a polygon's pieces: any of them
+    Impl::on_swept_candidate(&im.capsule_object, im.objects[static_cast<std::size_t>(k)].get(), &query);
+    if (query.hit) break;
+  }
+  return query.hit;
+}
+
+bool CollisionWorld::swept_disc_collides(Vec2 from, Vec2 to, double radius) const {
+  Impl& im = *impl_;
+  if (!(norm(to - from) > 0.0)) return disc_collides(to, radius);
+  place_capsule(*im.capsule, im.capsule_object, from, to, radius);
   Impl::SweptQuery query{&im};
   im.manager.collide(&im.capsule_object, &query, Impl::on_swept_candidate);
   return query.hit;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "lcform/core/moving_world.hpp"
+
 namespace lcform::collision {
 
 namespace {
@@ -30,6 +32,15 @@ SafetyMonitor::SafetyMonitor(const CollisionWorld& world, const Scenario& scenar
   previous_speed_.assign(n, 0.0);
   previous_touching_.assign(n, 0);
   for (double r : radius_) max_radius_ = std::max(max_radius_, r);
+  for (std::size_t o = 0; o < scenario.world.obstacles.size(); ++o) {
+    const Obstacle& obstacle = scenario.world.obstacles[o];
+    if (!obstacle.motion) continue;
+    moving_.push_back(static_cast<int>(o));
+    moving_obstacle_.push_back(obstacle);
+    moving_circle_.push_back(bounding_circle(obstacle));
+  }
+  moving_offset_.assign(moving_.size(), Vec2{});
+  previous_moving_offset_.assign(moving_.size(), Vec2{});
   if (n >= kGridMinRobots) {
     cell_first_.reserve(4 * n + 2);
     cell_fill_.reserve(4 * n + 2);
@@ -167,10 +178,38 @@ SafetyMonitor::RobotMeasure SafetyMonitor::measure_robot(const StepFrame& frame,
   return m;
 }
 
+void SafetyMonitor::measure_moving(std::size_t i, Vec2 p, double path, bool has_previous, SafetySample& s,
+                                   bool& swept) const {
+  const Vec2 p0 = previous_centre_[i];
+  for (std::size_t m = 0; m < moving_.size(); ++m) {
+    const auto o = static_cast<std::size_t>(moving_[m]);
+    // In the obstacle's frame: the robot relative to the obstacle's displacement.
+    const Vec2 q = p - moving_offset_[m];
+    const double cover = norm(q - moving_circle_[m].center) - moving_circle_[m].radius - radius_[i];  // <= the clearance
+    const double relative_path =
+        has_previous ? path + motion_path_length(*moving_obstacle_[m].motion, previous_time_, current_time_) : 0.0;
+    const bool may_be_nearest = s.obstacle < 0 || cover < s.obstacle_clearance;
+    const bool may_touch_on_the_way = has_previous && !swept && !(cover > relative_path);
+    if (!may_be_nearest && !may_touch_on_the_way) continue;
+    const double clearance = world_.obstacle_distance(o, q, radius_[i]);
+    if (s.obstacle < 0 || clearance < s.obstacle_clearance) {
+      s.obstacle_clearance = clearance;
+      s.obstacle = moving_[m];
+    }
+    if (!may_touch_on_the_way || clearance <= 0.0 || clearance > relative_path) continue;
+    const Vec2 q0 = p0 - previous_moving_offset_[m];
+    const double chord = norm(q - q0);
+    const double bulge = 0.5 * std::sqrt(std::max(0.0, relative_path * relative_path - chord * chord));
+    swept = world_.obstacle_swept_collides(o, q0, q, radius_[i] + bulge);
+  }
+}
+
 bool SafetyMonitor::measure(StepFrame& frame) {
   const std::size_t n = frame.robots.size();
   const bool has_previous = previous_step_ >= 0 && frame.step > previous_step_;
   bool any = false;
+  current_time_ = frame.t;
+  for (std::size_t m = 0; m < moving_.size(); ++m) moving_offset_[m] = obstacle_displacement(moving_obstacle_[m], frame.t);
   if (n >= kGridMinRobots) build_robot_grid(frame, has_previous);
   for (std::size_t i = 0; i < n; ++i) {
     RobotFrame& rf = frame.robots[i];
@@ -178,14 +217,14 @@ bool SafetyMonitor::measure(StepFrame& frame) {
     const Vec2 p{rf.pose.x, rf.pose.y};
     s = SafetySample{};
 
-    // Obstacles: FCL.
+    // Obstacles: FCL, the static ones through the tree, the moving ones each in its own frame.
     bool swept = false;
-    if (world_.num_obstacles() > 0) {
+    const double path =
+        has_previous ? std::abs(previous_speed_[i]) * dt_ * static_cast<double>(frame.step - previous_step_) : 0.0;
+    if (world_.num_obstacles() > moving_.size()) {
       const DistanceResult nearest = world_.disc_distance(p, radius_[i]);
       s.obstacle_clearance = nearest.distance;
       s.obstacle = nearest.obstacle;
-      const double path =
-          has_previous ? std::abs(previous_speed_[i]) * dt_ * static_cast<double>(frame.step - previous_step_) : 0.0;
       // Every point of the step's path lies within `path` of p (triangle
       // inequality), so a clearance above it rules out a contact on the way:
       // the swept query is needed only closer than that.
@@ -196,6 +235,7 @@ bool SafetyMonitor::measure(StepFrame& frame) {
         swept = world_.swept_disc_collides(p0, p, radius_[i] + bulge);
       }
     }
+    if (!moving_.empty()) measure_moving(i, p, path, has_previous, s, swept);
 
     // Other robots: analytic, at the frame and along straight lines since the previous one.
     const RobotMeasure robots = measure_robot(frame, i, has_previous);
@@ -216,6 +256,8 @@ bool SafetyMonitor::measure(StepFrame& frame) {
     previous_touching_[i] = (rf.safety.obstacle_clearance <= 0.0 || rf.safety.robot_clearance <= 0.0) ? 1 : 0;
   }
   previous_step_ = frame.step;
+  previous_time_ = frame.t;
+  previous_moving_offset_ = moving_offset_;  // same size: no allocation
   if (n >= kGridMinRobots) {
     double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -13,7 +13,8 @@
 //
 // Delays and rates are whole steps (rounded); every buffer is sized in
 // setup. Random streams (fault_model.hpp): sensing uses purpose 1,
-// communication purpose 2, one stream per robot.
+// communication purpose 2, one stream per robot; the sensing of moving
+// obstacles purpose 3, one stream per moving obstacle.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +42,10 @@ class SensingFault final : public FaultModel_<T> {
   explicit SensingFault(Options options) : o_(std::move(options)) {}
   void setup(const FaultContext& context) override;
   void sense(std::size_t robot, std::int64_t step, const Pose_<T>& truth, Pose_<T>& seen, SenseResult& result) override;
+  /// The same camera for the moving obstacles (position noise, rate, latency,
+  /// lost frames; the velocity travels with its frame, without noise), from
+  /// streams of their own so that the robots' draws do not change.
+  void sense_obstacle(std::size_t index, std::int64_t step, ObstacleObservation& seen, SenseResult& result) override;
 
  private:
   bool active() const;
@@ -52,6 +57,11 @@ class SensingFault final : public FaultModel_<T> {
   std::vector<std::int64_t> ring_step_;     // capture step of a slot's frame, -1 when none
   std::vector<Pose_<T>> held_;              // the pose the laws see between frames, per robot
   std::vector<char> delivered_;             // per robot: a frame has reached the laws
+  // Moving obstacles: as the robots' buffers, per moving obstacle.
+  std::vector<FaultRng> obstacle_rng_;
+  std::vector<ObstacleObservation> obstacle_ring_;
+  std::vector<std::int64_t> obstacle_ring_step_;
+  std::vector<ObstacleObservation> obstacle_held_;
 };
 
 template <class T>

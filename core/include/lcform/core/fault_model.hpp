@@ -4,7 +4,8 @@
 // scenario, so that a new fault is a new class and not an edit of the
 // simulator. A fault acts at one or more stages of phase 1:
 //
-//   sense     what the laws see of a robot's pose (one camera per robot, shared by every law)
+//   sense     what the laws see of a robot's pose (one camera per robot, shared by every law),
+//             and what the generators and safety filters see of a moving obstacle
 //   sent      a robot's limited command leaves it (the communication record)
 //   hear      what a follower's law knows of a leader's command of this step
 //   actuate   what the wheels do with the limited command's wheel speeds
@@ -73,6 +74,12 @@ enum class Availability : std::uint8_t {
   left,     // dropped out and left the world (no longer an obstacle)
 };
 
+/// What the sensors see of a moving obstacle (docs/equations.md section 13.2).
+struct ObstacleObservation {
+  Vec2 position;  // its reference point [m]
+  Vec2 velocity;  // [m/s]
+};
+
 /// What a fault knows of the run, given once before it (setup).
 struct FaultContext {
   std::uint64_t seed = 1;         // Scenario::seed
@@ -80,6 +87,8 @@ struct FaultContext {
   std::span<const RobotSpec> robots;
   /// The robots' names, in robot order (for faults that name robots).
   std::span<const std::string> robot_names;
+  /// The moving obstacles as they are at t = 0, in World order (moving ones only).
+  std::span<const ObstacleObservation> moving_obstacles;
 };
 
 /// The two latest camera frames of each robot that reached the laws, with the
@@ -112,6 +121,12 @@ class FaultModel_ {
   /// fault's output) and `*result` what that one reported.
   virtual void sense(std::size_t /*robot*/, std::int64_t /*step*/, const Pose_<T>& /*truth*/, Pose_<T>& /*seen*/,
                      SenseResult& /*result*/) {}
+  /// Sensing of moving obstacle `index` (its position among the moving
+  /// obstacles, FaultContext::moving_obstacles) at `step`, as sense() for a
+  /// robot: `seen` holds the true observation (or the previous fault's).
+  /// Observations are values (double) also in a Jet run.
+  virtual void sense_obstacle(std::size_t /*index*/, std::int64_t /*step*/, ObstacleObservation& /*seen*/,
+                              SenseResult& /*result*/) {}
   /// `robot` sent its limited command `command` at `step`.
   virtual void sent(std::size_t /*robot*/, std::int64_t /*step*/, const Twist_<T>& /*command*/) {}
   /// What `follower` knows of `leader`'s command at `step`: `heard` holds the

@@ -26,7 +26,15 @@ struct RobotRow {
 
 struct LeaderRow {
   double t = 0.0;
+  int team = 0;  // index into Scenario::teams
   LeaderFrame frame;
+};
+
+/// A moving obstacle at a recorded step (obstacles.csv).
+struct ObstacleRow {
+  double t = 0.0;
+  int obstacle = -1;  // index into World::obstacles
+  MotionState state;  // its reference point, velocity and heading (the truth)
 };
 
 struct ConstraintRow {
@@ -107,15 +115,18 @@ class Recorder : public StepObserver {
   const ChunkedRows<RobotRow>& robots() const { return robots_; }
   const ChunkedRows<LeaderRow>& leader() const { return leader_; }
   const ChunkedRows<ConstraintRow>& constraints() const { return constraints_; }
-  std::int64_t recorded_steps() const { return static_cast<std::int64_t>(leader_.size()); }
+  const ChunkedRows<ObstacleRow>& obstacles() const { return obstacles_; }
+  std::int64_t recorded_steps() const { return recorded_steps_; }
   /// Bytes the recording holds now.
-  std::size_t bytes() const { return robots_.bytes() + leader_.bytes() + constraints_.bytes(); }
+  std::size_t bytes() const { return robots_.bytes() + leader_.bytes() + constraints_.bytes() + obstacles_.bytes(); }
 
  private:
   int every_ = 1;
   ChunkedRows<RobotRow> robots_;
-  ChunkedRows<LeaderRow> leader_;
+  ChunkedRows<LeaderRow> leader_;  // one row per team and recorded step
   ChunkedRows<ConstraintRow> constraints_;
+  ChunkedRows<ObstacleRow> obstacles_;
+  std::int64_t recorded_steps_ = 0;
 };
 
 }  // namespace lcform

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,8 +52,25 @@ Reference_<T> lift_reference(const Reference& r) {
   return Reference_<T>{Pose_<T>{T(r.pose.x), T(r.pose.y), T(r.pose.theta)}, T(r.v), T(r.omega), r.mode, r.obstacle};
 }
 
+/// What a generator perceives of one moving thing at a step, as the sensing
+/// model gives it (docs/equations.md section 13.2): a moving obstacle, or a
+/// robot of another team. Positions and velocities are the sensed ones
+/// (the sensing faults applied); a robot's velocity is its applied command
+/// of the step before, along its sensed heading.
+struct MovingObstacle {
+  Vec2 position;        // reference point [m]: an obstacle's bounding-circle centre, a robot's centre
+  Vec2 velocity;        // [m/s]
+  double radius = 0.0;  // of a covering disc [m]: the obstacle's bounding circle, the robot's footprint
+  int obstacle = -1;    // index into World::obstacles, -1 for a robot
+  int robot = -1;       // robot index, -1 for an obstacle
+  int team = -1;        // the robot's team, -1 for an obstacle
+};
+
 /// What a generator needs to know before the run.
 struct PlanningProblem {
+  /// The obstacles (a moving one as it is at t = 0, with its motion) and the
+  /// team's target. A generator that does not observe (GeneratorSpecs::
+  /// observes_moving) plans on the world at t = 0.
   const World* world = nullptr;
   Pose leader_start;
   /// Radius of a disc about the leader's centre that covers every robot's
@@ -60,6 +78,9 @@ struct PlanningProblem {
   double formation_radius = 0.0;
   double dt = 0.01;          // control period [s]
   std::uint64_t seed = 0;    // for generators that sample
+  /// How many moving things observe() may pass at most (moving obstacles and
+  /// other teams' robots), so that a generator sizes its storage in setup.
+  std::size_t max_moving = 0;
 };
 
 /// Capabilities, declared as OMPL's PlannerSpecs.
@@ -73,6 +94,10 @@ struct GeneratorSpecs {
   /// constant of the gains and differentiates such a scenario numerically.
   /// Conservative default: true; a generator that ignores `leader` says false.
   bool uses_leader_pose = true;
+  /// The generator reacts to moving obstacles and other teams' robots:
+  /// observe() is called at every step where there are any. Else it plans
+  /// on the world as it is at t = 0.
+  bool observes_moving = false;
 };
 
 /// A circle the generator keeps the reference outside of: the limit cycle's
@@ -102,6 +127,11 @@ class ReferenceGenerator {
   virtual ~ReferenceGenerator() = default;
   virtual GeneratorSpecs specs() const = 0;
   virtual SetupResult setup(const PlanningProblem& problem) = 0;
+  /// What it perceives of the moving obstacles and the other teams' robots
+  /// at time t [s], before reference(t, ...) (generators that declare
+  /// observes_moving; at most PlanningProblem::max_moving items). No
+  /// allocation, no I/O, no exceptions.
+  virtual void observe(double /*t*/, std::span<const MovingObstacle> /*moving*/) {}
   /// Reference at time t [s]; `leader` is the leader's pose at t.
   virtual Reference reference(double t, const Pose& leader) = 0;
   /// Moves internal state from t to t + dt, after every robot's command of the step.

@@ -25,6 +25,7 @@
 #include "lcform/core/formation_controller.hpp"
 #include "lcform/core/params.hpp"
 #include "lcform/core/reference_generator.hpp"
+#include "lcform/core/safety_filter.hpp"
 #include "lcform/core/scalar.hpp"
 #include "lcform/core/scenario.hpp"
 #include "lcform/core/tracking_controller.hpp"
@@ -128,6 +129,7 @@ using ReferenceRegistry = Registry<ReferenceGenerator>;
 using TrackerRegistry = Registry<TrackingController, TrackingController_<Jet>>;
 using FormationRegistry = Registry<FormationController, FormationController_<Jet>>;
 using FaultRegistry = Registry<FaultModel, FaultModel_<Jet>>;
+using SafetyFilterRegistry = Registry<SafetyFilter, SafetyFilter_<Jet>>;
 
 /// A named formation topology (the seed's Fig. 3) that expands into followers.
 struct FormationPreset {
@@ -147,6 +149,8 @@ struct StrategyRegistry {
   TrackerRegistry trackers;
   FormationRegistry formations;
   FaultRegistry faults;
+  /// Per-robot safety filters (`safety_filter:` of a robot or of robot_defaults).
+  SafetyFilterRegistry filters;
   std::map<std::string, FormationPreset> formation_presets;
   /// The formation law a follower falls back to when it loses a leader (a
   /// dropout): one leader, with a distance and a bearing constraint, whose

@@ -1,9 +1,11 @@
-// A robot's fixed description: footprint, head offset, wheels and limits.
+// A robot's fixed description: footprint, head offset, wheels, limits and
+// its safety filter.
 #pragma once
 
 #include <string>
 
 #include "lcform/core/drive.hpp"
+#include "lcform/core/strategy_config.hpp"
 #include "lcform/core/types.hpp"
 
 namespace lcform {
@@ -15,6 +17,9 @@ struct RobotSpec {
   double head_offset = 0.05;       // d: centre to head point [m] (docs/equations.md 1)
   double wheel_separation = 0.1;   // 2r: distance between the wheels [m]
   DriveLimits limits;
+  /// The robot's safety filter (safety_filter.hpp) between its law and its
+  /// limits; `type` empty: none.
+  StrategyConfig safety_filter;
 
   double half_wheel_separation() const { return 0.5 * wheel_separation; }
 };

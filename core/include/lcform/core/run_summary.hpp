@@ -66,6 +66,10 @@ struct RobotMetrics {
   std::optional<double> first_collision_time;  // [s]
   std::int64_t limited_steps = 0;        // steps where a drive limit changed the command
   std::int64_t singular_steps = 0;       // steps solved by damped least squares
+  // The robot's safety filter (all zero / infinite without one).
+  std::int64_t filter_steps = 0;             // steps where it changed the command
+  std::int64_t filter_infeasible_steps = 0;  // of those, steps where it used its fallback
+  double min_filter_margin = std::numeric_limits<double>::infinity();  // its smallest safety margin [m]
 };
 
 /// Run-level safety figures: the minima over all robots, and collisions.
@@ -92,6 +96,18 @@ struct TrackingMetrics {
   std::int64_t settled_samples = 0;          // frames at or after the settling time
 };
 
+/// How one team (formation) did: a single-formation scenario has one.
+struct TeamSummary {
+  std::string name;
+  RunStatus status = RunStatus::running;   // its own outcome (collision if one of its robots collided)
+  RunStatus end_without_collision = RunStatus::running;
+  std::string reason;
+  std::optional<double> time_to_target;    // [s] its leader's first arrival
+  std::optional<double> first_collision_time;  // [s] of one of its robots
+  double leader_path_length = 0.0;         // [m]
+  TrackingMetrics tracking;                // its leader's, after settling
+};
+
 struct RunSummary {
   RunStatus status = RunStatus::running;
   std::string reason;                    // for invalid / no_path / stuck / collision
@@ -99,11 +115,14 @@ struct RunSummary {
   double end_time = 0.0;                 // [s]
   std::int64_t steps = 0;
   double settling_time = 0.0;            // [s]
-  TrackingMetrics tracking;
+  TrackingMetrics tracking;              // the first team's leader (a single formation's only one)
+  std::vector<TeamSummary> teams;        // every team, in Scenario::teams order
   std::vector<RobotMetrics> robots;
   std::vector<ConstraintMetrics> constraints;
   std::int64_t singular_steps = 0;       // summed over robots
   std::int64_t limited_steps = 0;
+  std::int64_t filter_steps = 0;             // summed over robots: safety filter changed a command
+  std::int64_t filter_infeasible_steps = 0;  // of those, with its fallback
   double planning_time = 0.0;            // [s]
   SafetyMetrics safety;
   /// What would have ended the run without its collision (status collision only).
@@ -147,11 +166,11 @@ class MetricsObserver : public StepObserver {
   std::vector<RobotMetrics> robots_;
   std::vector<Pose> last_pose_;
   bool first_ = true;
-  Accumulator position_, heading_;
+  std::vector<Accumulator> position_, heading_;  // per team
+  std::vector<std::optional<TrackingError>> final_tracking_;  // per team (absent: no frame)
   std::vector<Accumulator> constraint_acc_;
   std::vector<std::optional<double>> final_error_;
   std::vector<double> setpoint_;
-  std::optional<TrackingError> final_tracking_;
   SafetyMetrics safety_;
   std::vector<std::optional<double>> constraint_ended_;
   std::vector<std::int64_t> fault_steps_;

@@ -5,28 +5,45 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "lcform/core/params.hpp"
 #include "lcform/core/robot.hpp"
+#include "lcform/core/strategy_config.hpp"
 #include "lcform/core/unicycle.hpp"
 #include "lcform/core/world.hpp"
 
 namespace lcform {
 
-/// A strategy chosen by its registered `type:` name, with its parameter values.
-struct StrategyConfig {
-  std::string type;
-  ParamValues params;  // complete: every declared parameter, defaults filled in
-};
-
-/// One follower of the formation graph: robot index, its leaders (indices of
-/// robots that come before it) and the law that keeps its constraints.
+/// One follower of a formation graph: robot index, its leaders (indices of
+/// robots of its team that come before it) and the law that keeps its constraints.
 struct FollowerConfig {
   int robot = -1;
   std::vector<int> leaders;
   StrategyConfig law;
+};
+
+/// One formation (a team; README "Several formations"): its robots, the
+/// leader's reference and tracking law, the follower graph and its target.
+/// A file without `teams:` is one team holding every robot. Robot indices
+/// are global (into Scenario::robots): a team's robots are contiguous there,
+/// teams in file order, and the first of a team's robots leads it. Every
+/// other team's robots are moving obstacles to a team's generator and
+/// filters (and to the safety monitor).
+struct TeamConfig {
+  std::string name;
+  int first_robot = 0;   // the team's leader
+  int num_robots = 0;    // robots first_robot .. first_robot + num_robots - 1
+  StrategyConfig reference;  // the leader's reference generator
+  StrategyConfig tracking;   // the leader's tracking controller
+  std::vector<FollowerConfig> followers;  // one per robot after the leader, in robot order
+  std::optional<Vec2> target;             // where the leader is sent; absent: the team only tracks its reference
+  double arrival_radius = 0.05;           // [m] leader centre within this of the target: reached
+
+  int leader() const { return first_robot; }
+  bool contains(int robot) const { return robot >= first_robot && robot < first_robot + num_robots; }
 };
 
 struct SimulationConfig {
@@ -52,14 +69,21 @@ struct Scenario {
   std::uint64_t seed = 1;         // every random choice of a run flows from it
   SimulationConfig simulation;
   World world;
-  std::vector<RobotSpec> robots;  // robots[0] is the leader
-  StrategyConfig reference;       // the leader's reference generator
-  StrategyConfig tracking;        // the leader's tracking controller
-  std::vector<FollowerConfig> followers;  // in robot order: robots[1..]
+  /// Every robot of every team, team by team; robots[0] leads the first team.
+  std::vector<RobotSpec> robots;
+  /// The formations, at least one. With one team, World::target and
+  /// World::arrival_radius are that team's; with several they are unset
+  /// (each team has its own) and the file gives `teams:`.
+  std::vector<TeamConfig> teams;
   /// Faults in the loop (`faults:`, README "Faults in the loop"), each a
   /// registered fault model with its options, in the file's order; none by default.
   std::vector<StrategyConfig> faults;
   std::string source;             // where it was loaded from (for messages)
+
+  /// The team robot `robot` belongs to (-1 if none).
+  int team_of(int robot) const;
+  /// The follower entry of robot `robot` in its team (nullptr for a leader).
+  const FollowerConfig* follower_of(int robot) const;
 };
 
 }  // namespace lcform

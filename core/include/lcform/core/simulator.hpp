@@ -31,7 +31,9 @@
 #include "lcform/core/divergence.hpp"
 #include "lcform/core/drive.hpp"
 #include "lcform/core/fault_model.hpp"
+#include "lcform/core/motion.hpp"
 #include "lcform/core/registry.hpp"
+#include "lcform/core/safety_filter.hpp"
 #include "lcform/core/scalar.hpp"
 #include "lcform/core/scenario.hpp"
 #include "lcform/core/status.hpp"
@@ -52,7 +54,8 @@ struct SafetySample {
 template <class T>
 struct RobotFrame_ {
   Pose_<T> pose;              // at the frame's time
-  Twist_<T> command;          // the law's output, before limits
+  Twist_<T> command;          // the law's output, before the safety filter and the limits
+  Twist_<T> filtered;         // after the safety filter (= command without one, or where it did not act)
   Twist_<T> applied;          // what the robot does over [t, t + dt): the limited command, after actuation faults
   WheelSpeeds_<T> wheels;     // of the applied command
   Twist_<T> limited;          // after the drive limits: what the robot sent (= applied without actuation faults)
@@ -60,6 +63,10 @@ struct RobotFrame_ {
   unsigned fault_flags = 0;   // FaultFlags (fault_model.hpp) of what a fault did this step
   unsigned limit_flags = 0;   // LimitFlags that changed the command
   bool singular = false;      // the formation law used damped least squares
+  unsigned filter_flags = 0;  // FilterFlags (safety_filter.hpp) of what the safety filter did
+  /// The filter's smallest safety margin to a neighbour this step [m]
+  /// (+infinity without a filter or neighbours).
+  double filter_margin = std::numeric_limits<double>::infinity();
   SafetySample safety;        // filled by the safety probe, if any
 };
 using RobotFrame = RobotFrame_<double>;
@@ -71,14 +78,24 @@ struct LeaderFrame_ {
 };
 using LeaderFrame = LeaderFrame_<double>;
 
+/// A moving obstacle at a frame (docs/equations.md section 13).
+struct ObstacleFrame {
+  int obstacle = -1;           // index into World::obstacles
+  MotionState state;           // the truth: its reference point, velocity and heading
+  ObstacleObservation seen;    // what the sensors give the generators and filters
+};
+
 /// What one step computed at time t; sized once, refilled every step.
 template <class T>
 struct StepFrame_ {
   std::int64_t step = 0;
   double t = 0.0;
   std::vector<RobotFrame_<T>> robots;
-  LeaderFrame_<T> leader;
+  std::vector<LeaderFrame_<T>> leaders;  // per team, in team order
   std::vector<ConstraintSample_<T>> constraints;  // every follower's constraints, in follower order
+  std::vector<ObstacleFrame> obstacles;  // every moving obstacle, in World order
+  /// The first team's leader (a single-formation scenario's only one).
+  const LeaderFrame_<T>& leader() const { return leaders.front(); }
 };
 using StepFrame = StepFrame_<double>;
 
@@ -108,9 +125,11 @@ struct FallbackEvent {
 
 /// Where a tuned option lives in a scenario: which strategy instance.
 struct StrategySlot {
-  enum class Kind { tracking, follower_law, fault };
+  enum class Kind { tracking, follower_law, fault, filter };
   Kind kind = Kind::tracking;
-  int index = 0;  // follower_law: the follower's robot index; fault: its position in Scenario::faults
+  /// tracking: the team's index; follower_law: the follower's robot index;
+  /// fault: its position in Scenario::faults; filter: the robot's index.
+  int index = 0;
   friend bool operator<(const StrategySlot& a, const StrategySlot& b) {
     return a.kind != b.kind ? a.kind < b.kind : a.index < b.index;
   }
@@ -133,11 +152,16 @@ struct StepTiming {
   double mean() const { return count > 0 ? sum / static_cast<double>(count) : 0.0; }
 };
 
-/// The radius of a disc about the leader's start centre that covers every
-/// robot's footprint at the start [m] (the r_r of seed eq. 15 for the formation).
-double formation_radius(const Scenario& scenario);
-/// The generator's planning problem of a scenario (the one place it is built).
-PlanningProblem planning_problem(const Scenario& scenario);
+/// The radius of a disc about team `team`'s leader's start centre that
+/// covers every footprint of the team at the start [m] (the r_r of seed eq.
+/// 15 for the formation).
+double formation_radius(const Scenario& scenario, std::size_t team = 0);
+/// The generator's planning problem of team `team` of a scenario (the one
+/// place it is built); its `world` is left to the caller, whose copy of the
+/// obstacles and the team's target must outlive the generator (team_world).
+PlanningProblem planning_problem(const Scenario& scenario, std::size_t team = 0);
+/// The world a team's generator plans in: the scenario's obstacles and the team's target.
+World team_world(const Scenario& scenario, std::size_t team);
 
 /// Why a strategy of `scenario` cannot run on Jets (empty if every strategy
 /// on the derivative path is written on the scalar template and the
@@ -214,6 +238,8 @@ class BasicSimulator {
   /// Whether the wall-clock limit ended the run.
   bool stopped_by_deadline() const { return stopped_by_deadline_; }
 
+  /// The run's status: `reached` only when every team reached its target;
+  /// else the worst team's status in the order of worse_status().
   RunStatus status() const { return status_; }
   double time() const { return static_cast<double>(step_) * dt_; }
   std::int64_t step_index() const { return step_; }
@@ -221,21 +247,44 @@ class BasicSimulator {
   const StepFrame_<T>& frame() const { return frame_; }
   const Scenario& scenario() const { return scenario_; }
   const StrategyRegistry& registry() const { return registry_; }
-  const SetupResult& setup_result() const { return setup_; }
+  /// The set-up of team `team`'s reference generator.
+  const SetupResult& setup_result(std::size_t team = 0) const { return teams_[team].setup; }
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
   std::span<const Pose_<T>> poses() const { return poses_; }
   /// The per-step compute time of run() (empty for other loops).
   const StepTiming& timing() const { return timing_; }
-  /// When the leader first came within the arrival radius [s], also when a
-  /// collision earlier in the run makes the status `collision`.
-  std::optional<double> time_to_target() const { return time_to_target_; }
+  /// When the last team's leader first came within its arrival radius [s],
+  /// once every team's has (a single team: its leader's arrival), also when
+  /// a collision earlier in the run makes the status `collision`.
+  std::optional<double> time_to_target() const;
   std::optional<double> first_collision_time() const { return first_collision_time_; }
-  /// What would have ended the run without its collision (reached, timeout,
-  /// stuck, completed), or running if the collision itself stopped it.
-  RunStatus end_without_collision() const { return end_without_collision_; }
-  /// Why the run is stuck or invalid, when that was decided during the run
-  /// (a static string; empty otherwise; setup failures: setup_result().message).
-  const char* end_reason() const { return end_reason_; }
+  /// What would have ended the run without its collisions (the worst of the
+  /// teams' reached, timeout, stuck, completed), or running if a collision
+  /// itself stopped the run.
+  RunStatus end_without_collision() const;
+  /// Why the run is stuck or invalid (the worst team's reason), when that was
+  /// decided during the run (a static string; empty otherwise; setup
+  /// failures: setup_result().message).
+  const char* end_reason() const;
+
+  // Teams (TeamConfig; a single-formation scenario has one).
+  std::size_t num_teams() const { return teams_.size(); }
+  /// The team of robot `robot`.
+  int team_of(std::size_t robot) const { return team_of_[robot]; }
+  /// How team `team` ended (running while it goes on): as status() for a
+  /// single team, with `collision` where one of its robots collided.
+  RunStatus team_status(std::size_t team) const { return teams_[team].status; }
+  std::optional<double> team_time_to_target(std::size_t team) const { return teams_[team].time_to_target; }
+  RunStatus team_end_without_collision(std::size_t team) const { return teams_[team].end; }
+  const char* team_end_reason(std::size_t team) const { return teams_[team].end_reason; }
+  /// When a robot of team `team` first collided [s].
+  std::optional<double> team_collision_time(std::size_t team) const { return teams_[team].first_collision; }
+
+  // Safety filters (none by default).
+  bool has_filters() const { return any_filter_; }
+  bool has_filter(std::size_t robot) const { return filters_[robot] != nullptr; }
+  // Moving obstacles: their indices in World::obstacles (frame().obstacles holds their states).
+  const std::vector<int>& moving_obstacles() const { return moving_; }
   /// What left the physical envelope when the run ended as diverged (robot -1: nothing; divergence.hpp).
   const Divergence& divergence() const { return divergence_; }
   const DivergenceEnvelope& envelope() const { return envelope_; }
@@ -255,15 +304,47 @@ class BasicSimulator {
   std::size_t max_fallback_events() const { return fallback_events_.capacity(); }
 
  private:
-  bool stuck_without_progress(double t);
+  /// One team's run: its leader's generator and tracking law, its world
+  /// (the obstacles and its target), what it perceives and how it ended.
+  struct Team {
+    int leader = 0;
+    World world;
+    std::unique_ptr<ReferenceGenerator> reference;
+    bool observes = false;                  // the generator observes moving things, and there are any
+    std::unique_ptr<TrackingController_<T>> tracking;
+    SetupResult setup;
+    std::vector<MovingObstacle> perceived;  // reserved: every moving obstacle and every other team's robot
+    Reference last_reference;
+    RunStatus status = RunStatus::running;  // final status once the run ended (collision counted)
+    RunStatus end = RunStatus::running;     // what ended the team (without collisions)
+    bool ended = false;
+    const char* end_reason = "";
+    std::optional<double> time_to_target;
+    std::optional<double> first_collision;
+    // Stuck check: the leader's best distance to the target [m] and when it last improved [s].
+    double best_target_distance = std::numeric_limits<double>::infinity();
+    double best_target_time = 0.0;
+  };
+
+  bool stuck_without_progress(Team& team, double t);
+  void conclude_team(Team& team, double t);
+  void finish_run();
   void begin_faults();
   void update_availability(double t);
   void update_fallbacks(double t);
+  void update_obstacles(double t);
+  void perceive(std::size_t team);
   LeaderState_<T> leader_state(std::size_t follower, std::size_t leader);
-  FormationOutput_<T> follower_command(std::size_t k, std::size_t j, const FormationOutput_<T>& own);
+  FormationOutput_<T> follower_command(std::size_t j, const FormationOutput_<T>& own);
+  Twist_<T> filter_command(std::size_t robot, const Twist_<T>& command, RobotFrame_<T>& rf);
+  std::size_t gather_neighbours(std::size_t robot, const SafetyFilter_<T>& filter);
+  void command_leader(std::size_t team, double t, bool faulty);
+  void finish_command(std::size_t robot, const Twist_<T>& command, bool singular, bool faulty, const Pose_<T>& seen);
   void actuate(std::size_t robot, RobotFrame_<T>& rf);
   bool remove_left_robots(bool any_collision);
   void make_fallback_laws(const ScalarSeeds& seeds);
+  void make_filters(const ScalarSeeds& seeds);
+  const Pose_<T>& seen_pose(std::size_t robot) const { return faults_.empty() ? poses_[robot] : sensed_[robot]; }
 
   Scenario scenario_;
   const StrategyRegistry& registry_;
@@ -271,25 +352,18 @@ class BasicSimulator {
   std::int64_t step_ = 0;
   std::int64_t max_steps_ = 0;
   RunStatus status_ = RunStatus::running;
-  RunStatus end_without_collision_ = RunStatus::running;
-  const char* end_reason_ = "";
-  SetupResult setup_;
   SafetyProbe* probe_ = nullptr;
   DivergenceEnvelope envelope_;
   Divergence divergence_;
-  std::optional<double> time_to_target_;
   std::optional<double> first_collision_time_;
-  Reference last_reference_;
   StepTiming timing_;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool stopped_by_deadline_ = false;
-  // Stuck check: the leader's best distance to the target [m] and when it last improved [s].
-  double best_target_distance_ = std::numeric_limits<double>::infinity();
-  double best_target_time_ = 0.0;
 
-  std::unique_ptr<ReferenceGenerator> reference_;
-  std::unique_ptr<TrackingController_<T>> tracking_;
-  std::vector<std::unique_ptr<FormationController_<T>>> laws_;  // one per follower, in robot order
+  std::vector<Team> teams_;
+  std::vector<int> team_of_;                                    // per robot
+  std::vector<std::unique_ptr<FormationController_<T>>> laws_;  // one per follower (every team), in robot order
+  std::vector<const FollowerConfig*> followers_;                // the same order: each law's entry
   std::vector<int> constraint_offset_;                          // per follower, into frame_.constraints
 
   std::vector<Pose_<T>> poses_;
@@ -297,6 +371,21 @@ class BasicSimulator {
   std::vector<LeaderState_<T>> leader_buffer_;
   std::vector<ConstraintLabel> labels_;
   StepFrame_<T> frame_;
+
+  // Moving obstacles (empty without any: the step is then the static one, bit for bit).
+  std::vector<int> moving_;                   // indices into World::obstacles
+  std::vector<Vec2> moving_origin_;           // per moving obstacle: its reference point where declared [m]
+  std::vector<Vec2> moving_start_;            // per moving obstacle: its motion's position at t = 0 [m]
+  std::vector<ObstacleObservation> moving_seen_;  // per moving obstacle, this step, as sensed
+  std::vector<int> moving_index_;             // per obstacle (all): its index in moving_, -1 if static
+  std::vector<Vec2> obstacle_offset_;         // per obstacle (all): sensed displacement this step [m]
+  std::vector<Circle> obstacle_circle_;       // per obstacle (all): bounding circle where declared
+
+  // Safety filters (none by default: the step is then the unfiltered one, bit for bit).
+  bool any_filter_ = false;
+  std::vector<std::unique_ptr<SafetyFilter_<T>>> filters_;  // per robot, nullptr: none
+  std::vector<FilterNeighbour_<T>> neighbours_;             // scratch, sized for the largest max_neighbours
+  std::vector<double> neighbour_distance_;                  // their surface distances [m]
 
   // Faults (empty without `faults:`: the step is then the fault-free one, bit for bit).
   std::vector<std::unique_ptr<FaultModel_<T>>> faults_;
@@ -315,6 +404,10 @@ class BasicSimulator {
   std::vector<ConstraintSample_<T>> fallback_samples_;                // 2 per robot
   std::vector<double> fallback_l_, fallback_psi_;                     // set-points per (follower, leader)
 };
+
+/// The worse of two final statuses, in the order (worst first) invalid,
+/// no_path, collision, stuck, timeout, completed, reached (running last).
+RunStatus worse_status(RunStatus a, RunStatus b);
 
 using Simulator = BasicSimulator<double>;
 

@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "lcform/core/motion.hpp"
 #include "lcform/core/types.hpp"
 
 namespace lcform {
@@ -48,7 +49,9 @@ std::vector<Vec2> box_corners(const Box& box);
 
 struct Obstacle {
   std::string name;
-  Shape shape;
+  Shape shape;  // where it is at t = 0
+  /// How it moves (moving_world.hpp); absent: it stands still.
+  std::optional<ObstacleMotion> motion = std::nullopt;
 };
 
 /// Signed distance from a point to the obstacle's surface [m] (negative

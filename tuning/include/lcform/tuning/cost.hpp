@@ -102,8 +102,8 @@ class CostObserver final : public BasicStepObserver<T> {
       return;
     }
     if (wants(CostTerm::tracking)) {
-      put(CostTerm::tracking, k, 0, frame.leader.error.e1);
-      put(CostTerm::tracking, k, 1, frame.leader.error.e2);
+      put(CostTerm::tracking, k, 0, frame.leader().error.e1);
+      put(CostTerm::tracking, k, 1, frame.leader().error.e2);
     }
     if (wants(CostTerm::formation)) {
       for (std::size_t c = 0; c < frame.constraints.size(); ++c) {

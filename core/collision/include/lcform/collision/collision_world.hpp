@@ -40,9 +40,16 @@ struct DistanceResult {
   int obstacle = -1;      // index into World::obstacles, -1 if the world is empty
 };
 
+/// Obstacles are where the World declares them (t = 0). A moving obstacle
+/// (World::obstacles[i].motion) is left out of the tree, so disc_distance,
+/// disc_collides and swept_disc_collides see the static obstacles only; the
+/// safety monitor queries each moving one by obstacle_distance and
+/// obstacle_swept_collides in its own frame (the robot's position minus the
+/// obstacle's displacement). A planner that plans on the world at a time
+/// builds its CollisionWorld from world_at(world, t) (moving_world.hpp).
 class CollisionWorld {
  public:
-  /// Builds one FCL object per obstacle and a dynamic AABB tree over them.
+  /// Builds one FCL object per obstacle and a dynamic AABB tree over the static ones.
   explicit CollisionWorld(const World& world);
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
@@ -59,8 +66,10 @@ class CollisionWorld {
   bool swept_disc_collides(Vec2 from, Vec2 to, double radius) const;
 
   /// Signed distance from the disc to one obstacle, without the broadphase
-  /// (for checks against brute force) [m].
+  /// (for checks against brute force, and for moving obstacles) [m].
   double obstacle_distance(std::size_t obstacle, Vec2 centre, double radius) const;
+  /// swept_disc_collides against one obstacle alone (for moving obstacles).
+  bool obstacle_swept_collides(std::size_t obstacle, Vec2 from, Vec2 to, double radius) const;
 
   std::size_t num_obstacles() const;
 

@@ -28,6 +28,14 @@ namespace lcform::collision {
 /// whatever its turn (b is ~3e-6 m for 0.2 m/s, 1 rad/s, dt = 0.01 s): a
 /// contact cannot be missed, however large the step. Between robots the check
 /// is the closest approach of the two centres moved in straight lines.
+///
+/// Moving obstacles (docs/equations.md section 13.3): each is queried alone,
+/// in its own frame, where it stands still: the robot's centre relative to
+/// the obstacle's displacement, q = p - D(t). Over a step the relative path
+/// is at most L_rel = |v| dt + the obstacle's own path length (exact for the
+/// motions of motion.hpp), so the same ellipse argument covers it with the
+/// capsule about q0 q1 of radius r + sqrt(L_rel^2 - |q1 - q0|^2) / 2: an
+/// obstacle cannot pass through a robot between two frames, whatever dt.
 class SafetyMonitor : public SafetyProbe {
  public:
   /// `world` is shared (e.g. with a planner's validity checker) and must outlive the monitor.
@@ -51,8 +59,19 @@ class SafetyMonitor : public SafetyProbe {
   std::size_t bucket_of(const Pose& p) const;
   static constexpr std::size_t kGridMinRobots = 16;
 
+  /// The nearest moving obstacle and the continuous check against every one.
+  void measure_moving(std::size_t i, Vec2 p, double path, bool has_previous, SafetySample& s, bool& swept) const;
+
   const CollisionWorld& world_;
   double dt_ = 0.0;
+  // Moving obstacles: their index in World::obstacles, the obstacle itself
+  // (its motion), its bounding circle where declared, and its displacement
+  // at this frame and at the previous one [m].
+  std::vector<int> moving_;
+  std::vector<Obstacle> moving_obstacle_;
+  std::vector<Circle> moving_circle_;
+  std::vector<Vec2> moving_offset_, previous_moving_offset_;
+  double previous_time_ = 0.0, current_time_ = 0.0;  // [s]
   std::vector<double> radius_;
   // The previous frame, per robot: centre, applied speed, and whether the
   // disc itself touched something there.

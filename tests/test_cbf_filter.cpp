@@ -1,0 +1,343 @@
+// The CBF safety filter (docs/equations.md section 14): the two-variable QP
+// against brute force, the filter's untouched commands where nothing binds,
+// the barrier kept non-negative on a head-on approach, the drive limits, the
+// infeasible fallback, and its exact derivative on Jets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "lcform/controllers/cbf_filter.hpp"
+#include "lcform/controllers/half_plane_qp.hpp"
+#include "lcform/core/unicycle.hpp"
+
+namespace lcform::controllers {
+namespace {
+
+using Line = QpLine<double>;
+using V = QpVec<double>;
+
+Line half_plane(double nx, double ny, double beta) {
+  const double l = std::hypot(nx, ny);
+  nx /= l;
+  ny /= l;
+  beta /= l;
+  return Line{{beta * nx, beta * ny}, {ny, -nx}};
+}
+
+bool feasible(const std::vector<Line>& lines, double radius, V z, double tol) {
+  if (std::hypot(z.x, z.y) > radius + tol) return false;
+  for (const Line& l : lines)
+    if (l.direction.x * (z.y - l.point.y) - l.direction.y * (z.x - l.point.x) < -tol) return false;
+  return true;
+}
+
+/// The exact optimum by enumeration of every candidate active set of at most two lines.
+std::optional<V> brute_force(const std::vector<Line>& lines, double radius, V target) {
+  std::vector<V> candidates{target};
+  for (const Line& l : lines) {
+    const double t = (target.x - l.point.x) * l.direction.x + (target.y - l.point.y) * l.direction.y;
+    candidates.push_back({l.point.x + t * l.direction.x, l.point.y + t * l.direction.y});
+  }
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    for (std::size_t j = i + 1; j < lines.size(); ++j) {
+      const Line& a = lines[i];
+      const Line& b = lines[j];
+      const double den = a.direction.x * b.direction.y - a.direction.y * b.direction.x;
+      if (std::abs(den) < 1e-12) continue;
+      const double s = (b.direction.x * (a.point.y - b.point.y) - b.direction.y * (a.point.x - b.point.x)) / den;
+      candidates.push_back({a.point.x + s * a.direction.x, a.point.y + s * a.direction.y});
+    }
+  std::optional<V> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const V& c : candidates) {
+    if (!feasible(lines, radius, c, 1e-9)) continue;
+    const double d = std::hypot(c.x - target.x, c.y - target.y);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+TEST(HalfPlaneQp, MatchesBruteForceOnRandomPrograms) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int solved = 0, infeasible = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int m = 1 + trial % 12;
+    std::vector<Line> lines;
+    for (int k = 0; k < m; ++k) lines.push_back(half_plane(u(rng), u(rng), 0.6 * u(rng)));
+    const V target{2.0 * u(rng), 2.0 * u(rng)};
+    const double radius = 5.0;  // large: the disc never binds near the target
+    V z;
+    const std::size_t failed = solve_half_plane_qp<double>(lines, radius, target, false, z);
+    const auto expected = brute_force(lines, radius, target);
+    if (failed < lines.size()) {
+      // Infeasible: then brute force finds nothing either.
+      EXPECT_FALSE(expected.has_value()) << "trial " << trial;
+      ++infeasible;
+      continue;
+    }
+    ASSERT_TRUE(expected.has_value()) << "trial " << trial;
+    EXPECT_NEAR(z.x, expected->x, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(z.y, expected->y, 1e-9) << "trial " << trial;
+    ++solved;
+  }
+  EXPECT_GT(solved, 1000);
+  EXPECT_GT(infeasible, 100);
+}
+
+TEST(HalfPlaneQp, LeastViolatingPointMinimisesTheWorstViolation) {
+  // Two soft lines that exclude each other: z.x >= 1 and z.x <= -1; with the
+  // hard line z.y <= 0.5 the least violation (1 for both) is on x = 0.
+  std::vector<Line> lines{half_plane(0.0, -1.0, -0.5), half_plane(1.0, 0.0, 1.0), half_plane(-1.0, 0.0, 1.0)};
+  V z;
+  const std::size_t failed = solve_half_plane_qp<double>(lines, 3.0, V{0.2, 0.1}, false, z);
+  ASSERT_EQ(failed, 2u);
+  std::vector<Line> scratch(lines.size());
+  const double worst = least_violating<double>(lines, 1, failed, 3.0, scratch, z);
+  EXPECT_NEAR(worst, 1.0, 1e-12);
+  EXPECT_NEAR(z.x, 0.0, 1e-12);
+  EXPECT_LE(z.y, 0.5 + 1e-12);
+}
+
+SafetyFilterSetup robot_setup() {
+  SafetyFilterSetup s;
+  s.radius = 0.05;
+  s.head_offset = 0.05;
+  s.half_wheel_separation = 0.05;
+  s.dt = 0.01;
+  return s;
+}
+
+CbfFilter make_filter(double delta = 0.05, double gain = 3.0, const SafetyFilterSetup& setup = robot_setup()) {
+  CbfFilter::Options o;
+  o.safety_distance = delta;
+  o.gain = gain;
+  CbfFilter f(o);
+  f.setup(setup);
+  return f;
+}
+
+FilterNeighbour_<double> disc(double x, double y, double vx, double vy, double radius) {
+  FilterNeighbour_<double> n;
+  n.x = x;
+  n.y = y;
+  n.vx = vx;
+  n.vy = vy;
+  n.radius = radius;
+  return n;
+}
+
+TEST(CbfFilter, LeavesTheCommandUntouchedWhereNoBarrierBinds) {
+  CbfFilter f = make_filter();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Neighbours far away or moving away: nothing binds.
+    std::vector<FilterNeighbour_<double>> nbs;
+    for (int k = 0; k < 5; ++k) {
+      const double a = kPi * u(rng), r = 0.8 + 0.2 * std::abs(u(rng));
+      nbs.push_back(disc(r * std::cos(a), r * std::sin(a), 0.2 * std::cos(a), 0.2 * std::sin(a), 0.1));
+    }
+    SafetyFilterInput_<double> in;
+    in.pose = {0.01 * u(rng), 0.01 * u(rng), kPi * u(rng)};
+    in.nominal = {0.3 * u(rng), 2.0 * u(rng)};
+    in.neighbours = nbs;
+    const auto out = f.filter(in);
+    if (out.flags != kFilterNone) continue;
+    ++checked;
+    // Bit for bit: the same doubles, not a value rebuilt from (v, d omega).
+    EXPECT_EQ(std::memcmp(&out.command, &in.nominal, sizeof(Twist)), 0);
+  }
+  EXPECT_GT(checked, 1900);
+}
+
+TEST(CbfFilter, ProjectsOntoOneActiveBarrierExactly) {
+  // A disc straight ahead: the command is the projection of z0 onto the barrier's line.
+  CbfFilter f = make_filter(0.05, 3.0);
+  const auto nb = disc(0.5, 0.0, 0.0, 0.0, 0.1);
+  SafetyFilterInput_<double> in;
+  in.pose = {0.0, 0.0, 0.0};
+  in.nominal = {1.0, 0.0};
+  in.neighbours = std::span(&nb, 1);
+  const auto out = f.filter(in);
+  ASSERT_EQ(out.flags, kFilterActed);
+  // h = (0.05, 0); p = h - c = (-0.45, 0); D = 0.05 + 0.05 + 0.1 + 0.05 = 0.25;
+  // B = 0.2025 - 0.0625 = 0.14; a = (-0.9, 0); b = -3 * 0.14 = -0.42: -0.9 v >= -0.42.
+  EXPECT_NEAR(out.command.v, 0.42 / 0.9, 1e-14);
+  EXPECT_NEAR(out.command.omega, 0.0, 1e-14);
+  EXPECT_NEAR(out.min_margin, 0.45 - 0.25, 1e-15);
+}
+
+TEST(CbfFilter, RespectsTheDriveLimitsWhenItActs) {
+  SafetyFilterSetup s = robot_setup();
+  s.limits.v_max = 0.3;
+  s.limits.omega_max = 2.0;
+  s.limits.accel_max = 1.0;
+  s.limits.wheel_speed_max = 0.35;
+  CbfFilter f = make_filter(0.05, 3.0, s);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int acted = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<FilterNeighbour_<double>> nbs;
+    for (int k = 0; k < 3; ++k) nbs.push_back(disc(0.4 * u(rng), 0.4 * u(rng), 0.3 * u(rng), 0.3 * u(rng), 0.05));
+    SafetyFilterInput_<double> in;
+    in.pose = {0.0, 0.0, kPi * u(rng)};
+    in.previous = {0.25 * u(rng), 1.5 * u(rng)};
+    in.nominal = {in.previous.v + 0.005 * u(rng), in.previous.omega};
+    in.neighbours = nbs;
+    const auto out = f.filter(in);
+    ASSERT_TRUE(std::isfinite(out.command.v) && std::isfinite(out.command.omega));
+    if (!(out.flags & kFilterActed)) continue;
+    ++acted;
+    const double tol = 1e-9;
+    EXPECT_LE(std::abs(out.command.v), 0.3 + tol);
+    EXPECT_LE(std::abs(out.command.omega), 2.0 + tol);
+    EXPECT_LE(std::abs(out.command.v - in.previous.v), 1.0 * s.dt + tol);
+    EXPECT_LE(std::abs(out.command.v) + 0.05 * std::abs(out.command.omega), 0.35 + tol);
+  }
+  EXPECT_GT(acted, 500);
+}
+
+TEST(CbfFilter, InfeasibleSqueezeFallsBackFlaggedAndFinite) {
+  // Two discs closing in from ahead and behind faster than the robot may move.
+  SafetyFilterSetup s = robot_setup();
+  s.limits.v_max = 0.1;
+  s.limits.omega_max = 1.0;
+  CbfFilter f = make_filter(0.05, 3.0, s);
+  const FilterNeighbour_<double> nbs[] = {disc(0.35, 0.0, -1.0, 0.0, 0.1), disc(-0.3, 0.0, 1.0, 0.0, 0.1)};
+  SafetyFilterInput_<double> in;
+  in.pose = {0.0, 0.0, 0.0};
+  in.nominal = {0.05, 0.0};
+  in.neighbours = nbs;
+  const auto out = f.filter(in);
+  EXPECT_EQ(out.flags, kFilterActed | kFilterInfeasible);
+  EXPECT_TRUE(std::isfinite(out.command.v) && std::isfinite(out.command.omega));
+  EXPECT_LE(std::abs(out.command.v), 0.1 + 1e-12);
+  EXPECT_LE(std::abs(out.command.omega), 1.0 + 1e-12);
+}
+
+/// Two robots drive straight at each other; each filters its command against
+/// the other, a reciprocal neighbour: the disc of radius r + d about its head
+/// point. The barrier B = |h_0 - h_1|^2 - D^2, D = 2 (r + d) + delta, never
+/// goes below zero.
+double head_on_min_barrier(double speed, double dt, double offset_y, double* closest) {
+  SafetyFilterSetup s = robot_setup();
+  s.dt = dt;
+  CbfFilter f[2] = {make_filter(0.05, 3.0, s), make_filter(0.05, 3.0, s)};
+  Pose pose[2] = {{0.0, 0.0, 0.0}, {3.0, offset_y, kPi}};
+  Twist applied[2] = {{speed, 0.0}, {speed, 0.0}};
+  const double reach = 0.05 + 0.05 + 0.1 + 0.05;
+  double min_b = std::numeric_limits<double>::infinity();
+  *closest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < static_cast<int>(20.0 / dt); ++k) {
+    Twist next[2];
+    for (int i = 0; i < 2; ++i) {
+      const int j = 1 - i;
+      auto nb = disc(pose[j].x + 0.05 * std::cos(pose[j].theta), pose[j].y + 0.05 * std::sin(pose[j].theta), 0.0,
+                     0.0, 0.1);
+      nb.reciprocal = true;
+      SafetyFilterInput_<double> in;
+      in.pose = pose[i];
+      in.nominal = {speed, 0.0};
+      in.previous = applied[i];
+      in.neighbours = std::span(&nb, 1);
+      next[i] = f[i].filter(in).command;
+    }
+    for (int i = 0; i < 2; ++i) {
+      applied[i] = next[i];
+      pose[i] = integrate(Integrator::rk4, pose[i], applied[i], dt);
+    }
+    for (int i = 0; i < 2; ++i) {
+      const int j = 1 - i;
+      const double hx = pose[i].x + 0.05 * std::cos(pose[i].theta), hy = pose[i].y + 0.05 * std::sin(pose[i].theta);
+      const double dx = hx - pose[j].x - 0.05 * std::cos(pose[j].theta), dy = hy - pose[j].y - 0.05 * std::sin(pose[j].theta);
+      min_b = std::min(min_b, dx * dx + dy * dy - reach * reach);
+    }
+    *closest = std::min(*closest, std::hypot(pose[0].x - pose[1].x, pose[0].y - pose[1].y) - 0.1);
+  }
+  return min_b;
+}
+
+TEST(CbfFilter, HeadOnApproachKeepsTheBarrierNonNegative) {
+  for (const double dt : {0.01, 0.05}) {
+    for (const double offset : {0.0, 0.02}) {
+      double closest = 0.0;
+      const double min_b = head_on_min_barrier(0.3, dt, offset, &closest);
+      EXPECT_GE(min_b, 0.0) << "dt " << dt << " offset " << offset;
+      EXPECT_GT(closest, 0.05) << "dt " << dt << " offset " << offset;  // the footprints keep their safety distance
+    }
+  }
+}
+
+TEST(CbfFilter, BacksAwayFromAnObstacleThatKeepsComing) {
+  // A disc obstacle drives at the robot at 0.2 m/s (its exact velocity is
+  // known): the robot, asked to go on at 0.3 m/s, ends up reversing, and
+  // B = |h - c|^2 - D^2 stays non-negative.
+  for (const double dt : {0.01, 0.1}) {
+    SafetyFilterSetup s = robot_setup();
+    s.dt = dt;
+    CbfFilter f = make_filter(0.05, 3.0, s);
+    Pose pose{0.0, 0.0, 0.0};
+    const double reach = 0.05 + 0.05 + 0.2 + 0.05;
+    double min_b = std::numeric_limits<double>::infinity(), min_v = 0.0;
+    for (int k = 0; k < static_cast<int>(15.0 / dt); ++k) {
+      const double t = k * dt;
+      const auto nb = disc(3.0 - 0.2 * t, 0.0, -0.2, 0.0, 0.2);
+      SafetyFilterInput_<double> in;
+      in.pose = pose;
+      in.nominal = {0.3, 0.0};
+      in.neighbours = std::span(&nb, 1);
+      const Twist u = f.filter(in).command;
+      min_v = std::min(min_v, u.v);
+      pose = integrate(Integrator::rk4, pose, u, dt);
+      const double dx = pose.x + 0.05 - (3.0 - 0.2 * (t + dt)), dy = pose.y;
+      min_b = std::min(min_b, dx * dx + dy * dy - reach * reach);
+    }
+    EXPECT_GE(min_b, 0.0) << "dt " << dt;
+    EXPECT_LT(min_v, -0.19) << "dt " << dt;  // it backs away at nearly the obstacle's speed
+  }
+}
+
+TEST(CbfFilter, JetDerivativeOfTheGainMatchesCentralDifferences) {
+  const auto nb_d = disc(0.5, 0.1, -0.1, 0.0, 0.1);
+  auto filtered = [&](double gain) {
+    CbfFilter f = make_filter(0.05, gain);
+    SafetyFilterInput_<double> in;
+    in.pose = {0.0, 0.0, 0.1};
+    in.nominal = {0.5, 0.3};
+    in.neighbours = std::span(&nb_d, 1);
+    return f.filter(in).command;
+  };
+  CbfFilter_<Jet>::Options o;
+  o.gain = Jet(3.0, 0);
+  CbfFilter_<Jet> f(o);
+  f.setup(robot_setup());
+  FilterNeighbour_<Jet> nb;
+  nb.x = Jet(0.5);
+  nb.y = Jet(0.1);
+  nb.vx = Jet(-0.1);
+  nb.vy = Jet(0.0);
+  nb.radius = 0.1;
+  SafetyFilterInput_<Jet> in;
+  in.pose = {Jet(0.0), Jet(0.0), Jet(0.1)};
+  in.nominal = {Jet(0.5), Jet(0.3)};
+  in.neighbours = std::span(&nb, 1);
+  const auto out = f.filter(in);
+  ASSERT_EQ(out.flags, kFilterActed);
+  const double h = 1e-6;
+  const Twist plus = filtered(3.0 + h), minus = filtered(3.0 - h);
+  EXPECT_NEAR(out.command.v.v[0], (plus.v - minus.v) / (2 * h), 1e-7);
+  EXPECT_NEAR(out.command.omega.v[0], (plus.omega - minus.omega) / (2 * h), 1e-7);
+  EXPECT_NEAR(out.command.v.a, filtered(3.0).v, 1e-15);
+}
+
+}  // namespace
+}  // namespace lcform::controllers
