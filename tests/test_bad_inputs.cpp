@@ -175,6 +175,19 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_arrival_radius_world.yaml", S, "world.arrival_radius", K::out_of_range, nullptr, "larger than the whole world"},
     {"scn_target_at_start.yaml", S, "world.target", K::infeasible, nullptr, "within the arrival radius"},
     {"scn_rv_inside_obstacle.yaml", S, "leader.reference", K::infeasible, nullptr, "not larger than obstacle 'o1's radius"},
+    // Issue 15: moving obstacles, teams, safety filters.
+    {"scn_motion_speed_inf.yaml", S, "world.obstacles[0].motion.speed", K::out_of_range},
+    {"scn_motion_velocity_nan.yaml", S, "world.obstacles[0].motion.velocity[0]", K::out_of_range},
+    {"scn_motion_one_waypoint.yaml", S, "world.obstacles[0].motion.points", K::infeasible, nullptr, "at least two points"},
+    {"scn_motion_unknown_key.yaml", S, "world.obstacles[0].motion.sped", K::unknown_key, nullptr, "did you mean 'speed'"},
+    {"scn_motion_unknown_type.yaml", S, "world.obstacles[0].motion.type", K::out_of_range, nullptr, "did you mean 'circle'"},
+    {"scn_motion_circle_off_path.yaml", S, "world.obstacles[0].motion", K::infeasible},
+    {"scn_teams_no_robots.yaml", S, "teams[1].robots", K::out_of_range, nullptr, "at least one robot"},
+    {"scn_teams_shared_robot_name.yaml", S, "teams[1].robots[1].name", K::infeasible, nullptr, "unique across teams"},
+    {"scn_teams_world_target.yaml", S, "world.target", K::infeasible, nullptr, "each team gives its own target"},
+    {"scn_teams_leader_other_team.yaml", S, "teams[1].formation.followers[0].leaders[0]", K::infeasible, nullptr, "in team 'west'"},
+    {"scn_filter_unknown.yaml", S, "robot_defaults.safety_filter.type", K::unknown_strategy, nullptr, "did you mean 'cbf'"},
+    {"scn_filter_gain_negative.yaml", S, "robot_defaults.safety_filter.gain", K::out_of_range},
 };
 
 fs::path bad_dir() { return fs::path(LCFORM_SOURCE_DIR) / "tests/bad_inputs"; }

@@ -4,6 +4,8 @@
 // reported as absent, and the checks of r_v and of mirror with --set.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -74,7 +76,11 @@ TEST(RunLimits, TheRecordingIsEstimatedAndCappedBeforeTheRun) {
   // The issue's case: 5e7 steps.
   const ScenarioIssue i = first_issue_of_paper({"simulation.duration=50", "simulation.dt=1e-6"});
   EXPECT_EQ(i.key, "simulation.record_every");
-  EXPECT_NE(i.reason.find("36.8 GB in memory"), std::string::npos) << i.reason;  // 26 GB of it the robots' rows
+  // About 37 to 41 GB (as the rows' sizes go), 30 GB of it the robots' rows.
+  char memory[64];
+  std::snprintf(memory, sizeof memory, "%.3g GB in memory",
+                (5e7 + 2.0) * (3.0 * sizeof(RobotRow) + sizeof(LeaderRow) + 4.0 * sizeof(ConstraintRow)) / 1e9);
+  EXPECT_NE(i.reason.find(memory), std::string::npos) << i.reason;
   // record_every divides it.
   LoadOptions o;
   o.overrides = {parse_override("simulation.duration=50"), parse_override("simulation.dt=1e-6"),

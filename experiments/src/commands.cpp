@@ -132,7 +132,8 @@ int run_command(const RunArgs& args, std::ostream& out, std::ostream& err) {
   }
   if (!args.quiet) {
     out << run.summary.brief_report(run.simulator->scenario());
-    out << "  wrote " << dir << "/ (trajectory.csv, leader.csv, formation.csv, summary.json, scenario.resolved.yaml"
+    out << "  wrote " << dir << "/ (trajectory.csv, leader.csv, formation.csv, "
+        << (run.simulator->moving_obstacles().empty() ? "" : "obstacles.csv, ") << "summary.json, scenario.resolved.yaml"
         << (args.figures ? ", figures" : "") << (args.animate ? (args.gif ? ", animation.gif" : ", animation.mp4") : "")
         << ")\n";
   }
