@@ -203,8 +203,9 @@ TEST(SafetyMonitor, OutputsCarryThePerStepAndRunFigures) {
   experiments::run_command(args, out, err);  // exit code 3: the run ended in a collision
   const std::string csv = read(parent / "run" / "trajectory.csv");
   ASSERT_EQ(csv.rfind("t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,singular,limited,"
-                      "clearance_obstacle,clearance_robot,in_collision\n", 0), 0u) << err.str();
-  EXPECT_NE(csv.find(",,1\n"), std::string::npos);  // one robot: no robot clearance; in collision at some row
+                      "clearance_obstacle,clearance_robot,in_collision,team,v_filtered,omega_filtered,filter\n", 0), 0u)
+      << err.str();
+  EXPECT_NE(csv.find(",,1,team1,"), std::string::npos);  // one robot: no robot clearance; in collision at some row
   const auto summary = nlohmann::json::parse(read(parent / "run" / "summary.json"));
   EXPECT_EQ(summary["outcome"]["status"], "collision");
   EXPECT_EQ(summary["outcome"]["end_without_collision"], "reached");
