@@ -137,6 +137,24 @@ TEST(MovingWorld, FastObstacleIsCaughtBetweenFramesAtALargeDt) {
   EXPECT_EQ(miss.summary.safety.collision_steps, 0);
 }
 
+TEST(MovingWorld, PotentialFieldReactsToAnObstacleThatMovesIntoItsWay) {
+  // At t = 0 the disc is 3 m off the line to the target; by t = 6 s it has
+  // moved onto it and stays, 9 s before the robot gets there. The straight
+  // line drives into it; the potential field, which sees it where it is at
+  // every step, goes round it.
+  const std::string blocker =
+      "{name: blocker, type: circle, center: [3.0, -3.0], radius: 0.3, "
+      "motion: {type: waypoints, points: [[3.0, -3.0], [3.0, -0.1]], speed: 0.5}}";
+  std::string text = one_robot(0.01, 60.0, blocker);
+  text.replace(text.find("world:\n"), 7, "world:\n  target: [6.0, 0.0]\n  arrival_radius: 0.05\n");
+  const auto line = experiments::simulate(load(text), experiments::strategies());
+  EXPECT_EQ(line.summary.status, RunStatus::collision);
+  const auto field = experiments::simulate(load(text, {"leader.reference={type: potential_field}"}), experiments::strategies());
+  EXPECT_EQ(field.summary.status, RunStatus::reached) << field.summary.reason;
+  EXPECT_EQ(field.summary.safety.collision_steps, 0);
+  EXPECT_GT(field.summary.safety.min_obstacle_clearance, 0.0);
+}
+
 std::string paper_path() { return std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml"; }
 
 TEST(SafetyFilter, InertWhereNothingBindsBitForBit) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "lcform/core/moving_world.hpp"
 #include "lcform/core/occupancy_map.hpp"
 
 namespace lcform::planners {
@@ -49,6 +50,7 @@ GeneratorSpecs PotentialFieldGenerator::specs() const {
   s.uses_leader_pose = false;  // the reference never looks at the leader's measured pose
   s.reactive = true;
   s.needs_target = true;
+  s.observes_moving = true;  // moving obstacles and other teams' robots repel where they are (see the header)
   return s;
 }
 
@@ -68,6 +70,12 @@ SetupResult PotentialFieldGenerator::setup(const PlanningProblem& problem) {
                     problem.world->obstacles.begin() +
                         static_cast<std::ptrdiff_t>(problem.world->map ? problem.world->map_first_obstacle
                                                                        : problem.world->obstacles.size()));
+  start_point_.clear();
+  for (const Obstacle& o : obstacles_) start_point_.push_back(obstacle_reference_point(o));
+  offset_.assign(obstacles_.size(), Vec2{});
+  moved_.assign(obstacles_.size(), 0);
+  others_.clear();
+  others_.reserve(problem.max_moving);
   map_ = problem.world->map;
   map_obstacle_ = map_ != nullptr ? static_cast<int>(problem.world->map_first_obstacle) : -1;
   formation_radius_ = problem.formation_radius;
@@ -116,8 +124,19 @@ Vec2 PotentialFieldGenerator::gradient(Vec2 p, int* dominant) const {
   };
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     const Obstacle& o = obstacles_[i];
-    repel(static_cast<int>(i), [&o](Vec2 q) { return surface_distance(o, q); });
+    if (moved_[i]) {
+      const Vec2 offset = offset_[i];
+      repel(static_cast<int>(i), [&o, offset](Vec2 q) { return surface_distance(o, q - offset); });
+    } else {
+      repel(static_cast<int>(i), [&o](Vec2 q) { return surface_distance(o, q); });
+    }
   }
+  // Other teams' robots: discs, named as no obstacle (Reference::obstacle keeps the obstacles' dominant one).
+  const int dominant_obstacle = best;
+  const double dominant_magnitude = best_magnitude;
+  for (const Circle& c : others_) repel(-1, [&c](Vec2 q) { return norm(q - c.center) - c.radius; });
+  best = dominant_obstacle;
+  best_magnitude = dominant_magnitude;
   if (map_ != nullptr) repel(map_obstacle_, [this](Vec2 q) { return map_->distance(q); });
   if (dominant != nullptr) *dominant = best;
   return g;
@@ -151,8 +170,27 @@ void PotentialFieldGenerator::advance(double /*t*/, double dt) {
   update_reference(dt);
 }
 
+void PotentialFieldGenerator::observe(double /*t*/, std::span<const MovingObstacle> moving) {
+  if (!ready_) return;
+  others_.clear();  // keeps its capacity
+  for (const MovingObstacle& m : moving) {
+    if (m.obstacle >= 0 && static_cast<std::size_t>(m.obstacle) < obstacles_.size()) {
+      const auto i = static_cast<std::size_t>(m.obstacle);
+      offset_[i] = m.position - start_point_[i];
+      moved_[i] = 1;
+    } else if (m.robot >= 0 && others_.size() < others_.capacity()) {
+      others_.push_back(Circle{m.position, m.radius});
+    }
+  }
+  update_reference(dt_);  // the next step's turn and speed from the world as it is now
+}
+
 void PotentialFieldGenerator::clear() {
   obstacles_.clear();
+  start_point_.clear();
+  offset_.clear();
+  moved_.clear();
+  others_.clear();
   map_.reset();
   map_obstacle_ = -1;
   formation_radius_ = 0.0;

@@ -37,6 +37,14 @@
 // seconds is below stuck_progress (at a minimum P jitters about one point).
 // Mode `to_target` while no obstacle is within rho0, else `trajectory` with
 // Reference::obstacle the obstacle of the largest repulsive gradient.
+//
+// Moving obstacles and other teams' robots (docs/equations.md section 13.2;
+// GeneratorSpecs::observes_moving): at every step the field is evaluated on
+// what the sensors give of them then. A moving obstacle's shape is moved by
+// its sensed displacement (rho_i = surface_distance(obstacle_i, P - D_i)), and
+// another team's robot repels as a disc of its footprint, with the same U_rep.
+// Their velocities are not used: the field reacts to where they are, it
+// does not predict where they will be.
 #pragma once
 
 #include <memory>
@@ -71,6 +79,7 @@ class PotentialFieldGenerator final : public ReferenceGenerator {
   GeneratorSpecs specs() const override;
   SetupResult setup(const PlanningProblem& problem) override;
   Reference reference(double t, const Pose& leader) override;
+  void observe(double t, std::span<const MovingObstacle> moving) override;
   void advance(double t, double dt) override;
   void clear() override;
 
@@ -90,6 +99,10 @@ class PotentialFieldGenerator final : public ReferenceGenerator {
 
   Options options_;
   std::vector<Obstacle> obstacles_;  // copy of World::obstacles, without a map's boxes
+  std::vector<Vec2> start_point_;    // per obstacle: its reference point at t = 0 [m]
+  std::vector<Vec2> offset_;         // per obstacle: its sensed displacement since t = 0 [m] (zero: static)
+  std::vector<char> moved_;          // per obstacle: whether observe() has moved it
+  std::vector<Circle> others_;       // other teams' robots as observed (capacity max_moving, sized in setup)
   std::shared_ptr<const OccupancyMap> map_;  // World::map, shared
   int map_obstacle_ = -1;              // the map's first box, reported as the dominant obstacle
   double formation_radius_ = 0.0;    // [m]
