@@ -13,6 +13,7 @@ add_executable(lcform_bench
   bench_map.cpp
   bench_validate.cpp
   bench_plugin.cpp
+  bench_moving.cpp
   scale_scenarios.cpp)
 target_link_libraries(lcform_bench PRIVATE lcform_experiments benchmark::benchmark lcform_stb lcform_warnings)
 target_compile_definitions(lcform_bench PRIVATE LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
