@@ -81,6 +81,26 @@ def read_run(run_dir):
         raise InputError("%s: %s" % (os.path.join(run_dir, "summary.json"), exc))
     traj = read_columns(os.path.join(run_dir, "trajectory.csv"), ["t", "robot", "x", "y", "theta"], {"robot"})
     leader = read_columns(os.path.join(run_dir, "leader.csv"), ["t", "x_r", "y_r", "mode", "obstacle"], {"mode"})
+    # Several teams: one reference per team (rows of every team at each step);
+    # the clock and the active circle follow the first team.
+    try:
+        team = read_columns(os.path.join(run_dir, "leader.csv"), ["team"], {"team"})["team"]
+    except InputError:
+        team = np.array(["team1"] * len(leader["t"]), dtype=str)
+    team_names = list(dict.fromkeys(team.tolist()))
+    refs = []
+    for name in team_names:
+        rows = np.nonzero(team == name)[0]
+        refs.append({"t": leader["t"][rows], "x": leader["x_r"][rows], "y": leader["y_r"][rows],
+                     "mode": leader["mode"][rows], "active": leader["obstacle"][rows].astype(int)})
+    # Moving obstacles (obstacles.csv): the reference point of each at every recorded frame.
+    moving = {}
+    path = os.path.join(run_dir, "obstacles.csv")
+    if os.path.isfile(path):
+        obs = read_columns(path, ["t", "obstacle", "x", "y"], {"obstacle"})
+        for name in dict.fromkeys(obs["obstacle"].tolist()):
+            rows = np.nonzero(obs["obstacle"] == name)[0]
+            moving[name] = {"t": obs["t"][rows], "x": obs["x"][rows], "y": obs["y"][rows]}
     robots = [r["name"] for r in summary.get("robots", [])]
     if not robots or len(traj["t"]) == 0:
         raise InputError("%s: no robots or no trajectory rows" % run_dir)
@@ -97,18 +117,20 @@ def read_run(run_dir):
         "x": traj["x"].reshape(shape),
         "y": traj["y"].reshape(shape),
         "theta": traj["theta"].reshape(shape),
-        "ref_t": leader["t"],
-        "ref_x": leader["x_r"],
-        "ref_y": leader["y_r"],
-        "mode": leader["mode"],
-        "active": leader["obstacle"].astype(int),
+        "refs": refs,
+        "ref_t": refs[0]["t"],
+        "ref_x": refs[0]["x"],
+        "ref_y": refs[0]["y"],
+        "mode": refs[0]["mode"],
+        "active": refs[0]["active"],
+        "moving": moving,
     }
 
 
 def extent(run):
     world = run["summary"].get("world", {})
-    xs = [run["x"].min(), run["x"].max(), run["ref_x"].min(), run["ref_x"].max()]
-    ys = [run["y"].min(), run["y"].max(), run["ref_y"].min(), run["ref_y"].max()]
+    xs = [run["x"].min(), run["x"].max()] + [v for r in run["refs"] for v in (r["x"].min(), r["x"].max())]
+    ys = [run["y"].min(), run["y"].max()] + [v for r in run["refs"] for v in (r["y"].min(), r["y"].max())]
     for o in world.get("obstacles", []):
         c, r = o["center"], o["radius"]
         xs += [c[0] - r, c[0] + r]
@@ -160,8 +182,20 @@ def animate(run, out, fps, gif):
     ax.grid(True, lw=0.4, alpha=0.5)
     ax.set_title("%s: %s" % (summary.get("scenario", {}).get("name", "?"),
                              summary.get("outcome", {}).get("status", "?")), fontsize=10)
-    # Static: obstacles, every avoidance circle (thin), the target.
+    # Static: obstacles, every avoidance circle (thin), the target. A moving
+    # obstacle is drawn each frame where obstacles.csv has it, its path dotted.
+    moving_obstacles = []
     for o in world.get("obstacles", []):
+        track = run["moving"].get(o["name"]) if o.get("motion") else None
+        if track is not None and len(track["t"]):
+            ax.plot(track["x"], track["y"], ":", color="0.45", lw=0.8, zorder=1)
+            if o.get("points"):
+                patch = Polygon(o["points"], closed=True, facecolor="0.4", edgecolor="0.2", zorder=2, animated=True)
+            else:
+                patch = Circle(o["center"], o["radius"], facecolor="0.4", edgecolor="0.2", zorder=2, animated=True)
+            ax.add_patch(patch)
+            moving_obstacles.append((o, track, patch))
+            continue
         if o.get("points"):
             ax.add_patch(Polygon(o["points"], closed=True, facecolor="0.55", edgecolor="0.3", zorder=1))
         else:
@@ -177,8 +211,8 @@ def animate(run, out, fps, gif):
     # Moving artists, drawn over the cached background each frame.
     trails = [ax.plot([], [], color=colours[i % len(colours)], lw=2.0 if i == 0 else 1.1, zorder=3,
                       animated=True)[0] for i in range(n)]
-    ref_trail = ax.plot([], [], "k--", lw=0.9, zorder=3, animated=True)[0]
-    ref_point = ax.plot([], [], "o", color="k", ms=4, zorder=6, animated=True)[0]
+    ref_trails = [ax.plot([], [], "k--", lw=0.9, zorder=3, animated=True)[0] for _ in run["refs"]]
+    ref_points = [ax.plot([], [], "o", color="k", ms=4, zorder=6, animated=True)[0] for _ in run["refs"]]
     bodies = [Circle((0, 0), run["radius"][i], facecolor=colours[i % len(colours)], edgecolor="k", lw=0.6,
                      alpha=0.75, zorder=5, animated=True) for i in range(n)]
     for b in bodies:
@@ -190,11 +224,14 @@ def animate(run, out, fps, gif):
         ax.add_patch(a)
     clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, ha="left", va="top", fontsize=10, zorder=7,
                     bbox=dict(facecolor="white", alpha=0.8, lw=0), animated=True)
-    moving = trails + [ref_trail, ref_point] + bodies + headings + active + [clock]
+    moving = (trails + ref_trails + ref_points + [m[2] for m in moving_obstacles] + bodies + headings + active +
+              [clock])
     # Legend once, in the static picture.
     ax.plot([], [], "k--", lw=0.9, label="reference")
     ax.plot([], [], ls="--", color="0.6", lw=0.7, label="avoidance circles $r_v$")
     ax.plot([], [], color="crimson", lw=1.6, label="active $r_v$")
+    if moving_obstacles:
+        ax.plot([], [], ":", color="0.45", lw=0.8, label="moving obstacles' paths")
     for i, name in enumerate(run["robots"]):
         ax.plot([], [], color=colours[i % len(colours)], lw=2, label=name)
     ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
@@ -207,6 +244,8 @@ def animate(run, out, fps, gif):
     times = np.arange(t[0], t[-1] + 1e-9, 1.0 / fps)
     frame_of = np.clip(np.searchsorted(t, times), 0, len(t) - 1)
     ref_of = np.clip(np.searchsorted(run["ref_t"], times), 0, len(run["ref_t"]) - 1)
+    refs_of = [np.clip(np.searchsorted(r["t"], times), 0, len(r["t"]) - 1) for r in run["refs"]]
+    tracks_of = [np.clip(np.searchsorted(tr["t"], times), 0, len(tr["t"]) - 1) for _, tr, _ in moving_obstacles]
     # Trails are thinned to at most ~4 points per video frame, whatever the step.
     stride = max(1, int(len(t) / max(1, len(times)) / 4))
 
@@ -223,8 +262,17 @@ def animate(run, out, fps, gif):
                 r = run["radius"][i]
                 headings[i].set_data([x, x + 1.8 * r * math.cos(th)], [y, y + 1.8 * r * math.sin(th)])
             kr = int(ref_of[f])
-            ref_trail.set_data(run["ref_x"][:kr + 1:stride], run["ref_y"][:kr + 1:stride])
-            ref_point.set_data([run["ref_x"][kr]], [run["ref_y"][kr]])
+            for r, trail, point, of in zip(run["refs"], ref_trails, ref_points, refs_of):
+                j = int(of[f])
+                trail.set_data(r["x"][:j + 1:stride], r["y"][:j + 1:stride])
+                point.set_data([r["x"][j]], [r["y"][j]])
+            for (o, tr, patch), of in zip(moving_obstacles, tracks_of):
+                j = int(of[f])
+                dx, dy = tr["x"][j] - tr["x"][0], tr["y"][j] - tr["y"][0]
+                if o.get("points"):
+                    patch.set_xy([(px + dx, py + dy) for px, py in o["points"]])
+                else:
+                    patch.center = (o["center"][0] + dx, o["center"][1] + dy)
             act = run["active"][kr]
             act_name = names[act] if 0 <= act < len(names) else None
             for c, a in zip(circles, active):

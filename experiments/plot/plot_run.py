@@ -198,7 +198,7 @@ def read_summary(path):
                 "avoidance_radius (number or null)" % i)
         obstacles.append({"name": str(o.get("name", "obstacle %d" % i)),
                           "center": c, "radius": rad, "avoidance_radius": rv,
-                          "points": points})
+                          "points": points, "moving": o.get("motion") is not None})
 
     # world.map (a ROS map_server map): its cells as map.png beside summary.json;
     # obstacles from first_obstacle on are its boxes (the image shows them).
@@ -408,11 +408,31 @@ def fig_paths(traj, leader, form, summary, out_dir, written):
         ax.plot([tx], [ty], marker="*", ms=14, color="darkgoldenrod",
                 mec="k", mew=0.5, ls="none", zorder=6, label="target")
 
-    # reference path
+    # moving obstacles (obstacles.csv): the path of each, and where it ended
+    for k, o in enumerate(o for o in summary["obstacles"] if o.get("moving")):
+        track = summary.get("tracks", {}).get(o["name"])
+        if track is None or len(track["x"]) == 0:
+            continue
+        s = sub(len(track["x"]))
+        ax.plot(track["x"][s], track["y"][s], ":", color="0.35", lw=1.0, zorder=2,
+                label="moving obstacle's path (start filled, end outlined)" if k == 0 else None)
+        dx, dy = track["x"][-1] - track["x"][0], track["y"][-1] - track["y"][0]
+        style = dict(fill=False, edgecolor="0.3", linestyle="--", lw=1.0, zorder=2)
+        if o.get("points"):
+            ax.add_patch(Polygon([(px + dx, py + dy) for px, py in o["points"]], closed=True, **style))
+        else:
+            ax.add_patch(Circle((o["center"][0] + dx, o["center"][1] + dy), o["radius"], **style))
+
+    # reference path (one per team)
     if leader["_n"] > 0:
-        s = sub(leader["_n"])
-        ax.plot(leader["x_r"][s], leader["y_r"][s], "k--", lw=1.0, zorder=3,
-                label="reference $(x_r, y_r)$")
+        teams = leader.get("team")
+        keys = list(dict.fromkeys(teams.tolist())) if teams is not None else [None]
+        for j, key in enumerate(keys):
+            rows = np.arange(leader["_n"]) if key is None else np.nonzero(teams == key)[0]
+            s = sub(len(rows))
+            ax.plot(leader["x_r"][rows][s], leader["y_r"][rows][s], "k--", lw=1.0, zorder=3,
+                    label="reference $(x_r, y_r)$" + (" (per team)" if len(keys) > 1 else "")
+                    if j == 0 else None)
 
     # robot paths and start poses
     for n in names:
@@ -729,6 +749,20 @@ def main(argv=None):
             pass
         leader = read_csv(os.path.join(run_dir, "leader.csv"), LEADER_COLS,
                           {"mode"})
+        # team is optional (runs before teams lack it); with several teams
+        # the tracking figure shows the first team's leader.
+        try:
+            leader["team"] = read_csv(os.path.join(run_dir, "leader.csv"),
+                                      ["team"], {"team"})["team"]
+        except InputError:
+            pass
+        # moving obstacles' paths (obstacles.csv, only with moving obstacles)
+        summary["tracks"] = {}
+        obstacles_csv = os.path.join(run_dir, "obstacles.csv")
+        if os.path.isfile(obstacles_csv):
+            obs = read_csv(obstacles_csv, ["t", "obstacle", "x", "y"], {"obstacle"})
+            for name, rows in split_by(obs["obstacle"]).items():
+                summary["tracks"][name] = {"x": obs["x"][rows], "y": obs["y"][rows]}
         form = read_csv(os.path.join(run_dir, "formation.csv"), FORM_COLS,
                         {"follower", "leader", "kind"})
         bad_kind = sorted(set(form["kind"]) - {"l", "psi"})
@@ -753,7 +787,12 @@ def main(argv=None):
 
     written = []
     fig_paths(traj, leader, form, summary, out_dir, written)
-    fig_tracking(leader, out_dir, written)
+    first_team = leader
+    if "team" in leader and leader["_n"] > 0:
+        rows = np.nonzero(leader["team"] == leader["team"][0])[0]
+        first_team = {k: (v[rows] if isinstance(v, np.ndarray) else v) for k, v in leader.items()}
+        first_team["_n"] = len(rows)
+    fig_tracking(first_team, out_dir, written)
     fig_distances(form, out_dir, written)
     fig_bearing(form, out_dir, written)
     fig_speeds(traj, summary, out_dir, written)
