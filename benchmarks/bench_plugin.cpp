@@ -18,8 +18,10 @@ namespace {
 /// The paper scenario with every law replaced by its plugin copy.
 Scenario with_plugin_copies(Scenario s) {
   experiments::load_plugin(LCFORM_BENCH_COPY_PLUGIN);
-  s.tracking.type += "_copy";
-  for (FollowerConfig& f : s.followers) f.law.type += "_copy";
+  for (TeamConfig& team : s.teams) {
+    team.tracking.type += "_copy";
+    for (FollowerConfig& f : team.followers) f.law.type += "_copy";
+  }
   return s;
 }
 

@@ -281,6 +281,7 @@ int list_command(std::ostream& out) {
   print_registry(out, "Tracking controllers (leader.tracking)", r.trackers);
   print_registry(out, "Formation laws (formation.followers[i].law)", r.formations);
   print_registry(out, "Faults in the loop (faults.<name>)", r.faults);
+  print_registry(out, "Safety filters (robot_defaults.safety_filter, robots[i].safety_filter)", r.filters);
   out << "Formation presets (formation.preset):\n";
   for (const auto& [name, preset] : r.formation_presets) {
     out << "  " << name << " (" << preset.num_robots << " robots): " << preset.description

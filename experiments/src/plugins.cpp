@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 // Every kind of strategy must be merged below: a new member of
 // StrategyRegistry changes its size and stops the build here until it is.
 static_assert(sizeof(StrategyRegistry) == sizeof(ReferenceRegistry) + sizeof(TrackerRegistry) + sizeof(FormationRegistry) +
-                                              sizeof(FaultRegistry) + sizeof(std::map<std::string, FormationPreset>) +
-                                              sizeof(std::string),
+                                              sizeof(FaultRegistry) + sizeof(SafetyFilterRegistry) +
+                                              sizeof(std::map<std::string, FormationPreset>) + sizeof(std::string),
               "a new kind of strategy in StrategyRegistry: add it to merge_plugin() and plugins_used_by()");
 
 namespace {
@@ -85,6 +85,7 @@ std::vector<std::string> merge_plugin(StrategyRegistry& into, const StrategyRegi
   find_clashes(into.trackers.entries(), from.trackers.entries(), "tracking controller", &clashes);
   find_clashes(into.formations.entries(), from.formations.entries(), "formation law", &clashes);
   find_clashes(into.faults.entries(), from.faults.entries(), "fault model", &clashes);
+  find_clashes(into.filters.entries(), from.filters.entries(), "safety filter", &clashes);
   find_clashes(into.formation_presets, from.formation_presets, "formation preset", &clashes);
   // The dropout fallback is one law for the whole program: a plugin may name
   // one only where lcform has none.
@@ -102,6 +103,7 @@ std::vector<std::string> merge_plugin(StrategyRegistry& into, const StrategyRegi
   move_entries(into.trackers, from.trackers, "tracking controller", origin, &names);
   move_entries(into.formations, from.formations, "formation law", origin, &names);
   move_entries(into.faults, from.faults, "fault model", origin, &names);
+  move_entries(into.filters, from.filters, "safety filter", origin, &names);
   move_entries(into.formation_presets, from.formation_presets, "formation preset", origin, &names);
   if (into.dropout_fallback.empty() && !from.dropout_fallback.empty()) into.dropout_fallback = from.dropout_fallback;
   return names;
@@ -192,10 +194,14 @@ std::vector<std::string> plugins_used_by(const Scenario& scenario, const Strateg
       if (u == entry->origin) return;
     used.push_back(entry->origin);
   };
-  note(registry.references.find(scenario.reference.type));
-  note(registry.trackers.find(scenario.tracking.type));
-  for (const FollowerConfig& f : scenario.followers) note(registry.formations.find(f.law.type));
+  for (const TeamConfig& team : scenario.teams) {
+    note(registry.references.find(team.reference.type));
+    note(registry.trackers.find(team.tracking.type));
+    for (const FollowerConfig& f : team.followers) note(registry.formations.find(f.law.type));
+  }
   for (const StrategyConfig& f : scenario.faults) note(registry.faults.find(f.type));
+  for (const RobotSpec& r : scenario.robots)
+    if (!r.safety_filter.type.empty()) note(registry.filters.find(r.safety_filter.type));
   return used;
 }
 
