@@ -195,7 +195,7 @@ TEST(CompareSuite, MethodParamsFileAppliesBeforeSet) {
   ASSERT_TRUE(world.valid);
   const Scenario tuned = episode_scenario(s, 0, world, 1, strategies(), "tuned", false);
   const Scenario plain = episode_scenario(s, 1, world, 1, strategies(), "plain", false);
-  EXPECT_EQ(std::get<double>(tuned.tracking.params.at("k1")), 3.5);
-  EXPECT_EQ(std::get<double>(tuned.tracking.params.at("k2")), 41.0);  // set: after params:
-  EXPECT_EQ(std::get<double>(plain.tracking.params.at("k1")), 2.0);
+  EXPECT_EQ(std::get<double>(tuned.teams[0].tracking.params.at("k1")), 3.5);
+  EXPECT_EQ(std::get<double>(tuned.teams[0].tracking.params.at("k2")), 41.0);  // set: after params:
+  EXPECT_EQ(std::get<double>(plain.teams[0].tracking.params.at("k1")), 2.0);
 }
