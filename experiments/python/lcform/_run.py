@@ -105,6 +105,10 @@ class Run:
         return list(self._handle.robot_names())
 
     @functools.cached_property
+    def team_names(self):
+        return list(self._handle.team_names())
+
+    @functools.cached_property
     def summary(self):
         return json.loads(self._handle.summary_json())
 
@@ -112,12 +116,14 @@ class Run:
     def trajectory(self):
         columns = self._handle.trajectory()
         _named(columns, "robot", self.robot_names)
+        _named(columns, "team", self.team_names)
         return columns
 
     @functools.cached_property
     def leader(self):
         columns = self._handle.leader()
         _named(columns, "mode", _lcform.mode_names())
+        _named(columns, "team", self.team_names)
         return columns
 
     @functools.cached_property
@@ -126,6 +132,7 @@ class Run:
         _named(columns, "follower", self.robot_names)
         _named(columns, "leader", self.robot_names)
         _named(columns, "kind", _lcform.kind_names())
+        _named(columns, "team", self.team_names)
         return columns
 
     def to_pandas(self):

@@ -107,6 +107,11 @@ py::dict trajectory(const RunHandle& h) {
   double* clearance_obstacle = new_column<double>(d, "clearance_obstacle", n);
   double* clearance_robot = new_column<double>(d, "clearance_robot", n);
   std::int8_t* in_collision = new_column<std::int8_t>(d, "in_collision", n);
+  std::int32_t* team = new_column<std::int32_t>(d, "team", n);  // index into team_names
+  double* v_filtered = new_column<double>(d, "v_filtered", n);
+  double* omega_filtered = new_column<double>(d, "omega_filtered", n);
+  std::int8_t* filter = new_column<std::int8_t>(d, "filter", n);
+  const Scenario& sc = h.run->simulator->scenario();
   std::size_t i = 0;
   for (const RobotRow& row : rows) {
     const RobotFrame& r = row.frame;
@@ -126,6 +131,10 @@ py::dict trajectory(const RunHandle& h) {
     clearance_obstacle[i] = r.safety.obstacle_clearance;
     clearance_robot[i] = r.safety.robot_clearance;
     in_collision[i] = r.safety.in_collision ? 1 : 0;
+    team[i] = sc.team_of(row.robot);
+    v_filtered[i] = r.filtered.v;
+    omega_filtered[i] = r.filtered.omega;
+    filter[i] = (r.filter_flags & kFilterInfeasible) ? 2 : (r.filter_flags & kFilterActed) ? 1 : 0;  // as trajectory.csv
     ++i;
   }
   return d;
@@ -145,6 +154,7 @@ py::dict leader(const RunHandle& h) {
   d["e3"] = column<double>(rows, [](const LeaderRow& r) { return r.frame.error.e3; });
   d["mode"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return static_cast<int>(r.frame.reference.mode); });
   d["obstacle"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return r.frame.reference.obstacle; });
+  d["team"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return r.team; });
   return d;
 }
 
@@ -161,7 +171,15 @@ py::dict formation(const RunHandle& h) {
   d["kind"] = column<std::int32_t>(rows, [&](const ConstraintRow& r) { return static_cast<int>(label(r).kind); });
   d["value"] = column<double>(rows, [](const ConstraintRow& r) { return r.sample.value; });
   d["setpoint"] = column<double>(rows, [](const ConstraintRow& r) { return r.sample.setpoint; });
+  const Scenario& sc = h.run->simulator->scenario();
+  d["team"] = column<std::int32_t>(rows, [&](const ConstraintRow& r) { return sc.team_of(label(r).follower); });
   return d;
+}
+
+py::list team_names(const RunHandle& h) {
+  py::list out;
+  for (const TeamConfig& t : h.run->simulator->scenario().teams) out.append(t.name);
+  return out;
 }
 
 py::list robot_names(const RunHandle& h) {
@@ -227,6 +245,7 @@ void bind_run(py::module_& m) {
       .def("leader", &leader)
       .def("formation", &formation)
       .def("robot_names", &robot_names)
+      .def("team_names", &team_names)
       .def("summary_json", [](const RunHandle& h) { return experiments::summary_json(*h.run); })
       .def("brief_report", [](const RunHandle& h) { return h.run->summary.brief_report(h.run->simulator->scenario()); })
       .def_property_readonly("resolved_yaml", [](const RunHandle& h) { return h.run->resolved_yaml; })
