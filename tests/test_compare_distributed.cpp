@@ -273,6 +273,15 @@ TEST(CompareDistributed, MergeRefusesForeignDuplicatedAndMissingShardsNamingThem
     json = std::regex_replace(json, std::regex("\"version\": \"[^\"]*\""), "\"version\": \"0.0.1 (0123456789ab)\"");
     std::ofstream(fs::path(old_version) / "shard.json") << json;
   }
+  // Shard 2 run with another build of a plugin: its file hash in shard.json differs.
+  const std::string other_plugin = (dir / "other-plugin").string();
+  fs::copy(s2, other_plugin, fs::copy_options::recursive);
+  {
+    std::string json = read_text(fs::path(other_plugin) / "shard.json");
+    json = std::regex_replace(json, std::regex("\"plugins\": \\[\\]"),
+                              "\"plugins\": [{\"path\": \"/x/libp.so\", \"file_hash\": \"0123456789abcdef\"}]");
+    std::ofstream(fs::path(other_plugin) / "shard.json") << json;
+  }
   const std::string copy = (dir / "shard1-copy").string();
   fs::copy(s1, copy, fs::copy_options::recursive);
   const fs::path out = dir / "merged";
@@ -283,6 +292,7 @@ TEST(CompareDistributed, MergeRefusesForeignDuplicatedAndMissingShardsNamingThem
   const std::vector<Case> cases = {
       {{s1, other}, {other, "another suite", "hash"}},
       {{s1, old_version}, {old_version, "was written by lcform 0.0.1 (0123456789ab)"}},
+      {{s1, other_plugin}, {other_plugin, "ran with other plugins"}},
       {{s1, copy, s2}, {copy, s1, "duplicate"}},
       {{s1}, {"shard 2/2", "is missing"}},
       {{s2}, {"shard 1/2", "is missing"}},

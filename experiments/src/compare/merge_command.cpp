@@ -55,6 +55,9 @@ std::vector<std::string> check_shards(const std::vector<ShardInfo>& shards) {
     else if (s.shard.count != first.shard.count)
       problems.push_back(name + " is one of " + std::to_string(s.shard.count) + " shards, '" + first.dir.string() +
                          "' one of " + std::to_string(first.shard.count));
+    if (s.plugin_hashes != first.plugin_hashes)
+      problems.push_back(name + " ran with other plugins than '" + first.dir.string() +
+                         "' (their files' hashes differ): run every shard with the same plugin builds");
     if (const auto it = seen.find(s.shard.index); it != seen.end())
       problems.push_back(name + " is a duplicate: '" + it->second + "' is shard " + s.shard.text() + " too");
     else

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "lcform/experiments/output_folder.hpp"
+#include "lcform/experiments/plugins.hpp"
 #include "suite_json.hpp"
 
 namespace lcform::experiments::detail {
@@ -36,6 +37,7 @@ void write_shard_files(const fs::path& folder, const Suite& suite, const SuitePl
       {"suite_name", suite.name},
       {"suite_hash", suite_hash(suite)},
       {"input_files_digest", input_files_digest(suite)},
+      {"plugins", plugins_json()},
       {"shard", shard.index},
       {"shards", shard.count},
       {"slice", "the family seeds g (numbered from 0, family by family in the suite's order) with g mod " +
@@ -71,6 +73,8 @@ ShardInfo read_shard_info(const fs::path& dir) {
     info.episodes = j.at("episodes").get<std::size_t>();
     info.suite = j.at("suite");
     info.files_digest = j.at("input_files_digest").get<std::string>();
+    if (const auto p = j.find("plugins"); p != j.end())
+      for (const json& plugin : *p) info.plugin_hashes.push_back(plugin.at("file_hash").get<std::string>());
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("has a shard.json that is not lcform's (") + e.what() + ")");
   }

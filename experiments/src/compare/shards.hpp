@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "lcform/experiments/compare.hpp"
 #include "plan.hpp"
@@ -25,6 +26,9 @@ struct ShardInfo {
   std::size_t episodes = 0;
   nlohmann::json suite;       // suite_to_json
   std::string files_digest;   // input_files_digest
+  /// The file hashes of the plugins the shard's process had loaded, in load
+  /// order (their paths may differ from host to host; their bytes may not).
+  std::vector<std::string> plugin_hashes;
 };
 
 /// Writes results.csv, formation_errors.csv, paths/ and shard.json into `folder`.
