@@ -56,7 +56,8 @@ def test_paper_run_has_the_clis_trajectory_hash(paper_run):
 def test_arrays_are_the_run_as_full_doubles(paper_run):
     tr = paper_run.trajectory
     assert list(tr) == ["t", "robot", "x", "y", "theta", "v_cmd", "omega_cmd", "v", "omega", "v_left", "v_right",
-                        "singular", "limited", "clearance_obstacle", "clearance_robot", "in_collision"]
+                        "singular", "limited", "clearance_obstacle", "clearance_robot", "in_collision", "team",
+                        "v_filtered", "omega_filtered", "filter"]
     assert tr["x"].dtype == np.float64 and tr["robot"].dtype.kind == "U"
     assert len(tr["t"]) == 3 * len(paper_run.leader["t"]) == 3 * 3102  # 3101 steps and the last frame
     assert list(tr["robot"][:3]) == ["r1", "r2", "r3"]
