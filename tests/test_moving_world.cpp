@@ -157,6 +157,37 @@ TEST(MovingWorld, PotentialFieldReactsToAnObstacleThatMovesIntoItsWay) {
 
 std::string paper_path() { return std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml"; }
 
+// A file with one `teams:` entry is written back as a single formation: its
+// team's target and arrival radius become the world's, and the resolved file
+// reloads to the same run (found by the scenario loader's fuzzer).
+TEST(MovingWorld, OneTeamWritesBackWithItsTarget) {
+  const std::string text = R"(name: one_team
+simulation: {dt: 0.01, duration: 30}
+world:
+  obstacles: []
+leader:
+  reference: {type: limit_cycle, r_v: 0.8}
+  tracking: {type: kanayama}
+teams:
+  - name: east
+    target: [4.0, 0.0]
+    arrival_radius: 0.07
+    robots:
+      - {name: a, pose: [0, 0, 0]}
+)";
+  const Scenario sc = load_scenario_text(text, "one_team.yaml", experiments::strategies());
+  const std::string resolved = write_scenario_yaml(sc);
+  const Scenario again = load_scenario_text(resolved, "one_team.resolved.yaml", experiments::strategies());
+  ASSERT_EQ(again.teams.size(), 1u);
+  ASSERT_TRUE(again.teams[0].target.has_value()) << resolved;
+  EXPECT_EQ(again.teams[0].target->x, 4.0);
+  EXPECT_EQ(again.teams[0].target->y, 0.0);
+  EXPECT_EQ(again.teams[0].arrival_radius, 0.07);
+  EXPECT_EQ(write_scenario_yaml(again), resolved);
+  EXPECT_EQ(experiments::simulate(sc, experiments::strategies()).trajectory_hash,
+            experiments::simulate(again, experiments::strategies()).trajectory_hash);
+}
+
 TEST(SafetyFilter, InertWhereNothingBindsBitForBit) {
   // The paper's run with the CBF filter on every robot: the formation passes
   // the obstacle with more than the filter's safety distance, no barrier

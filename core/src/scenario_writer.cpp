@@ -159,15 +159,21 @@ std::string write_scenario_yaml(const Scenario& sc) {
   out << YAML::EndMap;
 
   out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
-  if (sc.teams.size() <= 1) {  // with several teams each gives its own
+  // With several teams each gives its own target. One team is written as a
+  // single formation: its target (a file with one `teams:` entry keeps it
+  // there, not in world.target) becomes the world's.
+  const bool one_team = sc.teams.size() == 1;
+  const std::optional<Vec2> target = one_team && sc.teams[0].target ? sc.teams[0].target : sc.world.target;
+  if (sc.teams.size() <= 1) {
     out << YAML::Key << "target" << YAML::Value;
-    if (sc.world.target) {
-      out << YAML::Flow << YAML::BeginSeq << sc.world.target->x << sc.world.target->y << YAML::EndSeq;
+    if (target) {
+      out << YAML::Flow << YAML::BeginSeq << target->x << target->y << YAML::EndSeq;
     } else {
       out << YAML::Null;
     }
   }
-  out << YAML::Key << "arrival_radius" << YAML::Value << sc.world.arrival_radius;
+  out << YAML::Key << "arrival_radius" << YAML::Value
+      << (one_team && sc.teams[0].target ? sc.teams[0].arrival_radius : sc.world.arrival_radius);
   if (sc.world.map) out << YAML::Key << "map" << YAML::Value << sc.world.map->yaml_path;  // absolute: reruns from anywhere
   out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (std::size_t i = 0; i < sc.world.obstacles.size(); ++i) {
