@@ -7,17 +7,13 @@
 #include <limits>
 
 #include "lcform/core/moving_world.hpp"
+#include "overloaded.hpp"
 
 namespace lcform {
 
 namespace {
 
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
+using detail::Overloaded;
 
 double heading_of(Vec2 v) { return (v.x == 0.0 && v.y == 0.0) ? 0.0 : std::atan2(v.y, v.x); }
 

@@ -1,6 +1,7 @@
 #include "lcform/core/world.hpp"
 
 #include "lcform/core/surface_distance.hpp"
+#include "overloaded.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +10,7 @@
 namespace lcform {
 
 namespace {
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
+using detail::Overloaded;
 }  // namespace
 
 std::vector<Vec2> box_corners(const Box& box) {
