@@ -17,6 +17,13 @@ suite=${2:-$root/experiments/suites/baselines.yaml}
 shift $(( $# > 2 ? 2 : $# ))
 repeat=${REPEAT:-3}
 mpirun_flags=(--oversubscribe -np 2)
+# One host: Open MPI's shared-memory transport only. Left to itself, MPI_Init
+# probes every network transport it was built with (about 0.3 s a run here,
+# `--seeds 1`: 0.45 s against 0.24 s), a fixed cost that a 5-second suite
+# cannot amortise and that says nothing about the distribution of the
+# episodes. Set OMPI_MCA_pml / OMPI_MCA_btl yourself to measure another
+# configuration (on several hosts: btl self,vader,tcp or the fabric's).
+export OMPI_MCA_pml=${OMPI_MCA_pml:-ob1} OMPI_MCA_btl=${OMPI_MCA_btl:-self,vader}
 [ "$(id -u)" -eq 0 ] && mpirun_flags+=(--allow-run-as-root)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -29,7 +36,7 @@ measure() {
   read -r wall share user sys < "$tmp/time"
   echo "$wall $share $(python3 -c "print(round($user + $sys, 2))")"
 }
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores)"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores); MPI: OMPI_MCA_pml=$OMPI_MCA_pml OMPI_MCA_btl=$OMPI_MCA_btl"
 best1=inf best2=inf bestm=inf
 for ((r = 1; r <= repeat; ++r)); do
   read -r t1 c1 u1 < <(measure "$build/lcform" compare "$suite" --jobs 1 --no-plots -q --out "$tmp/jobs1" "$@")
