@@ -428,5 +428,48 @@ TEST(TuningSimulator, ReducedBlocksHaveTheCostGradientAndGaussNewtonMatrixOfTheF
   }
 }
 
+// An evaluator keeps its runs' buffers from one evaluation to the next
+// (set_evaluator.cpp, Buffers): nothing of an earlier evaluation may reach a
+// later one. The same points in another order, with and without derivatives
+// and reduction, on one evaluator give bit-for-bit what a fresh copy gives
+// for each point on its own.
+TEST(TuningSimulator, ReusedBuffersChangeNoEvaluation) {
+  TuningProblem problem = problem_of(wedge_tuning_text(2));
+  std::vector<double> x0, x1;
+  for (const TunedParameter& p : problem.parameters) {
+    x0.push_back(p.initial);
+    x1.push_back(p.initial * 1.1);
+  }
+  struct Call {
+    const std::vector<double>* x;
+    bool jacobians, reduce;
+  };
+  const std::vector<Call> calls = {{&x0, true, true}, {&x1, false, false}, {&x1, true, false},
+                                   {&x0, false, false}, {&x1, true, true}, {&x0, true, true}};
+  const SetEvaluator& reused = *problem.train;
+  SetEvaluation into;  // evaluate_into, as the backends call it: its vectors are reused too
+  for (std::size_t c = 0; c < calls.size(); ++c) {
+    SCOPED_TRACE("call " + std::to_string(c));
+    const Call& call = calls[c];
+    const SetEvaluator fresh(reused);
+    const SetEvaluation want = fresh.evaluate(call.x->data(), call.jacobians, false, call.reduce);
+    reused.evaluate_into(into, call.x->data(), call.jacobians, false, call.reduce);
+    const SetEvaluation* got = &into;
+    EXPECT_EQ(got->cost, want.cost);
+    EXPECT_EQ(got->terms, want.terms);
+    EXPECT_EQ(got->raw_terms, want.raw_terms);
+    EXPECT_EQ(got->scenario_cost, want.scenario_cost);
+    EXPECT_EQ(got->constraint_cost, want.constraint_cost);
+    EXPECT_EQ(got->residuals, want.residuals);
+    EXPECT_EQ(got->jacobians, want.jacobians);
+    EXPECT_EQ(got->reduced_residuals, want.reduced_residuals);
+    EXPECT_EQ(got->reduced_jacobians, want.reduced_jacobians);
+    EXPECT_EQ(got->min_clearance, want.min_clearance);
+    EXPECT_EQ(got->mean_time_to_target, want.mean_time_to_target);
+    EXPECT_EQ(call.jacobians && !call.reduce, !into.jacobians.empty());
+    EXPECT_EQ(call.jacobians && call.reduce, !into.reduced_residuals.empty());
+  }
+}
+
 }  // namespace
 }  // namespace lcform::tuning

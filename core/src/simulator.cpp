@@ -840,10 +840,11 @@ void BasicSimulator<T>::integrate() {
 template <class T>
 RunStatus BasicSimulator<T>::run(std::span<BasicStepObserver<T>* const> observers) {
   using Clock = std::chrono::steady_clock;
+  const bool clocked = time_steps_ || stop_poll_ || deadline_ != Clock::time_point::max();
   while (status_ == RunStatus::running) {
-    const auto t0 = Clock::now();
+    const auto t0 = clocked ? Clock::now() : Clock::time_point{};
     compute_controls();
-    const auto t1 = Clock::now();
+    const auto t1 = clocked ? Clock::now() : Clock::time_point{};
     conclude_step();
     bool stop_requested = false;
     if (stop_poll_ && t1 >= next_stop_poll_ && status_ == RunStatus::running) {
@@ -865,11 +866,11 @@ RunStatus BasicSimulator<T>::run(std::span<BasicStepObserver<T>* const> observer
     for (BasicStepObserver<T>* o : observers) o->on_step(*this, frame_);
     double seconds = std::chrono::duration<double>(t1 - t0).count();
     if (status_ == RunStatus::running) {
-      const auto t2 = Clock::now();
+      const auto t2 = time_steps_ ? Clock::now() : Clock::time_point{};
       integrate();
-      seconds += std::chrono::duration<double>(Clock::now() - t2).count();
+      if (time_steps_) seconds += std::chrono::duration<double>(Clock::now() - t2).count();
     }
-    timing_.add(seconds);
+    if (time_steps_) timing_.add(seconds);
     between_steps();  // not real-time, so not in the step's timing
   }
   return status_;

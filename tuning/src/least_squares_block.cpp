@@ -2,24 +2,27 @@
 #include "least_squares_block.hpp"
 
 #include <Eigen/Householder>
-#include <Eigen/QR>
 
 #include <cmath>
 
 namespace lcform::tuning {
 
 void reduce_block(const std::vector<double>& r, const std::vector<double>& jacobian, int n,
-                  std::vector<double>* reduced_r, std::vector<double>* reduced_jacobian) {
+                  std::vector<double>* reduced_r, std::vector<double>* reduced_jacobian, BlockReduction* work) {
+  BlockReduction local;
+  BlockReduction& w = work != nullptr ? *work : local;
   const Eigen::Index m = static_cast<Eigen::Index>(r.size());
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Eigen::Map<const RowMajor>(jacobian.data(), m, n));
-  const Eigen::VectorXd q = qr.householderQ().transpose() * Eigen::Map<const Eigen::VectorXd>(r.data(), m);
+  w.qr.compute(Eigen::Map<const RowMajor>(jacobian.data(), m, n));
+  w.q = Eigen::Map<const Eigen::VectorXd>(r.data(), m);
+  w.q.applyOnTheLeft(w.qr.householderQ().transpose());
+  const Eigen::VectorXd& q = w.q;
   const auto un = static_cast<std::size_t>(n);
   reduced_r->assign(un + 1, 0.0);
   reduced_jacobian->assign((un + 1) * un, 0.0);
   for (int k = 0; k < n; ++k) {
     (*reduced_r)[static_cast<std::size_t>(k)] = q[k];
-    for (int c = k; c < n; ++c) (*reduced_jacobian)[static_cast<std::size_t>(k) * un + static_cast<std::size_t>(c)] = qr.matrixQR()(k, c);
+    for (int c = k; c < n; ++c) (*reduced_jacobian)[static_cast<std::size_t>(k) * un + static_cast<std::size_t>(c)] = w.qr.matrixQR()(k, c);
   }
   // What no step can remove: the part of r orthogonal to J's columns.
   (*reduced_r)[un] = q.tail(m - n).norm();

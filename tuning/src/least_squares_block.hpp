@@ -16,6 +16,9 @@
 // linear algebra costs O(n^2) per scenario.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/QR>
+
 #include <vector>
 
 namespace lcform::tuning {
@@ -23,10 +26,20 @@ namespace lcform::tuning {
 /// Whether a block of m residuals in n parameters is reduced (it has more rows than its reduction).
 inline bool reducible(int m, int n) { return m > n + 1; }
 
+/// What a reduction works in (the factorisation and Q^T r, each m long): kept
+/// by the caller from one evaluation to the next, a block of the same size
+/// reuses its memory instead of faulting in megabytes of fresh pages.
+struct BlockReduction {
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+  Eigen::VectorXd q;
+};
+
 /// r (m values) and its Jacobian (m x n, row-major) -> r' (n + 1 values) and
 /// J' ((n + 1) x n, row-major), as above. Non-finite input gives non-finite output.
+/// `work`: where to factorise (a local one when null).
 void reduce_block(const std::vector<double>& r, const std::vector<double>& jacobian, int n,
-                  std::vector<double>* reduced_r, std::vector<double>* reduced_jacobian);
+                  std::vector<double>* reduced_r, std::vector<double>* reduced_jacobian,
+                  BlockReduction* work = nullptr);
 
 /// The block's cost without its Jacobian: r' = [|r|, 0, ..., 0] (n + 1 values).
 void reduce_residuals(const std::vector<double>& r, int n, std::vector<double>* reduced_r);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <thread>
 
 #include "lcform/collision/collision_world.hpp"
@@ -34,9 +35,31 @@ StrategyConfig& config_of(Scenario& s, const StrategySlot& slot) {
 
 }  // namespace
 
+/// What the runs of one member write into: the Jacobian's columns of each
+/// run after the double one, each Jet run's residuals, the full Jacobian
+/// and the reduction's factorisation. Kept from one evaluation to the next
+/// (capacity only: every run overwrites what it uses), because a training
+/// scenario's buffers are megabytes and fresh ones cost page faults: about
+/// a tenth of a tuning run's CPU time (perf) before they were kept.
+struct SetEvaluator::Buffers {
+  struct Member {
+    std::vector<std::vector<double>> columns;        // per run after the first: m x (its parameters), row-major
+    std::vector<std::vector<Jet>> jet_residuals;     // per Jet run: m
+    std::vector<double> jacobian;                    // m x n, row-major (when the caller does not keep it)
+    BlockReduction reduction;
+  };
+  std::vector<Member> members;
+};
+
 SetEvaluator::SetEvaluator(const StrategyRegistry& registry, std::vector<MemberModel> members,
                            const std::vector<TunedParameter>& parameters, const BackendOptions& options)
     : registry_(registry), members_(std::move(members)), parameters_(parameters), options_(options) {}
+
+SetEvaluator::SetEvaluator(const SetEvaluator& other)
+    : registry_(other.registry_), members_(other.members_), parameters_(other.parameters_), options_(other.options_),
+      weights_(other.weights_), scales_(other.scales_) {}
+
+SetEvaluator::~SetEvaluator() = default;
 
 void SetEvaluator::set_scales(const CostWeights& weights, const std::array<double, kNumCostTerms>& scales) {
   weights_ = weights;
@@ -72,6 +95,7 @@ Scenario SetEvaluator::scenario_at(const MemberModel& mm, const double* x) const
 bool SetEvaluator::residuals_at(const MemberModel& mm, const Scenario& s, double* r, MemberOutcome* outcome,
                                 bool report) const {
   Simulator sim(s, registry_);
+  sim.set_step_timing(false);  // the tuner reports no step times
   CostObserver<double> cost(mm.cost, s, r);
   std::vector<StepObserver*> observers = {&cost};
   std::unique_ptr<collision::CollisionWorld> world;
@@ -112,7 +136,7 @@ struct SetEvaluator::MemberRuns {
   std::vector<double>* residuals = nullptr;
   MemberOutcome* outcome = nullptr;
   bool ok = false;                      // the double run finished with finite residuals
-  std::vector<std::vector<double>> columns;  // per run after the first: m x (its parameters), row-major
+  Buffers::Member* buffers = nullptr;   // where the runs write (their columns) and finish() works
   std::atomic<int> remaining{0};        // runs not ended yet (the last one to end finishes the member)
 };
 
@@ -128,7 +152,8 @@ void SetEvaluator::plan_runs(MemberRuns& runs, std::size_t i, bool jacobian, std
       (mm.bindings[static_cast<std::size_t>(p)].automatic ? runs.automatic : runs.numeric).push_back(p);
   runs.jet_runs = static_cast<int>((runs.automatic.size() + kJetSize - 1) / kJetSize);
   runs.count = 1 + runs.jet_runs + static_cast<int>(runs.numeric.size());
-  runs.columns.assign(static_cast<std::size_t>(runs.count - 1), {});
+  runs.buffers->columns.resize(static_cast<std::size_t>(runs.count - 1));
+  runs.buffers->jet_residuals.resize(static_cast<std::size_t>(runs.jet_runs));
   runs.remaining = runs.count;
 }
 
@@ -145,7 +170,7 @@ void SetEvaluator::run(MemberRuns& runs, int k, const double* x, bool report) co
     }
     return;
   }
-  std::vector<double>& out = runs.columns[static_cast<std::size_t>(k - 1)];
+  std::vector<double>& out = runs.buffers->columns[static_cast<std::size_t>(k - 1)];
   if (k <= runs.jet_runs) {
     // Exact derivatives: these parameters' options run on Jets.
     const std::size_t first = static_cast<std::size_t>(k - 1) * kJetSize;
@@ -162,8 +187,10 @@ void SetEvaluator::run(MemberRuns& runs, int k, const double* x, bool report) co
       for (const auto& [slot, name] : mm.bindings[static_cast<std::size_t>(p)].options)
         seeds[slot].push_back({name, Jet(x[p], static_cast<int>(c - first))});
     }
-    std::vector<Jet> rj(um, Jet(0.0));
+    std::vector<Jet>& rj = runs.buffers->jet_residuals[static_cast<std::size_t>(k - 1)];
+    rj.assign(um, Jet(0.0));
     BasicSimulator<Jet> sim(s, registry_, seeds);
+    sim.set_step_timing(false);
     CostObserver<Jet> cost(mm.cost, s, rj.data());
     BasicStepObserver<Jet>* observers[] = {&cost};
     ++rollouts_;
@@ -207,12 +234,11 @@ void SetEvaluator::finish(MemberRuns& runs, std::vector<double>* jacobian, std::
     std::fill(runs.residuals->begin(), runs.residuals->end(), std::numeric_limits<double>::quiet_NaN());
   }
   if (!runs.jacobian) return;
-  std::vector<double> full;
-  std::vector<double>& j = jacobian != nullptr ? *jacobian : full;
+  std::vector<double>& j = jacobian != nullptr ? *jacobian : runs.buffers->jacobian;
   j.assign(um * un, 0.0);
   if (runs.ok) {
     for (int k = 1; k < runs.count; ++k) {
-      const std::vector<double>& col = runs.columns[static_cast<std::size_t>(k - 1)];
+      const std::vector<double>& col = runs.buffers->columns[static_cast<std::size_t>(k - 1)];
       std::vector<int> params;
       if (k <= runs.jet_runs) {
         const std::size_t first = static_cast<std::size_t>(k - 1) * kJetSize;
@@ -227,10 +253,9 @@ void SetEvaluator::finish(MemberRuns& runs, std::vector<double>* jacobian, std::
         for (std::size_t c = 0; c < width; ++c) j[row * un + static_cast<std::size_t>(params[c])] = col[row * width + c];
     }
   }
-  runs.columns.clear();
   if (reduced_residuals == nullptr) return;
   if (reducible(m, n)) {
-    reduce_block(*runs.residuals, j, n, reduced_residuals, reduced_jacobian);
+    reduce_block(*runs.residuals, j, n, reduced_residuals, reduced_jacobian, &runs.buffers->reduction);
     if (jacobian != nullptr) jacobian->clear();  // the reduced block replaces it
   } else {
     *reduced_residuals = *runs.residuals;
@@ -240,30 +265,80 @@ void SetEvaluator::finish(MemberRuns& runs, std::vector<double>* jacobian, std::
 
 void SetEvaluator::evaluate_member(std::size_t i, const double* x, std::vector<double>* residuals,
                                    std::vector<double>* jacobian, MemberOutcome* outcome, bool report) const {
+  // Its own buffers: this may run while nothing else of the evaluator does
+  // (Ceres' cost function when its cache misses) or beside another member's.
+  Buffers::Member buffers;
   MemberRuns runs;
+  runs.buffers = &buffers;
   plan_runs(runs, i, jacobian != nullptr, residuals, outcome);
   for (int k = 0; k < runs.count; ++k) run(runs, k, x, report);
   finish(runs, jacobian, nullptr, nullptr);
 }
 
+void SetEvaluator::member_sums(std::size_t i, const std::vector<double>& r, double* total,
+                               std::array<double, kNumCostTerms>* own, std::vector<double>* per_constraint) const {
+  const CostModel& m = members_[i].cost;
+  *total = 0.0;
+  *own = {};
+  per_constraint->clear();
+  for (const ResidualLayout::Block& b : m.layout.blocks) {
+    double sum = 0.0;
+    for (int k = b.offset; k < b.offset + b.count; ++k) sum += r[static_cast<std::size_t>(k)] * r[static_cast<std::size_t>(k)];
+    (*own)[static_cast<std::size_t>(b.term)] = sum;  // one block per term
+    *total += sum;
+    if (b.term == CostTerm::formation) {
+      per_constraint->assign(static_cast<std::size_t>(b.per_step), 0.0);
+      for (int k = 0; k < b.count; ++k)
+        (*per_constraint)[static_cast<std::size_t>(k % b.per_step)] +=
+            r[static_cast<std::size_t>(b.offset + k)] * r[static_cast<std::size_t>(b.offset + k)];
+    }
+  }
+}
+
 SetEvaluation SetEvaluator::evaluate(const double* x, bool jacobians, bool report, bool reduce) const {
   SetEvaluation e;
+  evaluate_into(e, x, jacobians, report, reduce);
+  return e;
+}
+
+void SetEvaluator::evaluate_into(SetEvaluation& e, const double* x, bool jacobians, bool report, bool reduce) const {
+  if (evaluating_.exchange(true)) throw std::logic_error("SetEvaluator::evaluate: called again while it runs (copy the evaluator)");
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag = false; }
+  } release{evaluating_};
   const std::size_t count = members_.size();
+  if (!buffers_) buffers_ = std::make_unique<Buffers>();
+  buffers_->members.resize(count);
+  // Every figure from scratch; the vectors keep their memory.
+  e.ok = true;
+  e.cost = e.raw_cost = 0.0;
+  e.terms = e.raw_terms = e.unweighted = {};
+  e.scenario_cost.assign(count, 0.0);
+  e.scenario_terms.assign(count, {});
+  e.constraint_cost.resize(count);
+  e.min_clearance = e.peak_wheel_speed = e.mean_time_to_target = 0.0;
   e.residuals.resize(count);
-  e.outcomes.resize(count);
+  e.outcomes.assign(count, MemberOutcome{});
   reduce = reduce && jacobians;
-  if (jacobians && !reduce) e.jacobians.resize(count);
-  if (reduce) {
-    e.reduced_residuals.resize(count);
-    e.reduced_jacobians.resize(count);
-  }
+  e.jacobians.resize(jacobians && !reduce ? count : 0);
+  e.reduced_residuals.resize(reduce ? count : 0);
+  e.reduced_jacobians.resize(reduce ? count : 0);
   // Every run of every member is one task: the longest first (Jet runs, then
-  // central differences, then double runs), so that the threads end together.
+  // central differences, then double runs; within each, the members with the
+  // longest horizons first), so that the threads end together.
   std::vector<MemberRuns> runs(count);
   std::vector<std::pair<std::size_t, int>> tasks;
-  for (std::size_t i = 0; i < count; ++i) plan_runs(runs[i], i, jacobians, &e.residuals[i], &e.outcomes[i]);
+  for (std::size_t i = 0; i < count; ++i) {
+    runs[i].buffers = &buffers_->members[i];
+    plan_runs(runs[i], i, jacobians, &e.residuals[i], &e.outcomes[i]);
+  }
+  std::vector<std::size_t> longest(count);
+  for (std::size_t i = 0; i < count; ++i) longest[i] = i;
+  std::stable_sort(longest.begin(), longest.end(),
+                   [&](std::size_t a, std::size_t b) { return members_[a].cost.steps > members_[b].cost.steps; });
   for (int kind = 0; kind < 3; ++kind)
-    for (std::size_t i = 0; i < count; ++i)
+    for (std::size_t i : longest)
       for (int k = 0; k < runs[i].count; ++k)
         if ((kind == 0 && k >= 1 && k <= runs[i].jet_runs) || (kind == 1 && k > runs[i].jet_runs) || (kind == 2 && k == 0))
           tasks.push_back({i, k});
@@ -276,34 +351,19 @@ SetEvaluation SetEvaluator::evaluate(const double* x, bool jacobians, bool repor
       --r.remaining;  // the exception ends the evaluation; nothing is finished
       throw;
     }
-    if (--r.remaining == 0)
+    if (--r.remaining == 0) {
+      // The member's last run: put its runs together and sum its terms here,
+      // on the evaluation's threads (each sum in a fixed order).
       finish(r, jacobians && !reduce ? &e.jacobians[i] : nullptr, reduce ? &e.reduced_residuals[i] : nullptr,
              reduce ? &e.reduced_jacobians[i] : nullptr);
+      member_sums(i, e.residuals[i], &e.scenario_cost[i], &e.scenario_terms[i], &e.constraint_cost[i]);
+    }
   });
   // Sums in scenario order, whatever thread computed what.
   e.min_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < count; ++i) {
-    const CostModel& m = members_[i].cost;
-    const std::vector<double>& r = e.residuals[i];
-    double total = 0.0;
-    std::array<double, kNumCostTerms> own{};
-    for (const ResidualLayout::Block& b : m.layout.blocks) {
-      double sum = 0.0;
-      for (int k = b.offset; k < b.offset + b.count; ++k) sum += r[static_cast<std::size_t>(k)] * r[static_cast<std::size_t>(k)];
-      e.terms[static_cast<std::size_t>(b.term)] += sum;
-      own[static_cast<std::size_t>(b.term)] = sum;
-      total += sum;
-      if (b.term == CostTerm::formation) {
-        std::vector<double> per(static_cast<std::size_t>(b.per_step), 0.0);
-        for (int k = 0; k < b.count; ++k)
-          per[static_cast<std::size_t>(k % b.per_step)] +=
-              r[static_cast<std::size_t>(b.offset + k)] * r[static_cast<std::size_t>(b.offset + k)];
-        e.constraint_cost.push_back(per);
-      }
-    }
-    if (e.constraint_cost.size() < i + 1) e.constraint_cost.resize(i + 1);
-    e.scenario_cost.push_back(total);
-    e.scenario_terms.push_back(own);
+    for (int t = 0; t < kNumCostTerms; ++t) e.terms[static_cast<std::size_t>(t)] += e.scenario_terms[i][static_cast<std::size_t>(t)];
+    const double total = e.scenario_cost[i];
     e.cost += total;
     e.ok = e.ok && std::isfinite(total);
     const RunFigures& f = e.outcomes[i].figures;
@@ -318,7 +378,6 @@ SetEvaluation SetEvaluator::evaluate(const double* x, bool jacobians, bool repor
     e.raw_cost += e.raw_terms[static_cast<std::size_t>(t)];
   }
   if (!e.ok) e.cost = std::numeric_limits<double>::infinity();
-  return e;
 }
 
 }  // namespace lcform::tuning

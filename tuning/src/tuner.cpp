@@ -86,7 +86,7 @@ const SetEvaluation& Objective::evaluate(const double* x, bool jacobians) {
   const std::size_t n = problem_.parameters.size();
   const bool same = last_x_.size() == n && std::memcmp(last_x_.data(), x, n * sizeof(double)) == 0;
   if (same && (last_has_jacobians_ || !jacobians)) return last_;
-  last_ = train_.evaluate(x, jacobians, false, /*reduce=*/problem_.spec.backend.type == "ceres");
+  train_.evaluate_into(last_, x, jacobians, false, /*reduce=*/problem_.spec.backend.type == "ceres");
   last_has_jacobians_ = jacobians;
   last_x_.assign(x, x + n);
   if (jacobians) ++result_.jacobian_evaluations;

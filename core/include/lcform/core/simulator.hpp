@@ -284,8 +284,13 @@ class BasicSimulator {
   const SetupResult& setup_result(std::size_t team = 0) const { return teams_[team].setup; }
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
   std::span<const Pose_<T>> poses() const { return poses_; }
-  /// The per-step compute time of run() (empty for other loops).
+  /// The per-step compute time of run() (empty for other loops, and when
+  /// set_step_timing(false)).
   const StepTiming& timing() const { return timing_; }
+  /// Whether run() times its steps (default on). The tuner turns it off: it
+  /// reports no step times, and four clock reads a step are about 3 % of a
+  /// tuning run (perf). A deadline or a stop poll reads the clock anyway.
+  void set_step_timing(bool on) { time_steps_ = on; }
   /// When the last team's leader first came within its arrival radius [s],
   /// once every team's has (a single team: its leader's arrival), also when
   /// a collision earlier in the run makes the status `collision`.
@@ -422,6 +427,7 @@ class BasicSimulator {
   Divergence divergence_;
   std::optional<double> first_collision_time_;
   StepTiming timing_;
+  bool time_steps_ = true;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool stopped_by_deadline_ = false;
   std::function<bool()> stop_poll_;

@@ -114,11 +114,10 @@ class SetEvaluator {
  public:
   SetEvaluator(const StrategyRegistry& registry, std::vector<MemberModel> members,
                const std::vector<TunedParameter>& parameters, const BackendOptions& options);
-  /// A copy with its own count of runs (for a start that runs beside others).
-  SetEvaluator(const SetEvaluator& other)
-      : registry_(other.registry_), members_(other.members_), parameters_(other.parameters_), options_(other.options_),
-        weights_(other.weights_), scales_(other.scales_) {}
+  /// A copy with its own count of runs and its own buffers (for a start that runs beside others).
+  SetEvaluator(const SetEvaluator& other);
   SetEvaluator& operator=(const SetEvaluator&) = delete;
+  ~SetEvaluator();
 
   /// Every scenario at x: every run of every scenario (the double run, each
   /// Jet run of up to kJetSize parameters, each central difference) is one
@@ -126,7 +125,12 @@ class SetEvaluator {
   /// result does not depend on the number of threads. `report`: also measure
   /// collisions (the FCL safety monitor) and trajectory hashes. `reduce`
   /// (with `jacobians`): give each scenario's reduced block instead of its Jacobian.
+  /// An evaluator keeps its runs' buffers (megabytes per scenario) from one
+  /// evaluation to the next, so one evaluator evaluates one point at a time:
+  /// a second call while one runs throws std::logic_error (copy it instead).
   SetEvaluation evaluate(const double* x, bool jacobians, bool report = false, bool reduce = false) const;
+  /// The same into `e`, whose vectors keep their memory (the backends' evaluation of every step).
+  void evaluate_into(SetEvaluation& e, const double* x, bool jacobians, bool report = false, bool reduce = false) const;
   /// One scenario, its runs one after the other (the Ceres cost function when its cache misses, benchmarks).
   void evaluate_member(std::size_t i, const double* x, std::vector<double>* residuals,
                        std::vector<double>* jacobian, MemberOutcome* outcome, bool report = false) const;
@@ -149,11 +153,15 @@ class SetEvaluator {
   Scenario scenario_at(const MemberModel& mm, const double* x) const;
   bool residuals_at(const MemberModel& mm, const Scenario& s, double* r, MemberOutcome* outcome, bool report) const;
   struct MemberRuns;  // the runs of one member's evaluation (set_evaluator.cpp)
+  struct Buffers;     // what the runs write into, kept between evaluations (set_evaluator.cpp)
   void plan_runs(MemberRuns& runs, std::size_t i, bool jacobian, std::vector<double>* residuals,
                  MemberOutcome* outcome) const;
   void run(MemberRuns& runs, int k, const double* x, bool report) const;
   void finish(MemberRuns& runs, std::vector<double>* jacobian, std::vector<double>* reduced_residuals,
               std::vector<double>* reduced_jacobian) const;
+  /// Member i's cost from its residuals r: the total, per term, per formation constraint.
+  void member_sums(std::size_t i, const std::vector<double>& r, double* total, std::array<double, kNumCostTerms>* own,
+                   std::vector<double>* per_constraint) const;
 
   const StrategyRegistry& registry_;
   std::vector<MemberModel> members_;
@@ -162,6 +170,8 @@ class SetEvaluator {
   CostWeights weights_;
   std::array<double, kNumCostTerms> scales_{1, 1, 1, 1, 1, 1, 1};
   mutable std::atomic<std::int64_t> rollouts_{0};
+  mutable std::unique_ptr<Buffers> buffers_;
+  mutable std::atomic<bool> evaluating_{false};
 };
 
 /// The tuned parameters and both sets' evaluators, from a tuning spec.
