@@ -13,8 +13,8 @@ class PythonSeparationBearing(lcform.FormationController):
 
     options = {
         "l": lcform.Option(0.2, "m", "distance set-point, leader centre to follower head", min=0.0, min_open=True,
-                           tunable=True),
-        "psi_deg": lcform.Option(180.0, "deg", "bearing set-point", min=-360.0, max=360.0),
+                           tunable=True, roles="distance_setpoint"),
+        "psi_deg": lcform.Option(180.0, "deg", "bearing set-point", min=-360.0, max=360.0, roles="bearing_setpoint"),
         "k_l": lcform.Option(2.0, "1/s", "decay rate of the distance error", min=0.0, min_open=True, tunable=True),
         "k_psi": lcform.Option(2.0, "1/s", "decay rate of the bearing error", min=0.0, min_open=True, tunable=True),
     }
@@ -48,6 +48,16 @@ class PythonSeparationBearing(lcform.FormationController):
         v = (c0 * cg - sg * c1) / det
         d_omega = (cg * c1 - c0 * -sg) / det
         return v, d_omega / d, ((l, self.l_d), (psi, lcform.wrap_angle(self.psi_d)))
+
+    def set_setpoint(self, index, value):
+        # a formation schedule's transition (as separation_bearing: l_d, then psi_d [rad])
+        if index == 0:
+            self.l_d = value
+        elif index == 1:
+            self.psi_d = value
+        else:
+            return False
+        return True
 
     def place_on_setpoints(self, leaders, theta, mirror):
 

@@ -273,3 +273,71 @@ def test_a_python_generator_sees_the_world(paper):
     assert problem["target"] is None and problem["dt"] == 0.01 and problem["leader_start"] == (0.0, 0.0, 0.0)
     assert problem["obstacles"] == [{"name": "obstacle", "type": "circle", "center": (3.0, -0.3), "radius": 0.3,
                                      "bounding_circle": (3.0, -0.3, 0.3)}]
+
+
+# --- Formation laws beyond l and psi: consensus (pose-only, cycles), schedules ---
+
+from consensus_law import PythonConsensus  # noqa: E402
+
+
+def _register(name, cls):
+    if name not in lcform.strategies()["formation"]:
+        lcform.register(name, cls)
+
+
+def test_a_python_consensus_law_gives_the_built_in_run_bit_for_bit(repo):
+    """consensus.yaml's four followers form a graph with cycles: the Python law
+    declares that it needs only its neighbours' poses (and reads the team
+    leader), so the same graph loads, and its dx, dy constraints are the
+    built-in law's, step for step."""
+    _register("py_consensus", PythonConsensus)
+    scenario = repo / "experiments" / "scenarios" / "consensus.yaml"
+    built_in = lcform.run(scenario)
+    assert built_in.status == "reached"
+    python = lcform.run(scenario, set={f"formation.followers[{r}].law.type": "py_consensus"
+                                       for r in ("r2", "r3", "r4", "r5")})
+    assert python.status == "reached"
+    assert python.trajectory_hash == built_in.trajectory_hash
+    assert set(python.formation["kind"]) == {"dx", "dy"}
+    assert (python.formation["value"] == built_in.formation["value"]).all()
+    assert (python.formation["setpoint"] == built_in.formation["setpoint"]).all()
+
+
+class CommandsNeeded(PythonConsensus):
+    needs_leader_commands = True  # as an l-psi law: its leaders must be computed before it
+
+
+def test_a_cycle_among_python_laws_that_need_commands_is_refused(repo):
+    _register("py_consensus_commands", CommandsNeeded)
+    with pytest.raises(lcform.ScenarioError) as e:
+        lcform.run(repo / "experiments" / "scenarios" / "consensus.yaml",
+                   set={f"formation.followers[{r}].law.type": "py_consensus_commands"
+                        for r in ("r2", "r3", "r4", "r5")})
+    assert "cycle" in str(e.value)
+
+
+def test_a_schedule_moves_a_python_laws_setpoints_as_a_built_in_ones(tmp_path, graph):
+    """Options with set-point roles and set_setpoint: a formation schedule's
+    transition drives the Python l-psi law exactly as the built-in one."""
+    scenario = tmp_path / "scheduled.yaml"
+    scenario.write_text(graph.read_text() + "formation_schedule:\n"
+                        "  - {at: 5.0, setpoints: {r2: {l: 0.25, psi_deg: 240}}}\n")
+    built_in = lcform.run(scenario)
+    python = lcform.run(scenario, set={"formation.followers[r2].law.type": "py_lpsi"})
+    assert built_in.status == python.status == "reached"
+    assert python.trajectory_hash == built_in.trajectory_hash
+    f = python.formation
+    r2_l = f["setpoint"][(f["follower"] == "r2") & (f["kind"] == "l")]
+    assert r2_l[0] == 0.2 and abs(r2_l[-1] - 0.25) < 1e-15 and len(set(r2_l)) > 100  # it moved, step by step
+    assert (python.formation["setpoint"] == built_in.formation["setpoint"]).all()
+
+
+def test_a_role_that_does_not_exist_is_refused():
+    class BadRole(lcform.FormationController):
+        options = {"l": lcform.Option(0.2, "m", roles="distance_set_point")}
+
+        def command(self, pose, leaders):
+            return 0.0, 0.0, [(0.0, 0.0), (0.0, 0.0)]
+
+    with pytest.raises(ValueError, match="role 'distance_set_point'"):
+        lcform.register("py_bad_role", BadRole)

@@ -16,12 +16,19 @@ class Option:
 
     The kind follows the default: a float is ``real`` (``tunable=True``: the
     tuner may vary it), an int ``integer``, a bool ``boolean``, a str ``text``
-    (with ``choices``, one of them), a list of floats ``real_list``.
+    (with ``choices``, one of them), a list of floats ``real_list``, a list
+    of [x, y] pairs ``point_list`` (for example a consensus law's offsets).
     ``min``/``max`` bound a number (None: unbounded; ``min_open``: must be > min).
+    ``roles``: what the option means to lcform's core, as a built-in law's
+    options declare it: ``distance_setpoint`` (l_d [m]) and
+    ``bearing_setpoint`` (psi_d, unit ``deg`` or rad) mark a formation law's
+    set-points in constraint order (a formation schedule moves them through
+    ``set_setpoint``); ``decay_rate``, ``distance_gain``, ``bearing_gain``
+    mark gains (the k dt <= 1 check). A unit ``deg`` is pi / 180 rad.
     """
 
     def __init__(self, default, unit="", description="", min=None, max=None, min_open=False, max_open=False,
-                 choices=(), tunable=False, kind=None):
+                 choices=(), tunable=False, kind=None, roles=()):
         self.default = default
         self.unit = unit
         self.description = description
@@ -32,6 +39,7 @@ class Option:
         self.choices = list(choices)
         self.tunable = tunable
         self.kind = kind or self._kind_of(default)
+        self.roles = [roles] if isinstance(roles, str) else list(roles)
 
     @staticmethod
     def _kind_of(default):
@@ -44,6 +52,8 @@ class Option:
         if isinstance(default, str):
             return "text"
         if isinstance(default, (list, tuple)):
+            if default and all(isinstance(p, (list, tuple)) for p in default):
+                return "point_list"
             return "real_list"
         raise TypeError(f"an option's default must be a float, int, bool, str or list of floats, got {default!r}")
 
@@ -51,11 +61,13 @@ class Option:
         default = self.default
         if self.kind == "real_list":
             default = [float(x) for x in default]
+        elif self.kind == "point_list":
+            default = [[float(x), float(y)] for x, y in default]
         return {"name": name, "kind": self.kind, "default": default, "unit": self.unit,
                 "description": self.description, "min": self.min, "max": self.max,
                 "min_open": bool(self.min_open), "max_open": bool(self.max_open),
                 "choices": self.choices, "tunable": bool(self.tunable),
-                "list_size": len(default) if self.kind == "real_list" else 0}
+                "list_size": len(default) if self.kind == "real_list" else 0, "roles": self.roles}
 
 
 class Strategy:
@@ -117,16 +129,31 @@ class FormationController(Strategy):
 
     ``leaders``: how many leaders it keeps constraints to (the scenario's
     ``leaders:`` list, in order); ``constraints``: a sequence of (kind,
-    leader slot) with kind ``l`` (distance [m]) or ``psi`` (bearing [rad]).
-    ``setup(head_offset)`` gives d [m] before the run. ``command(pose,
-    leaders)`` returns (v, omega, [(value, setpoint), ...][, singular]) with
-    one sample per constraint (psi wrapped to (-pi, pi]). Optionally
-    ``place_on_setpoints(leader_poses, theta, mirror)`` returns the pose
-    (x, y, theta) that meets every set-point (for ``pose: setpoints``), or None.
+    leader slot) with kind ``l`` (distance [m]), ``psi`` (bearing [rad]), or
+    ``dx``, ``dy`` (a displacement's components in the law's frame [m], as
+    the consensus law reports them). ``setup(head_offset)`` gives d [m]
+    before the run. ``command(pose, leaders)`` returns (v, omega, [(value,
+    setpoint), ...][, singular]) with one sample per constraint (psi wrapped
+    to (-pi, pi]). Optionally ``place_on_setpoints(leader_poses, theta,
+    mirror)`` returns the pose (x, y, theta) that meets every set-point (for
+    ``pose: setpoints``), or None; and ``set_setpoint(index, value)`` takes
+    constraint ``index``'s new set-point (formation schedules) and returns
+    True, or False if it cannot change.
+
+    What the law needs of the step (the C++ laws' FormationSpecs):
+    ``needs_leader_commands`` (default True): it reads its leaders' applied
+    commands of this step (v, omega in each leader's state), so its leaders
+    are computed before it and it may be part of no cycle; False: it reads
+    only their poses (v, omega are then 0) and its leaders (neighbours) may
+    form cycles with it, as the built-in ``consensus`` law does.
+    ``reads_team_leader`` (default False): ``leaders`` holds one more entry
+    after its leaders, the team leader's state of this step.
     """
 
     leaders = 1
     constraints = (("l", 0), ("psi", 0))
+    needs_leader_commands = True
+    reads_team_leader = False
 
     def setup(self, head_offset):
         self.head_offset = head_offset
@@ -136,6 +163,9 @@ class FormationController(Strategy):
 
     def place_on_setpoints(self, leaders, theta, mirror):
         return None
+
+    def set_setpoint(self, index, value):
+        return False
 
 
 _KINDS = ((ReferenceGenerator, "reference"), (TrackingController, "tracking"), (FormationController, "formation"))

@@ -212,14 +212,24 @@ class PythonFormation final : public FormationController {
     for (const py::handle& c : instance.attr("constraints").cast<py::sequence>()) {
       const py::tuple t = c.cast<py::tuple>();
       const std::string kind = t[0].cast<std::string>();
-      if (kind != "l" && kind != "psi") throw py::value_error("a constraint's kind is 'l' or 'psi', got '" + kind + "'");
+      const ConstraintKind k = kind == "l"    ? ConstraintKind::distance
+                               : kind == "psi" ? ConstraintKind::bearing
+                               : kind == "dx"  ? ConstraintKind::displacement_x
+                               : kind == "dy"  ? ConstraintKind::displacement_y
+                                               : throw py::value_error("a constraint's kind is 'l', 'psi', 'dx' or 'dy', got '" +
+                                                                       kind + "'");
       const int slot = t[1].cast<int>();
       if (slot < 0 || slot >= leaders_) throw py::value_error("a constraint's leader slot must be 0 .. leaders - 1");
-      constraints_.push_back({kind == "l" ? ConstraintKind::distance : ConstraintKind::bearing, slot});
+      constraints_.push_back({k, slot});
     }
+    specs_.needs_leader_commands = instance.attr("needs_leader_commands").cast<bool>();
+    specs_.reads_team_leader = instance.attr("reads_team_leader").cast<bool>();
     if (overrides(instance, base, "place_on_setpoints"))
       place_ = std::make_unique<PythonObject>(instance.attr("place_on_setpoints"));
+    if (overrides(instance, base, "set_setpoint"))
+      set_setpoint_ = std::make_unique<PythonObject>(instance.attr("set_setpoint"));
   }
+  FormationSpecs specs() const override { return specs_; }
   int num_leaders() const override { return leaders_; }
   int num_constraints() const override { return static_cast<int>(constraints_.size()); }
   ConstraintInfo constraint(int index) const override { return constraints_[static_cast<std::size_t>(index)]; }
@@ -252,6 +262,12 @@ class PythonFormation final : public FormationController {
     });
     return out;
   }
+  bool set_setpoint(int index, double value) override {
+    if (!set_setpoint_) return false;
+    bool taken = false;
+    guarded([&] { taken = (set_setpoint_->get())(index, value).cast<bool>(); });
+    return taken;
+  }
   std::optional<Pose> place_on_setpoints(std::span<const Pose> leaders, double theta, bool mirror) const override {
     if (!place_) return std::nullopt;
     std::optional<Pose> pose;
@@ -268,9 +284,10 @@ class PythonFormation final : public FormationController {
 
  private:
   PythonObject self_;
-  std::unique_ptr<PythonObject> command_, place_;
+  std::unique_ptr<PythonObject> command_, place_, set_setpoint_;
   int leaders_ = 1;
   std::vector<ConstraintInfo> constraints_;
+  FormationSpecs specs_;
 };
 
 /// The instance of the Python class for validated options; its constructor's

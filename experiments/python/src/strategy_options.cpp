@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "lcform/core/types.hpp"
 #include "lcform/experiments/strategies.hpp"
 
 namespace lcform::python {
@@ -21,7 +22,9 @@ ParamKind kind_of(const std::string& kind) {
   if (kind == "text") return ParamKind::text;
   if (kind == "real_list") return ParamKind::real_list;
   if (kind == "point") return ParamKind::point;
-  throw py::value_error("option kind '" + kind + "': expected real, integer, boolean, text, real_list or point");
+  if (kind == "point_list") return ParamKind::point_list;
+  throw py::value_error("option kind '" + kind +
+                        "': expected real, integer, boolean, text, real_list, point or point_list");
 }
 
 ParamValue value_from_python(ParamKind kind, const py::handle& v) {
@@ -35,6 +38,15 @@ ParamValue value_from_python(ParamKind kind, const py::handle& v) {
       const auto p = v.cast<std::vector<double>>();
       if (p.size() != 2) throw py::value_error("a point option's default must be [x, y]");
       return Vec2{p[0], p[1]};
+    }
+    case ParamKind::point_list: {
+      std::vector<Vec2> points;
+      for (const auto& p : v.cast<std::vector<std::vector<double>>>()) {
+        if (p.size() != 2) throw py::value_error("a point_list option's default must be [[x, y], ...]");
+        points.push_back(Vec2{p[0], p[1]});
+      }
+      if (points.empty()) throw py::value_error("a point_list option's default needs at least one [x, y]");
+      return points;
     }
     default: throw py::value_error("unsupported option kind");
   }
@@ -75,6 +87,19 @@ std::vector<ParamInfo> param_infos(const py::list& options) {
     p.choices = o["choices"].cast<std::vector<std::string>>();
     p.list_size = o["list_size"].cast<std::size_t>();
     p.default_value = value_from_python(p.kind, o["default"]);
+    // What the option means to core (formation schedules, the dropout
+    // fallback, the k dt check), as a built-in law declares it.
+    for (const std::string& role : o["roles"].cast<std::vector<std::string>>()) {
+      if (role == "decay_rate") p.roles |= kRoleDecayRate;
+      else if (role == "distance_setpoint") p.roles |= kRoleDistanceSetpoint;
+      else if (role == "bearing_setpoint") p.roles |= kRoleBearingSetpoint;
+      else if (role == "distance_gain") p.roles |= kRoleDistanceGain;
+      else if (role == "bearing_gain") p.roles |= kRoleBearingGain;
+      else
+        throw py::value_error("option '" + p.name + "': role '" + role +
+                              "': expected decay_rate, distance_setpoint, bearing_setpoint, distance_gain or bearing_gain");
+    }
+    if (p.unit == "deg") p.si_per_unit = kPi / 180.0;  // how core sets a value it measured (a bearing set-point)
     out.push_back(std::move(p));
   }
   return out;
@@ -88,8 +113,6 @@ py::dict options_dict(const std::vector<ParamInfo>& infos, const ParamValues& va
   }
   return d;
 }
-
-/// True when `cls` overrides `name` of its lcform base class (else the shell skips the call).
 
 namespace {
 
