@@ -25,6 +25,7 @@ add_library(lcform_core
   src/recorder.cpp
   src/trajectory_hash.cpp
   src/run_summary.cpp
+  src/string_stability.cpp
   src/scenario_family.cpp
   src/reachability.cpp
 )

@@ -221,6 +221,10 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_schedule_too_fast.yaml", S, "formation_schedule[0].l_rate_max", K::infeasible, nullptr, "cannot follow the transition"},
     {"scn_schedule_too_hard.yaml", S, "formation_schedule[0].l_accel_max", K::infeasible, nullptr, "accelerate"},
     {"scn_schedule_ll_no_triangle.yaml", S, "formation_schedule[0].setpoints.r3", K::infeasible, nullptr, "side of its leaders"},
+    // String stability (issue 17): the window's start.
+    {"scn_string_stability_from_negative.yaml", S, "simulation.string_stability_from", K::out_of_range, nullptr, ">= 0"},
+    {"scn_string_stability_from_beyond_duration.yaml", S, "simulation.string_stability_from", K::out_of_range, nullptr, "after the duration"},
+    {"scn_string_stability_from_text.yaml", S, "simulation.string_stability_from", K::wrong_type},
     {"scn_ompl_replan_period_neg.yaml", S, "leader.reference.replan_period", K::out_of_range},
     {"scn_ompl_replan_period_inf.yaml", S, "leader.reference.replan_period", K::out_of_range},
 };

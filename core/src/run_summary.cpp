@@ -14,7 +14,8 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       final_error_(simulator.constraint_labels().size()),
       setpoint_(simulator.constraint_labels().size(), 0.0),
       constraint_ended_(simulator.constraint_labels().size()),
-      fault_steps_(simulator.scenario().robots.size(), 0) {
+      fault_steps_(simulator.scenario().robots.size(), 0),
+      string_stability_(simulator) {
   position_.resize(simulator.num_teams());
   heading_.resize(simulator.num_teams());
   final_tracking_.resize(simulator.num_teams());
@@ -101,6 +102,7 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
     }
     if (settled) constraint_acc_[c].add(err);
   }
+  string_stability_.add(frame);
   if (simulator.has_faults()) {
     const auto& events = simulator.fallback_events();
     while (fallback_l_.size() < events.size()) {
@@ -210,6 +212,7 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   } else {
     s.faults.fault_steps.assign(robots_.size(), 0);
   }
+  s.string_stability = string_stability_.summary();
   return s;
 }
 
@@ -319,6 +322,19 @@ std::string RunSummary::brief_report(const Scenario& scenario) const {
                   scenario.robots[static_cast<std::size_t>(f.event.lost)].name.c_str(), f.event.time, f.event.l,
                   rad_to_deg(f.event.psi), scenario.robots[static_cast<std::size_t>(f.event.leader)].name.c_str());
     o << line << figure(f.max_l_error, 1e3) << " mm, " << figure(f.max_psi_error, rad_to_deg(1.0)) << " deg\n";
+  }
+  for (const StringStabilityTeam& t : string_stability) {
+    if (!t.chain_like || t.robots.size() < 2) continue;
+    auto ratio = [&](const RatioSummary& r) {
+      std::string text = "max " + figure(r.max);
+      if (r.max) text += " (" + scenario.robots[static_cast<std::size_t>(r.max_robot)].name + ")";
+      return text + ", geometric mean " + figure(r.geometric_mean);
+    };
+    o << "  string stability";
+    if (teams.size() > 1) o << " of team " << teams[static_cast<std::size_t>(t.team)].name;
+    std::snprintf(line, sizeof line, " (%s of %zu robots, from %.1f s): ", t.branched ? "tree" : "chain",
+                  t.robots.size(), t.from);
+    o << line << "yaw-rate ratio " << ratio(t.yaw_rate_ratio) << "; error ratio " << ratio(t.error_ratio) << "\n";
   }
   std::snprintf(line, sizeof line,
                 "  singular steps %lld, limited steps %lld; %lld steps in %.3f s wall (step %.2f us mean, %.2f us max)\n",

@@ -211,12 +211,18 @@ void Loader::read_simulation(const YAML::Node& node) {
   SimulationConfig& sim = sc_.simulation;
   if (!node) return;
   if (!r_.check_map(node, "simulation",
-                    {"dt", "duration", "integrator", "record_every", "settling_time", "stop_on_collision",
-                     "stop_at_target", "stuck_window", "stuck_progress"}))
+                    {"dt", "duration", "integrator", "record_every", "settling_time", "string_stability_from",
+                     "stop_on_collision", "stop_at_target", "stuck_window", "stuck_progress"}))
     return;
   r_.optional_number(node, "simulation", "dt", Range::positive(), &sim.dt);
   r_.optional_number(node, "simulation", "duration", Range::positive(), &sim.duration);
   r_.optional_number(node, "simulation", "settling_time", Range::non_negative(), &sim.settling_time);
+  // String stability's peaks (string_stability.hpp): from this time; absent: the settling time.
+  if (node["string_stability_from"]) {
+    double from = -1.0;
+    r_.optional_number(node, "simulation", "string_stability_from", Range::non_negative(), &from);
+    if (from >= 0.0) sim.string_stability_from = from;
+  }
   // Stuck check: 0 in either disables it.
   r_.optional_number(node, "simulation", "stuck_window", Range::non_negative(), &sim.stuck_window);
   r_.optional_number(node, "simulation", "stuck_progress", Range::non_negative(), &sim.stuck_progress);
@@ -248,6 +254,11 @@ void Loader::read_simulation(const YAML::Node& node) {
     r_.error("simulation.settling_time", ErrorKind::out_of_range,
              "the settling time " + num(sim.settling_time) + " s is longer than the duration " + num(sim.duration) +
                  " s: no error would ever be measured",
+             &node);
+  if (sim.string_stability_from && *sim.string_stability_from > sim.duration)
+    r_.error("simulation.string_stability_from", ErrorKind::out_of_range,
+             "string stability's peaks would start at " + num(*sim.string_stability_from) +
+                 " s, after the duration " + num(sim.duration) + " s: no peak would ever be measured",
              &node);
 }
 

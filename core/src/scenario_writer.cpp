@@ -181,6 +181,7 @@ std::string write_scenario_yaml(const Scenario& sc) {
   out << YAML::Key << "integrator" << YAML::Value << std::string(to_string(sc.simulation.integrator));
   out << YAML::Key << "record_every" << YAML::Value << sc.simulation.record_every;
   out << YAML::Key << "settling_time" << YAML::Value << sc.simulation.settling_time;
+  out << YAML::Key << "string_stability_from" << YAML::Value << sc.simulation.string_stability_start();
   out << YAML::Key << "stop_on_collision" << YAML::Value << sc.simulation.stop_on_collision;
   out << YAML::Key << "stop_at_target" << YAML::Value << sc.simulation.stop_at_target;
   out << YAML::Key << "stuck_window" << YAML::Value << sc.simulation.stuck_window;

@@ -302,6 +302,42 @@ std::string summary_json(const RunResult& run) {
     }
     j["formation_changes"] = changes;
   }
+  // string_stability: per team, the peaks and ratios along a chain-like graph
+  // (core/include/lcform/core/string_stability.hpp); a team that is not
+  // chain-like says why and has no figures.
+  j["string_stability"] = nlohmann::json::array();
+  for (const StringStabilityTeam& t : s.string_stability) {
+    auto ratios = [&](const RatioSummary& r) -> nlohmann::json {
+      if (!t.chain_like) return nullptr;
+      return {{"max", number(r.max)},
+              {"max_robot", robot_name(r.max_robot)},
+              {"links", r.links},
+              {"geometric_mean", number(r.geometric_mean)},
+              {"geometric_mean_links", r.geometric_mean_links}};
+    };
+    nlohmann::json robots = nlohmann::json::array();
+    for (const StringStabilityRobot& r : t.robots)
+      robots.push_back({{"robot", robot_name(r.robot)},
+                        {"predecessor", robot_name(r.predecessor)},
+                        {"depth", r.depth},
+                        {"error", r.predecessor < 0 ? "tracking_position" : "formation"},
+                        {"peak_error", number(r.peak_error)},
+                        {"peak_error_time", number(r.peak_error_time)},
+                        {"error_ratio", number(r.error_ratio)},
+                        {"peak_yaw_rate", number(r.peak_yaw_rate)},
+                        {"peak_yaw_rate_time", number(r.peak_yaw_rate_time)},
+                        {"yaw_rate_ratio", number(r.yaw_rate_ratio)},
+                        {"ended", number(r.ended)}});
+    j["string_stability"].push_back(
+        {{"team", sc.teams[static_cast<std::size_t>(t.team)].name},
+         {"chain_like", t.chain_like},
+         {"graph", t.chain_like ? nlohmann::json(t.branched ? "tree" : "chain") : nlohmann::json(nullptr)},
+         {"reason", t.chain_like ? nlohmann::json(nullptr) : nlohmann::json(t.reason)},
+         {"from", t.from},
+         {"robots", robots},
+         {"error_ratio", ratios(t.error_ratio)},
+         {"yaw_rate_ratio", ratios(t.yaw_rate_ratio)}});
+  }
   j["timing"] = {{"wall_time", s.wall_time},
                  {"mean_step_time", s.mean_step_time},
                  {"max_step_time", s.max_step_time},

@@ -20,6 +20,7 @@
 
 #include "lcform/core/fault_model.hpp"
 #include "lcform/core/simulator.hpp"
+#include "lcform/core/string_stability.hpp"
 
 namespace lcform {
 
@@ -131,6 +132,8 @@ struct RunSummary {
   double mean_step_time = 0.0;           // [s] phase 1 + phase 2 per step (the method's own cost)
   double max_step_time = 0.0;            // [s] the slowest step
   FaultMetrics faults;
+  /// Per team: peaks and ratios along a chain-like graph (string_stability.hpp).
+  std::vector<StringStabilityTeam> string_stability;
 
   /// A few lines for the terminal.
   std::string brief_report(const Scenario& scenario) const;
@@ -175,6 +178,7 @@ class MetricsObserver : public StepObserver {
   std::vector<std::optional<double>> constraint_ended_;
   std::vector<std::int64_t> fault_steps_;
   std::vector<Accumulator> fallback_l_, fallback_psi_;  // per fallback event
+  StringStabilityAccumulator string_stability_;
 };
 
 }  // namespace lcform

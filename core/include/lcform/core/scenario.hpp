@@ -55,6 +55,8 @@ struct SimulationConfig {
   Integrator integrator = Integrator::rk4;
   int record_every = 1;          // record every n-th step
   double settling_time = 2.0;    // [s] formation and tracking metrics are taken after this
+  /// [s] string stability's peaks are taken from this time (string_stability.hpp); absent: the settling time.
+  std::optional<double> string_stability_from;
   bool stop_on_collision = false;  // end the run at its first collision (else it goes on, marked)
   /// End the run when the leader reaches the target (else it runs its whole
   /// duration; the status is still `reached`, with the first arrival time).
@@ -64,6 +66,9 @@ struct SimulationConfig {
   /// stuck_progress [m] within the last stuck_window [s]. 0 in either disables it.
   double stuck_window = 10.0;
   double stuck_progress = 0.05;
+
+  /// When string stability's peaks start [s]: string_stability_from, else the settling time.
+  double string_stability_start() const { return string_stability_from.value_or(settling_time); }
 };
 
 struct Scenario {
