@@ -3,7 +3,7 @@
 // says), the run's paths figure drawn from the generator's own avoidance
 // circles, and the animation of the paper's run (lcform run --animate and
 // lcform animate, MP4 and GIF, its frame count from ffprobe), written all or
-// nothing.
+// nothing, and the README's string-stability figure from two chain runs.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -179,4 +179,33 @@ TEST(FigureFormats, AnimationOfThePapersRun) {
   EXPECT_EQ(read_text(gif), before);
   for (const auto& entry : fs::directory_iterator(r))
     EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos) << entry.path();
+}
+
+// The README's string-stability figure (experiments/plot/plot_string_stability.py):
+// drawn from the summary.json of two short chain runs, with a line per run
+// and nothing drawn for an absent figure.
+TEST(FigureFormats, StringStabilityFigureOfTwoChains) {
+  if (!have_tools()) GTEST_SKIP() << "needs the lcform program and Debian's python3-matplotlib";
+  const fs::path lpsi = fresh("figures-chain-lpsi");
+  const fs::path consensus = fresh("figures-chain-consensus");
+  // The l-psi chain without limits diverges at 0.11 s (invalid: exit 3).
+  ASSERT_EQ(run("run " + kSource + "/experiments/scenarios/chain_lpsi.yaml -q --no-plots "
+                "--set simulation.string_stability_from=0 --out " + lpsi.string(), lpsi.string() + ".log"),
+            3)
+      << read_text(lpsi.string() + ".log");
+  ASSERT_EQ(run("run " + kSource + "/experiments/scenarios/chain_consensus.yaml -q --no-plots "
+                "--set simulation.duration=3 --out " + consensus.string(), consensus.string() + ".log"),
+            0)
+      << read_text(consensus.string() + ".log");
+  const fs::path svg = fs::path(LCFORM_BINARY_DIR) / "test-output" / "string_stability.svg";
+  fs::remove(svg);
+  const std::string cmd = "/usr/bin/python3 " + kSource + "/experiments/plot/plot_string_stability.py " + lpsi.string() +
+                          " " + consensus.string() + " --gain 4 --label lpsi_run --label consensus_run --out " +
+                          svg.string() + " > " + svg.string() + ".log 2>&1";
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0) << read_text(svg.string() + ".log");
+  expect_format(svg, "svg");
+  const std::string text = read_text(svg);
+  EXPECT_NE(text.find("lpsi_run (invalid at 0.11 s; from 0.0 s)"), std::string::npos);
+  EXPECT_NE(text.find("consensus_run (completed at 3.00 s; from 2.0 s)"), std::string::npos);
+  EXPECT_NE(text.find("l / d = 4"), std::string::npos);
 }
