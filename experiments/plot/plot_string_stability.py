@@ -58,8 +58,8 @@ def main(folders, out, labels, gain):
     axes[1].set_ylabel("peak |omega| / predecessor's")
     if gain:
         axes[1].axhline(gain, color="0.4", linestyle="--", linewidth=0.8)
-        axes[1].annotate("l / d = %g" % gain, (0.0, gain), textcoords="offset points", xytext=(4, 3), fontsize=8,
-                         color="0.3")
+        axes[1].annotate("l / d = %g" % gain, (1.0, gain), xycoords=("axes fraction", "data"),
+                         textcoords="offset points", xytext=(-4, 3), ha="right", fontsize=8, color="0.3")
     axes[1].axhline(1.0, color="0.6", linestyle=":", linewidth=0.8)
     axes[2].set_yscale("log")
     axes[2].set_ylabel("peak error [m]\n(leader: tracking)")

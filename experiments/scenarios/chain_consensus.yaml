@@ -1,3 +1,11 @@
+# String stability of a consensus chain (README "String stability of
+# chains", docs/equations.md section 18): 61 robots, each keeping its head
+# point 0.25 m behind its predecessor's head (the l-psi chain's spacing,
+# chain_lpsi.yaml) in the team leader's frame, with the leader's velocity
+# fed forward (the default). Behind the same turn as chain_lpsi.yaml, the
+# yaw rate is not amplified along the chain; the displacement errors grow
+# by the lag of each link's offset rotation (docs/equations.md section 16.2).
+#   lcform run chain_consensus.yaml            # (c)
 name: chain_consensus
 description: 61 robots in a consensus chain, each keeping its head 0.25 m behind its predecessor's in the leader's frame (README "String stability of chains")
 seed: 1

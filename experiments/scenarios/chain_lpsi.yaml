@@ -1,3 +1,13 @@
+# String stability of an l-psi chain (README "String stability of chains",
+# docs/equations.md section 18): 61 robots, each keeping (l, psi) =
+# (0.2 m, 180 deg) to the one before, d = 0.05 m, no drive limits. Each link
+# multiplies a fast change of its predecessor's yaw rate by l / d = 4, so
+# even the rounding of the start (a yaw rate of 2.5e-31 rad/s at r4) grows
+# four-fold per robot, and the run ends as invalid at 0.11 s, before the
+# leader's turn at 2.3 s: the tail's wheels pass the 10^3 m/s envelope.
+#   lcform run chain_lpsi.yaml --set simulation.string_stability_from=0        # (a) the rounding's growth
+#   lcform run chain_lpsi.yaml --set 'robot_defaults.limits={v_max: 0.5, omega_max: 4.0, wheel_speed_max: 0.6}'  # (b)
+# summary.json's string_stability has each robot's peaks and ratios.
 name: chain_lpsi
 description: 61 robots in an l-psi chain, each 0.2 m straight behind the one before (README "String stability of chains")
 seed: 1
