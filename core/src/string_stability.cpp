@@ -3,6 +3,8 @@
 #include "lcform/core/string_stability.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace lcform {
 
@@ -109,16 +111,21 @@ StringStabilityAccumulator::StringStabilityAccumulator(const Simulator& simulato
   }
   const auto& labels = simulator.constraint_labels();
   constraints_.resize(labels.size());
+  // The distance label of each (follower, leader) pair, for the bearings' arcs
+  // (docs/equations.md section 10); one pass, whatever the number of robots.
+  std::unordered_map<std::uint64_t, int> distance_label;
+  const auto pair_key = [&](const ConstraintLabel& l) {
+    return static_cast<std::uint64_t>(l.follower) * sc.robots.size() + static_cast<std::uint64_t>(l.leader);
+  };
+  for (std::size_t c = 0; c < labels.size(); ++c)
+    if (labels[c].kind == ConstraintKind::distance) distance_label[pair_key(labels[c])] = static_cast<int>(c);
   for (std::size_t c = 0; c < labels.size(); ++c) {
     ConstraintUse& u = constraints_[c];
     u.slot = slot_of_robot_[static_cast<std::size_t>(labels[c].follower)];
     u.bearing = labels[c].kind == ConstraintKind::bearing;
-    if (!u.bearing) continue;
-    // The arc at the distance set-point to the same robot (docs/equations.md section 10).
-    for (std::size_t e = 0; e < labels.size(); ++e)
-      if (labels[e].kind == ConstraintKind::distance && labels[e].follower == labels[c].follower &&
-          labels[e].leader == labels[c].leader)
-        u.scale_label = static_cast<int>(e);
+    if (!u.bearing || u.slot < 0) continue;
+    const auto found = distance_label.find(pair_key(labels[c]));
+    if (found != distance_label.end()) u.scale_label = found->second;
   }
   const std::size_t slots = robot_of_slot_.size();
   error_.resize(slots);
