@@ -14,6 +14,8 @@ add_library(lcform_core
   src/yaml_reader.cpp
   src/overrides.cpp
   src/scenario_loader.cpp
+  src/strategy_reader.cpp
+  src/formation_graph.cpp
   src/formation_schedule_reader.cpp
   src/scenario_checks.cpp
   src/scenario_writer.cpp

@@ -1,19 +1,26 @@
-// `formation_schedule:` of a team: the triggers, the set-points and the
-// static checks of docs/equations.md section 17.
+// `formation_schedule:` of a team: the triggers, the new set-points or graph
+// of each change, and the static checks of docs/equations.md section 17.
 #include "formation_schedule_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
+#include <set>
+
+#include "formation_graph.hpp"
+#include "scenario_checks.hpp"
+#include "strategy_reader.hpp"
 
 namespace lcform::detail {
 
 namespace {
 
-const std::vector<std::string> kChangeKeys = {"at",       "on",         "robot",       "look_ahead",
-                                              "margin",   "width",      "setpoints",   "l_rate_max",
-                                              "l_accel_max", "psi_rate_max_deg", "psi_accel_max_deg"};
+const std::vector<std::string> kChangeKeys = {"at",          "on",          "robot",           "look_ahead",
+                                              "margin",      "width",       "setpoints",       "followers",
+                                              "preset",      "l_rate_max",  "l_accel_max",     "psi_rate_max_deg",
+                                              "psi_accel_max_deg"};
 const std::vector<std::string> kTriggers = {"dropout", "cycle_enter", "cycle_leave", "narrow", "clear"};
 constexpr std::size_t kMaxChanges = 1000;
 // The smallest sine of the angle at an l-l follower's head that a change may ask for.
@@ -47,6 +54,102 @@ int robot_in_team(const Scenario& sc, const TeamConfig& team, const std::string&
   return -1;
 }
 
+/// One follower's set-points [m | rad] (bearings wrapped) and which are bearings, in constraint order.
+struct Setpoints {
+  std::vector<double> value;
+  std::vector<bool> bearing;
+};
+
+Setpoints setpoints_of(const FollowerConfig& f, const StrategyRegistry& registry) {
+  Setpoints s;
+  const auto* entry = registry.formations.find(f.law.type);
+  if (entry == nullptr) return s;
+  for (const ParamInfo* p : setpoint_options(entry->params)) {
+    const bool bearing = (p->roles & kRoleBearingSetpoint) != 0;
+    const double v = option_si(f.law.params, *p);
+    s.value.push_back(bearing ? wrap_angle(v) : v);
+    s.bearing.push_back(bearing);
+  }
+  return s;
+}
+
+/// Whether the law of `f` can change its set-points during a run, by the
+/// convention of set_setpoint (the k-th set-point option is constraint k's, of its kind).
+bool adjustable(const FollowerConfig& f, const StrategyRegistry& registry) {
+  const auto* entry = registry.formations.find(f.law.type);
+  if (entry == nullptr) return false;
+  const std::vector<const ParamInfo*> options = setpoint_options(entry->params);
+  const auto law = entry->create(f.law.params);
+  bool ok = static_cast<int>(options.size()) == law->num_constraints() && !options.empty();
+  for (std::size_t o = 0; ok && o < options.size(); ++o) {
+    const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
+    ok = (law->constraint(static_cast<int>(o)).kind == ConstraintKind::bearing) == is_bearing &&
+         law->set_setpoint(static_cast<int>(o), option_si(f.law.params, *options[o]));
+  }
+  return ok;
+}
+
+/// The team's robots placed on the set-points of `graph` as `pose: setpoints`
+/// places them (the scenario loader): the leader at its start pose, each
+/// follower in robot order with its first leader's heading; an l-l follower
+/// on the side of its leaders that it starts on (the law never changes sides,
+/// section 17.4). This is the formation moving straight at rest on its
+/// set-points. Absent for a robot that cannot be placed (or whose leaders cannot).
+std::map<int, Pose> place_graph(const Scenario& sc, const TeamConfig& team, const std::map<int, FollowerConfig>& graph,
+                                const StrategyRegistry& registry) {
+  std::map<int, Pose> placed;
+  placed[team.first_robot] = sc.robots[static_cast<std::size_t>(team.first_robot)].initial_pose;
+  for (const auto& [robot, f] : graph) {
+    const auto* entry = registry.formations.find(f.law.type);
+    if (entry == nullptr || f.leaders.empty()) continue;
+    std::vector<Pose> leaders;
+    bool known = true;
+    for (int l : f.leaders) {
+      const auto it = placed.find(l);
+      // A neighbour after it (a consensus law's) stands where it starts.
+      if (it != placed.end()) leaders.push_back(it->second);
+      else if (l > robot) leaders.push_back(sc.robots[static_cast<std::size_t>(l)].initial_pose);
+      else known = false;
+    }
+    if (!known) continue;
+    const RobotSpec& spec = sc.robots[static_cast<std::size_t>(robot)];
+    bool mirror = false;
+    if (leaders.size() == 2) {
+      // The side of the directed line from leader a to leader b its head starts on: right is the mirror image.
+      const Pose& a = sc.robots[static_cast<std::size_t>(f.leaders[0])].initial_pose;
+      const Pose& b = sc.robots[static_cast<std::size_t>(f.leaders[1])].initial_pose;
+      const double hx = spec.initial_pose.x + spec.head_offset * std::cos(spec.initial_pose.theta);
+      const double hy = spec.initial_pose.y + spec.head_offset * std::sin(spec.initial_pose.theta);
+      mirror = (b.x - a.x) * (hy - a.y) - (b.y - a.y) * (hx - a.x) < 0.0;
+    }
+    auto law = entry->create(f.law.params);
+    law->setup(FollowerGeometry{spec.head_offset});
+    if (const auto pose = law->place_on_setpoints(leaders, leaders.front().theta, mirror)) placed[robot] = *pose;
+  }
+  return placed;
+}
+
+/// What the law of `f` measures with every robot at `placed` [m | rad], in
+/// constraint order (its own samples); empty if a pose is missing.
+std::vector<double> measured_at(const FollowerConfig& f, const std::map<int, Pose>& placed, const Scenario& sc,
+                                const StrategyRegistry& registry) {
+  const auto self = placed.find(f.robot);
+  if (self == placed.end()) return {};
+  std::vector<LeaderState> leaders;
+  for (int l : f.leaders) {
+    const auto it = placed.find(l);
+    if (it == placed.end()) return {};
+    leaders.push_back(LeaderState{it->second, Twist{}});
+  }
+  auto law = registry.formations.find(f.law.type)->create(f.law.params);
+  law->setup(FollowerGeometry{sc.robots[static_cast<std::size_t>(f.robot)].head_offset});
+  std::vector<ConstraintSample> samples(static_cast<std::size_t>(law->num_constraints()));
+  law->command(self->second, leaders, samples);
+  std::vector<double> out;
+  for (const ConstraintSample& s : samples) out.push_back(s.value);
+  return out;
+}
+
 }  // namespace
 
 void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::string& key, std::size_t k,
@@ -54,22 +157,35 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
   if (!node || node.IsNull()) return;
   if (!r.check_sequence(node, key, kMaxChanges)) return;
   TeamConfig& team = sc.teams[k];
-  // Every follower's set-points as the schedule leaves them (the law's values at the start).
-  std::map<int, std::vector<double>> current;   // robot -> per constraint [m | rad]
-  std::map<int, std::vector<bool>> bearing;     // robot -> per constraint: a bearing
-  std::map<int, bool> moved_now;                // robot -> this change or one before moved one of its set-points
-  for (const FollowerConfig& f : team.followers) {
-    const auto* entry = registry.formations.find(f.law.type);
-    if (entry == nullptr) continue;
-    for (const ParamInfo* p : setpoint_options(entry->params)) {
-      current[f.robot].push_back(option_si(f.law.params, *p));
-      bearing[f.robot].push_back((p->roles & kRoleBearingSetpoint) != 0);
-    }
-  }
+  const std::string team_text = sc.teams.size() > 1 ? " in team '" + team.name + "'" : "";
+  // The graph as the schedule leaves it, change by change: each follower's
+  // entry, with the set-point options the changes so far gave it.
+  std::map<int, FollowerConfig> graph;  // robot -> its entry now
+  for (const FollowerConfig& f : team.followers) graph[f.robot] = f;
+  std::set<int> moved;  // robots whose set-points or law this change or an earlier one changed
+  StrategyCheckContext context;
+  context.dt = sc.simulation.dt;
+  std::vector<std::string> names;
+  for (const RobotSpec& rs : sc.robots) names.push_back(rs.name);
+  context.robot_names = names;
+  const std::string robots_key = sc.teams.size() > 1 ? index_key("teams", k) + ".robots" : std::string("robots");
+  const RobotLookup lookup = [&](const YAML::Node& n, const std::string& name_key) -> std::optional<int> {
+    const auto name = r.text(n, name_key);
+    if (!name) return std::nullopt;
+    const int robot = robot_in_team(sc, team, *name);
+    if (robot >= 0) return robot;
+    r.error(name_key, ErrorKind::infeasible, "no robot named '" + *name + "'" + team_text, &n);
+    return std::nullopt;
+  };
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node c = node[i];
     const std::string ckey = index_key(key, i);
-    if (!r.check_map(c, ckey, kChangeKeys)) continue;
+    if (!c.IsMap()) {
+      r.check_map(c, ckey, kChangeKeys);
+      continue;
+    }
+    if (!c["preset"]) r.check_map(c, ckey, kChangeKeys);  // with a preset: its keys too (read_preset_graph)
+    const std::size_t errors_before = r.issues().size();
     FormationChange change;
     // The trigger: exactly one of at: and on:.
     if (c["at"] && c["on"]) {
@@ -114,8 +230,7 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
       } else if (const auto name = r.text(c["robot"], child_key(ckey, "robot"))) {
         change.robot = robot_in_team(sc, team, *name);
         if (change.robot < 0)
-          r.error(child_key(ckey, "robot"), ErrorKind::infeasible,
-                  "no robot named '" + *name + "'" + (sc.teams.size() > 1 ? " in team '" + team.name + "'" : ""), c["robot"]);
+          r.error(child_key(ckey, "robot"), ErrorKind::infeasible, "no robot named '" + *name + "'" + team_text, c["robot"]);
       }
     }
     if (width_event) {
@@ -133,79 +248,182 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
     r.optional_number(c, ckey, "psi_rate_max_deg", Range{0.0, 36000.0, true, false}, &lim.psi_rate_max_deg);
     r.optional_number(c, ckey, "psi_accel_max_deg", Range{0.0, 36000.0, true, false}, &lim.psi_accel_max_deg);
 
-    // The new set-points: follower name -> the law's set-point options.
+    // What the change gives: new set-points, a new graph (followers or a preset), or both.
     const YAML::Node sp = c["setpoints"];
     const std::string skey = child_key(ckey, "setpoints");
-    if (!sp) {
-      r.error(skey, ErrorKind::missing_key, "required: a map from follower names to their new set-points", c);
+    if (c["followers"] && c["preset"]) {
+      r.error(child_key(ckey, "followers"), ErrorKind::infeasible,
+              "give either a preset or followers (the new graph), not both", c);
       continue;
     }
-    if (!sp.IsMap() || sp.size() == 0) {
-      r.error(skey, ErrorKind::wrong_type, "expected a map from follower names to their new set-points, at least one", sp);
+    if (!sp && !c["followers"] && !c["preset"]) {
+      r.error(skey, ErrorKind::missing_key,
+              "required: `setpoints:` (a map from follower names to their new set-points), or a new graph: "
+              "`followers:` (as formation.followers) or `preset:`",
+              c);
       continue;
     }
-    bool ok = true;
-    for (const auto& item : sp) {
-      const auto name = r.text(item.first, skey);
-      if (!name) { ok = false; continue; }
-      const std::string fkey = child_key(skey, *name);
-      const int robot = robot_in_team(sc, team, *name);
-      const FollowerConfig* f = robot < 0 ? nullptr : sc.follower_of(robot);
-      if (f == nullptr) {
-        r.error(fkey, ErrorKind::infeasible,
-                robot < 0 ? "no robot named '" + *name + "'" + (sc.teams.size() > 1 ? " in team '" + team.name + "'" : "")
-                          : "robot '" + *name + "' leads the team: it has no set-points",
-                item.first);
-        ok = false;
-        continue;
-      }
-      const auto* entry = registry.formations.find(f->law.type);
-      const std::vector<const ParamInfo*> options = setpoint_options(entry->params);
-      const auto law = entry->create(f->law.params);
-      std::vector<std::string> allowed;
-      for (const ParamInfo* p : options) allowed.push_back(p->name);
-      // A law whose set-points cannot change, or that breaks the convention (k-th set-point option = constraint k).
-      bool adjustable = static_cast<int>(options.size()) == law->num_constraints() && !options.empty();
-      for (std::size_t o = 0; adjustable && o < options.size(); ++o) {
-        const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
-        adjustable = (law->constraint(static_cast<int>(o)).kind == ConstraintKind::bearing) == is_bearing &&
-                     law->set_setpoint(static_cast<int>(o), option_si(f->law.params, *options[o]));
-      }
-      if (!adjustable) {
-        r.error(fkey, ErrorKind::infeasible,
-                "the formation law '" + f->law.type + "' of robot '" + *name + "' cannot change its set-points during a run",
-                item.first);
-        ok = false;
-        continue;
-      }
-      if (!r.check_map(item.second, fkey, allowed)) { ok = false; continue; }
-      if (item.second.size() == 0) {
-        r.error(fkey, ErrorKind::wrong_type, "expected at least one of the law's set-points", item.second);
-        ok = false;
-        continue;
-      }
-      FollowerSetpoints given;
-      given.follower = robot;
-      for (std::size_t o = 0; o < options.size(); ++o) {
-        const YAML::Node v = item.second[options[o]->name];
-        if (!v) continue;
-        const auto value = r.param(v, child_key(fkey, options[o]->name), *options[o]);
-        if (!value) { ok = false; continue; }
-        given.values[options[o]->name] = *value;
-        const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
-        const double si = std::get<double>(*value) * options[o]->si_per_unit;
-        change.setpoints.push_back(SetpointChange{robot, static_cast<int>(o), is_bearing, is_bearing ? wrap_angle(si) : si});
-      }
-      change.given.push_back(given);
-    }
-    if (!ok || !r.ok()) continue;
 
-    // Static checks. The transition's duration: the slowest set-point at its bounds.
+    // The new graph, read as `formation:` reads one; its keys for the messages.
+    std::vector<std::string> entry_keys;
+    const std::string gkey = child_key(ckey, c["preset"] ? "preset" : "followers");
+    if (c["followers"]) {
+      std::vector<std::string> law_keys;
+      read_follower_list(r, c["followers"], gkey, registry.formations, lookup, &change.followers, &law_keys);
+      for (std::size_t e = 0; e < change.followers.size(); ++e) entry_keys.push_back(index_key(gkey, e));
+    } else if (c["preset"]) {
+      if (auto preset = read_preset_graph(r, c, ckey, registry, team.first_robot, team.num_robots,
+                                          sc.teams.size() > 1 ? "team '" + team.name + "'" : std::string("the scenario"),
+                                          kChangeKeys)) {
+        change.followers = std::move(preset->followers);
+        entry_keys.assign(change.followers.size(), gkey);
+        // The preset's gains against dt, at its own keys (as formation: with a preset).
+        check_rates(r, ckey, preset->preset->params, preset->values, sc.simulation.dt);
+      }
+    }
+    if (r.issues().size() != errors_before) continue;
+    std::set<int> regraphed;  // the followers the new graph gives a law
+    for (std::size_t e = 0; e < change.followers.size(); ++e) {
+      const FollowerConfig& f = change.followers[e];
+      const std::string lkey = c["preset"] ? gkey : entry_keys[e] + ".law";
+      // The law's own checks and its rates against dt (as for formation.followers).
+      if (const auto* entry = registry.formations.find(f.law.type)) {
+        check_strategy(r, *entry, f.law.params, lkey, context, c);
+        if (!c["preset"]) check_rates(r, lkey, entry->params, f.law.params, sc.simulation.dt);
+      }
+      // No jump: the new law starts from the set-points it measures at the
+      // change, so it must take set-points during the run.
+      if (!adjustable(f, registry))
+        r.error(lkey, ErrorKind::infeasible,
+                "the formation law '" + f.law.type + "' of robot '" + names[static_cast<std::size_t>(f.robot)] +
+                    "' cannot change its set-points during a run, so it cannot start from the geometry it measures when "
+                    "the change fires (a law that takes set-points, such as separation_bearing, can)",
+                c);
+      regraphed.insert(f.robot);
+    }
+    if (r.issues().size() != errors_before) continue;
+    // The graph after the change: its entries, the rest kept; checked as formation.followers is.
+    std::map<int, FollowerConfig> after = graph;
+    if (!change.followers.empty()) {
+      std::vector<FollowerConfig> combined = change.followers;
+      GraphKeys keys;
+      keys.entry = entry_keys;
+      for (const auto& [robot, f] : graph)
+        if (!regraphed.count(robot)) {
+          combined.push_back(f);
+          keys.entry.push_back(gkey);  // a follower the change keeps: named in the message
+        }
+      keys.missing = gkey;
+      keys.robots = robots_key;
+      std::vector<int> entry_of;
+      if (!check_formation_graph(r, registry.formations, combined, team.first_robot, team.first_robot + team.num_robots,
+                                 names, keys, &entry_of))
+        continue;
+      for (const FollowerConfig& f : change.followers) after[f.robot] = f;
+    }
+
+    // The new set-points: follower name -> the law's set-point options (of its law after the change).
+    if (sp) {
+      if (!sp.IsMap() || sp.size() == 0) {
+        r.error(skey, ErrorKind::wrong_type, "expected a map from follower names to their new set-points, at least one", sp);
+        continue;
+      }
+      bool ok = true;
+      for (const auto& item : sp) {
+        const auto name = r.text(item.first, skey);
+        if (!name) { ok = false; continue; }
+        const std::string fkey = child_key(skey, *name);
+        const int robot = robot_in_team(sc, team, *name);
+        const auto it = robot < 0 ? after.end() : after.find(robot);
+        if (it == after.end()) {
+          r.error(fkey, ErrorKind::infeasible,
+                  robot < 0 ? "no robot named '" + *name + "'" + team_text
+                            : "robot '" + *name + "' leads the team: it has no set-points",
+                  item.first);
+          ok = false;
+          continue;
+        }
+        if (regraphed.count(robot)) {
+          r.error(fkey, ErrorKind::infeasible,
+                  "robot '" + *name + "' gets a new law in this change: give its new set-points in its law (" + gkey + ")",
+                  item.first);
+          ok = false;
+          continue;
+        }
+        FollowerConfig& f = it->second;
+        const auto* entry = registry.formations.find(f.law.type);
+        const std::vector<const ParamInfo*> options = setpoint_options(entry->params);
+        std::vector<std::string> allowed;
+        for (const ParamInfo* p : options) allowed.push_back(p->name);
+        if (!adjustable(f, registry)) {
+          r.error(fkey, ErrorKind::infeasible,
+                  "the formation law '" + f.law.type + "' of robot '" + *name + "' cannot change its set-points during a run",
+                  item.first);
+          ok = false;
+          continue;
+        }
+        if (!r.check_map(item.second, fkey, allowed)) { ok = false; continue; }
+        if (item.second.size() == 0) {
+          r.error(fkey, ErrorKind::wrong_type, "expected at least one of the law's set-points", item.second);
+          ok = false;
+          continue;
+        }
+        FollowerSetpoints given;
+        given.follower = robot;
+        for (std::size_t o = 0; o < options.size(); ++o) {
+          const YAML::Node v = item.second[options[o]->name];
+          if (!v) continue;
+          const auto value = r.param(v, child_key(fkey, options[o]->name), *options[o]);
+          if (!value) { ok = false; continue; }
+          given.values[options[o]->name] = *value;
+          f.law.params[options[o]->name] = *value;  // the graph after the change keeps them
+          const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
+          const double si = std::get<double>(*value) * options[o]->si_per_unit;
+          change.setpoints.push_back(SetpointChange{robot, static_cast<int>(o), is_bearing, is_bearing ? wrap_angle(si) : si});
+        }
+        change.given.push_back(given);
+      }
+      if (!ok) continue;
+    }
+    if (r.issues().size() != errors_before) continue;
+    // Every set-point of each new law moves from what it measures at the change to its option's value.
+    for (const FollowerConfig& f : change.followers) {
+      const Setpoints to = setpoints_of(f, registry);
+      for (std::size_t o = 0; o < to.value.size(); ++o)
+        change.setpoints.push_back(SetpointChange{f.robot, static_cast<int>(o), to.bearing[o], to.value[o]});
+    }
+
+    // Static checks. Where each set-point starts: a kept law's set-point as
+    // the schedule leaves it; a new law's, what it would measure in the
+    // previous graph's formation placed on its set-points (its values at the
+    // change depend on the run; a formation at rest on its set-points, moving
+    // straight, measures these).
+    const std::map<int, Pose> before_placed = change.followers.empty() ? std::map<int, Pose>{}
+                                                                       : place_graph(sc, team, graph, registry);
+    std::map<int, std::vector<double>> from;  // robot -> per constraint [m | rad]; absent: not known before the run
+    std::map<int, std::vector<double>> to;
+    std::map<int, std::vector<bool>> bearing;
+    std::set<int> checked;  // the followers the change moves
+    for (const SetpointChange& s : change.setpoints) checked.insert(s.follower);
+    for (int robot : checked) {
+      const Setpoints now = setpoints_of(after.at(robot), registry);
+      to[robot] = now.value;
+      bearing[robot] = now.bearing;
+      if (regraphed.count(robot)) {
+        std::vector<double> m = measured_at(after.at(robot), before_placed, sc, registry);
+        if (m.size() == now.value.size()) from[robot] = m;
+      } else {
+        from[robot] = setpoints_of(graph.at(robot), registry).value;
+      }
+    }
+    // The transition's duration: the slowest set-point at its bounds.
     double duration = 0.0;
-    for (const SetpointChange& s : change.setpoints) {
-      const double from = current[s.follower][static_cast<std::size_t>(s.constraint)];
-      duration = std::max(duration, s.bearing ? transition_time(bearing_step(from, s.value), lim.psi_rate_max(), lim.psi_accel_max())
-                                              : transition_time(s.value - from, lim.l_rate_max, lim.l_accel_max));
+    for (const auto& [robot, f] : from) {
+      for (std::size_t o = 0; o < f.size(); ++o) {
+        const double t_o = bearing[robot][o] ? transition_time(bearing_step(f[o], to[robot][o]), lim.psi_rate_max(), lim.psi_accel_max())
+                                             : transition_time(to[robot][o] - f[o], lim.l_rate_max, lim.l_accel_max);
+        duration = std::max(duration, t_o);
+      }
     }
     // Rates against the drive limits: the follower must move with the
     // reference (its `speed` option, where it has one) plus what its set-points ask.
@@ -220,78 +438,86 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
           v_ref = std::max(v_ref, std::abs(std::get<double>(it->second)));
       }
     }
-    for (const SetpointChange& s : change.setpoints) moved_now[s.follower] = true;
-    for (const FollowerSetpoints& g : change.given) {
-      const int robot = g.follower;
-      const std::vector<double>& from = current[robot];
-      std::vector<double> to = from;
-      for (const SetpointChange& s : change.setpoints)
-        if (s.follower == robot) to[static_cast<std::size_t>(s.constraint)] = s.value;
-      double l_max = 0.0, l_rate = 0.0, l_accel = 0.0, psi_rate = 0.0, psi_accel = 0.0;
-      for (std::size_t o = 0; o < from.size(); ++o) {
-        if (bearing[robot][o]) continue;
-        l_max = std::max({l_max, from[o], to[o]});
-      }
-      for (std::size_t o = 0; o < from.size() && duration > 0.0; ++o) {
-        const double delta = bearing[robot][o] ? std::abs(bearing_step(from[o], to[o])) : std::abs(to[o] - from[o]);
-        const double rate_o = kTransitionPeakRate * delta / duration;
-        const double accel_o = kTransitionPeakAccel * delta / (duration * duration);
-        if (bearing[robot][o]) {
-          psi_rate += rate_o;
-          psi_accel += accel_o;
-        } else {
-          l_rate += rate_o;
-          l_accel += accel_o;
-        }
-      }
-      // The head point relative to its leader: radial l' and tangential l psi';
-      // its acceleration: l'' + l psi'' + l psi'^2 + 2 l' psi'.
-      const double speed = v_ref + l_rate + l_max * psi_rate;
-      const double accel = l_accel + l_max * psi_accel + l_max * psi_rate * psi_rate + 2.0 * l_rate * psi_rate;
+    for (int robot : checked) moved.insert(robot);
+    std::optional<std::map<int, Pose>> after_placed;  // placed when an l-l check needs it
+    for (int robot : checked) {
       const RobotSpec& spec = sc.robots[static_cast<std::size_t>(robot)];
-      const double v_cap = std::min(spec.limits.v_max, spec.limits.wheel_speed_max);
-      const std::string which = l_rate >= l_max * psi_rate ? "l_rate_max" : "psi_rate_max_deg";
-      if (speed > v_cap) {
-        r.error(child_key(ckey, which), ErrorKind::infeasible,
-                "robot '" + spec.name + "' cannot follow the transition: its set-points move at up to " +
-                    num(l_rate + l_max * psi_rate) + " m/s relative to its leader, which with the reference's speed " +
-                    num(v_ref) + " m/s asks " + num(speed) + " m/s of a robot limited to " + num(v_cap) +
-                    " m/s (limits.v_max, wheel_speed_max); lower l_rate_max or psi_rate_max_deg",
-                c);
-      } else if (accel > spec.limits.accel_max) {
-        const std::string which_accel = l_accel >= l_max * psi_accel ? "l_accel_max" : "psi_accel_max_deg";
-        r.error(child_key(ckey, which_accel), ErrorKind::infeasible,
-                "robot '" + spec.name + "' cannot follow the transition: its set-points accelerate at up to " +
-                    num(accel) + " m/s^2 relative to its leader, beyond its limits.accel_max " +
-                    num(spec.limits.accel_max) + " m/s^2; lower l_accel_max or psi_accel_max_deg (or the rates)",
-                c);
+      const std::string where = regraphed.count(robot) ? gkey : child_key(skey, spec.name);
+      const auto from_it = from.find(robot);
+      if (from_it != from.end()) {
+        const std::vector<double>& f = from_it->second;
+        const std::vector<double>& t = to[robot];
+        double l_max = 0.0, l_rate = 0.0, l_accel = 0.0, psi_rate = 0.0, psi_accel = 0.0;
+        for (std::size_t o = 0; o < f.size(); ++o)
+          if (!bearing[robot][o]) l_max = std::max({l_max, f[o], t[o]});
+        for (std::size_t o = 0; o < f.size() && duration > 0.0; ++o) {
+          const double delta = bearing[robot][o] ? std::abs(bearing_step(f[o], t[o])) : std::abs(t[o] - f[o]);
+          const double rate_o = kTransitionPeakRate * delta / duration;
+          const double accel_o = kTransitionPeakAccel * delta / (duration * duration);
+          (bearing[robot][o] ? psi_rate : l_rate) += rate_o;
+          (bearing[robot][o] ? psi_accel : l_accel) += accel_o;
+        }
+        // The head point relative to its leader: radial l' and tangential l psi';
+        // its acceleration: l'' + l psi'' + l psi'^2 + 2 l' psi'.
+        const double speed = v_ref + l_rate + l_max * psi_rate;
+        const double accel = l_accel + l_max * psi_accel + l_max * psi_rate * psi_rate + 2.0 * l_rate * psi_rate;
+        const double v_cap = std::min(spec.limits.v_max, spec.limits.wheel_speed_max);
+        const std::string which = l_rate >= l_max * psi_rate ? "l_rate_max" : "psi_rate_max_deg";
+        const std::string start = regraphed.count(robot) ? " (from where its new law measures the previous formation, on its set-points)" : "";
+        if (speed > v_cap) {
+          r.error(child_key(ckey, which), ErrorKind::infeasible,
+                  "robot '" + spec.name + "' cannot follow the transition: its set-points move at up to " +
+                      num(l_rate + l_max * psi_rate) + " m/s relative to its leader" + start + ", which with the reference's speed " +
+                      num(v_ref) + " m/s asks " + num(speed) + " m/s of a robot limited to " + num(v_cap) +
+                      " m/s (limits.v_max, wheel_speed_max); lower l_rate_max or psi_rate_max_deg",
+                  c);
+        } else if (accel > spec.limits.accel_max) {
+          const std::string which_accel = l_accel >= l_max * psi_accel ? "l_accel_max" : "psi_accel_max_deg";
+          r.error(child_key(ckey, which_accel), ErrorKind::infeasible,
+                  "robot '" + spec.name + "' cannot follow the transition: its set-points accelerate at up to " +
+                      num(accel) + " m/s^2 relative to its leader" + start + ", beyond its limits.accel_max " +
+                      num(spec.limits.accel_max) + " m/s^2; lower l_accel_max or psi_accel_max_deg (or the rates)",
+                  c);
+        }
       }
       // An l-l follower (two distance constraints to two leaders): its new
       // set-points must form a triangle with its leaders' distance, with the
-      // law's det_min margin (the leaders' start distance, while no change
-      // has moved a set-point of either leader).
-      const FollowerConfig* f = sc.follower_of(robot);
-      if (f->leaders.size() == 2 && from.size() == 2 && !bearing[robot][0] && !bearing[robot][1] &&
-          !moved_now[f->leaders[0]] && !moved_now[f->leaders[1]]) {
-        const Pose& a = sc.robots[static_cast<std::size_t>(f->leaders[0])].initial_pose;
-        const Pose& b = sc.robots[static_cast<std::size_t>(f->leaders[1])].initial_pose;
-        const double L = std::hypot(a.x - b.x, a.y - b.y);
-        // The margin: the l-l law's default threshold of its normalised
-        // determinant, sin(gamma_b - gamma_a) (docs/equations.md section 4).
-        const double det_min = kMirrorMargin;
-        const double la = to[0], lb = to[1];
-        const double cos_head = (la * la + lb * lb - L * L) / (2.0 * la * lb);
-        const double sin_head = cos_head >= 1.0 || cos_head <= -1.0 ? 0.0 : std::sqrt(1.0 - cos_head * cos_head);
-        if (!(sin_head > det_min))
-          r.error(child_key(skey, spec.name), ErrorKind::infeasible,
-                  "robot '" + spec.name + "' would lose its side of its leaders: l_a = " + num(la) + " m and l_b = " +
-                      num(lb) + " m with its leaders " + num(L) + " m apart " +
-                      (sin_head > 0.0 ? "leave an angle at its head whose sine " + num(sin_head) + " is not above " + num(det_min)
-                                      : "form no triangle (the two mirror solutions meet or none exists)"),
-                  c);
+      // law's det_min margin. The leaders' distance: at the start while no
+      // change has moved either leader; else in the formation after the
+      // change, placed on its set-points; not checked where that cannot be placed.
+      const FollowerConfig& f = after.at(robot);
+      const std::vector<bool>& b = bearing[robot];
+      if (f.leaders.size() != 2 || b.size() != 2 || b[0] || b[1]) continue;
+      double L = -1.0;
+      if (!moved.count(f.leaders[0]) && !moved.count(f.leaders[1])) {
+        const Pose& pa = sc.robots[static_cast<std::size_t>(f.leaders[0])].initial_pose;
+        const Pose& pb = sc.robots[static_cast<std::size_t>(f.leaders[1])].initial_pose;
+        L = std::hypot(pa.x - pb.x, pa.y - pb.y);
+      } else {
+        if (!after_placed) after_placed = place_graph(sc, team, after, registry);
+        if (after_placed->count(f.leaders[0]) && after_placed->count(f.leaders[1])) {
+          const Pose& pa = after_placed->at(f.leaders[0]);
+          const Pose& pb = after_placed->at(f.leaders[1]);
+          L = std::hypot(pa.x - pb.x, pa.y - pb.y);
+        }
       }
+      if (L < 0.0) continue;
+      // The margin: the l-l law's default threshold of its normalised
+      // determinant, sin(gamma_b - gamma_a) (docs/equations.md section 4).
+      const double det_min = kMirrorMargin;
+      const double la = to[robot][0], lb = to[robot][1];
+      const double cos_head = (la * la + lb * lb - L * L) / (2.0 * la * lb);
+      const double sin_head = cos_head >= 1.0 || cos_head <= -1.0 ? 0.0 : std::sqrt(1.0 - cos_head * cos_head);
+      if (!(sin_head > det_min))
+        r.error(where, ErrorKind::infeasible,
+                "robot '" + spec.name + "' would lose its side of its leaders: l_a = " + num(la) + " m and l_b = " +
+                    num(lb) + " m with its leaders " + num(L) + " m apart " +
+                    (sin_head > 0.0 ? "leave an angle at its head whose sine " + num(sin_head) + " is not above " + num(det_min)
+                                    : "form no triangle (the two mirror solutions meet or none exists)"),
+                c);
     }
-    for (const SetpointChange& s : change.setpoints) current[s.follower][static_cast<std::size_t>(s.constraint)] = s.value;
+    if (r.issues().size() != errors_before) continue;
+    graph = std::move(after);
     team.schedule.push_back(change);
   }
 }

@@ -17,8 +17,8 @@ void Recorder::on_step(const Simulator& simulator, const StepFrame& frame) {
       robots_.push_back(RobotRow{frame.t, static_cast<int>(i), frame.robots[i]});
     for (std::size_t k = 0; k < frame.leaders.size(); ++k)
       leader_.push_back(LeaderRow{frame.t, static_cast<int>(k), frame.leaders[k]});
-    for (std::size_t c = 0; c < frame.constraints.size(); ++c)
-      constraints_.push_back(ConstraintRow{frame.t, static_cast<int>(c), frame.constraints[c]});
+    for (std::size_t c = 0; c < frame.constraints.size(); ++c)  // the constraints held now (a schedule's graph changes them)
+      if (simulator.constraint_active(c)) constraints_.push_back(ConstraintRow{frame.t, static_cast<int>(c), frame.constraints[c]});
     for (const ObstacleFrame& o : frame.obstacles) obstacles_.push_back(ObstacleRow{frame.t, o.obstacle, o.state});
     ++recorded_steps_;
   } catch (const std::bad_alloc&) {

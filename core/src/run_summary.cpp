@@ -14,6 +14,7 @@ MetricsObserver::MetricsObserver(const Simulator& simulator)
       final_error_(simulator.constraint_labels().size()),
       setpoint_(simulator.constraint_labels().size(), 0.0),
       constraint_ended_(simulator.constraint_labels().size()),
+      constraint_started_(simulator.constraint_labels().size()),
       fault_steps_(simulator.scenario().robots.size(), 0),
       string_stability_(simulator) {
   position_.resize(simulator.num_teams());
@@ -91,6 +92,12 @@ void MetricsObserver::on_step(const Simulator& simulator, const StepFrame& frame
   }
   const auto& labels = simulator.constraint_labels();
   for (std::size_t c = 0; c < labels.size(); ++c) {
+    if (!simulator.constraint_active(c)) {
+      // A formation schedule's change replaced its law (it ends now, if it was held), or has not brought it in yet.
+      if (final_error_[c] && !constraint_ended_[c]) constraint_ended_[c] = frame.t;
+      continue;
+    }
+    if (c >= simulator.start_constraints() && !constraint_started_[c]) constraint_started_[c] = frame.t;
     const ConstraintSample& s = frame.constraints[c];
     const double err = labels[c].kind == ConstraintKind::bearing ? wrap_angle(s.value - s.setpoint) : s.value - s.setpoint;
     final_error_[c] = err;
@@ -183,6 +190,8 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
   s.tracking = s.teams.front().tracking;
   const auto& labels = simulator.constraint_labels();
   for (std::size_t c = 0; c < labels.size(); ++c) {
+    // A constraint of a change that never fired was never held: not a figure of the run.
+    if (c >= simulator.start_constraints() && !constraint_started_[c]) continue;
     ConstraintMetrics m;
     m.label = labels[c];
     m.setpoint = setpoint_[c];
@@ -190,6 +199,7 @@ RunSummary MetricsObserver::summary(const Simulator& simulator) const {
     m.max_error = constraint_acc_[c].max();
     m.final_error = final_error_[c];
     m.ended = constraint_ended_[c];
+    m.started = constraint_started_[c];
     s.constraints.push_back(m);
   }
   if (simulator.has_faults()) {

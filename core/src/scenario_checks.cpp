@@ -272,6 +272,8 @@ void check_rate(YamlReader& r, const std::string& key, const std::string& what, 
           what + " times dt = " + num(rate) + " 1/s * " + num(dt) + " s = " + num(rate * dt) + " must be <= 1: " + kSampledLoop);
 }
 
+}  // namespace
+
 /// Every decay rate [1/s] among `params` (declared with kRoleDecayRate; values `values`) against dt.
 void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamInfo>& params, const ParamValues& values,
                  double dt) {
@@ -283,8 +285,6 @@ void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamI
     check_rate(r, child_key(key, p.name), p.name, k, dt);
   }
 }
-
-}  // namespace
 
 void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   const double dt = sc.simulation.dt;

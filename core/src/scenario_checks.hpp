@@ -56,6 +56,10 @@ void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 /// k_l, k_psi, Kanayama's k1) needs k dt <= 1, the sampled loop's dead-beat limit.
 void check_gains(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 
+/// Every decay rate [1/s] among `params` (declared with kRoleDecayRate; values `values`) against dt, at `key`.
+void check_rates(YamlReader& r, const std::string& key, const std::vector<ParamInfo>& params, const ParamValues& values,
+                 double dt);
+
 /// Calls the set-up of a reactive generator that can fail (the limit cycle:
 /// target inside an r_v circle) on the run's PlanningProblem and turns a
 /// failure into an infeasible issue at `leader.reference`; so is an

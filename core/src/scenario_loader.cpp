@@ -22,14 +22,19 @@
 #include "lcform/core/run_size.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/core/yaml_reader.hpp"
+#include "formation_graph.hpp"
 #include "formation_schedule_reader.hpp"
 #include "occupancy_map_reader.hpp"
 #include "scenario_checks.hpp"
+#include "strategy_reader.hpp"
 
 namespace lcform {
 
 namespace {
 
+using detail::check_strategy;
+using detail::read_params;
+using detail::read_strategy;
 
 // `plugins:` is read by the program before the file (lcform::experiments::declared_plugins).
 const std::vector<std::string> kTopKeys = {"name",   "description",    "seed",   "simulation", "world",
@@ -68,75 +73,6 @@ const std::vector<std::string> kTeamKeys = {"name", "robots", "leader", "formati
 const std::vector<std::string> kLimitKeys = {"v_max", "omega_max", "accel_max", "angular_accel_max",
                                              "wheel_speed_max"};
 
-/// The declared parameters of a strategy from the map `node` (its `type:`
-/// excepted); absent ones take their defaults.
-ParamValues read_params(YamlReader& r, const YAML::Node& node, const std::string& key,
-                        const std::vector<ParamInfo>& params, std::vector<std::string> allowed) {
-  for (const ParamInfo& p : params) allowed.push_back(p.name);
-  r.check_map(node, key, allowed);
-  ParamValues values;
-  for (const ParamInfo& p : params) {
-    const YAML::Node value = node[p.name];
-    if (!value) {
-      values[p.name] = p.default_value;
-    } else if (const auto v = r.param(value, child_key(key, p.name), p)) {
-      // A speed beyond the physical envelope (divergence.hpp) is no speed a
-      // robot can be asked for: refused here rather than ending the run invalid.
-      if (p.kind == ParamKind::real && p.unit == "m/s" && std::abs(std::get<double>(*v)) > kDivergenceSpeed)
-        r.error(child_key(key, p.name), ErrorKind::out_of_range,
-                "a speed of at most " + std::to_string(static_cast<int>(kDivergenceSpeed)) +
-                    " m/s (the physical envelope of a run), got " + value.Scalar(),
-                &value);
-      else
-        values[p.name] = *v;
-    }
-  }
-  return values;
-}
-
-/// Runs a strategy's own checks (Registry::Entry::check) and records its problems under `key`.
-template <class Entry>
-void check_strategy(YamlReader& r, const Entry& entry, const ParamValues& values, const std::string& key,
-                    const StrategyCheckContext& context, const YAML::Node& node) {
-  if (!entry.check || values.size() != entry.params.size()) return;  // incomplete values: already reported
-  for (const StrategyProblem& p : entry.check(values, context))
-    r.error(p.key.empty() ? key : key + (p.key.front() == '[' ? "" : ".") + p.key, ErrorKind::infeasible, p.reason,
-            &node);
-}
-
-template <class Registry>
-std::optional<StrategyConfig> read_strategy(YamlReader& r, const YAML::Node& node, const std::string& key,
-                                            const Registry& registry, const char* what) {
-  if (!node) {
-    r.error(key, ErrorKind::missing_key, std::string("required: a map with the ") + what + "'s `type:`");
-    return std::nullopt;
-  }
-  if (!node.IsMap()) {
-    r.error(key, ErrorKind::wrong_type, "expected a map with `type:` and the strategy's options", &node);
-    return std::nullopt;
-  }
-  const YAML::Node type_node = node["type"];
-  if (!type_node) {
-    r.error(child_key(key, "type"), ErrorKind::missing_key, std::string("required: the ") + what + "'s name", &node);
-    return std::nullopt;
-  }
-  const auto type = r.text(type_node, child_key(key, "type"));
-  if (!type) return std::nullopt;
-  const auto* entry = registry.find(*type);
-  const std::vector<std::string> names = registry.names();
-  if (entry == nullptr) {
-    std::string known;
-    for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-    std::string reason = "no " + std::string(what) + " named '" + *type + "'";
-    if (const auto guess = closest_match(*type, names)) reason += " (did you mean '" + *guess + "'?)";
-    r.error(child_key(key, "type"), ErrorKind::unknown_strategy, reason + "; known: " + known, &type_node);
-    return std::nullopt;
-  }
-  StrategyConfig cfg;
-  cfg.type = *type;
-  cfg.params = read_params(r, node, key, entry->params, {"type"});
-  return cfg;
-}
 
 /// `node` if the file has it, else an undefined node (a missing key's node
 /// cannot be kept: yaml-cpp's reset() refuses it).
@@ -187,7 +123,7 @@ class Loader {
   void read_followers(std::size_t team, const YAML::Node& node, const std::string& key);
   void read_preset(std::size_t team, const YAML::Node& node, const std::string& key);
   std::optional<int> robot_index(std::size_t team, const YAML::Node& node, const std::string& key);
-  bool check_graph(std::size_t team, std::vector<int>* entry_of);
+  bool check_graph(std::size_t team, const std::vector<std::string>& names, std::vector<int>* entry_of);
   void place_and_check();
   void run_strategy_checks(const YAML::Node& root);
   void check_arrival();
@@ -709,90 +645,24 @@ std::optional<int> Loader::robot_index(std::size_t k, const YAML::Node& node, co
 }
 
 void Loader::read_followers(std::size_t k, const YAML::Node& node, const std::string& key) {
-  if (!r_.check_sequence(node, key)) return;
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    const YAML::Node f = node[i];
-    const std::string fkey = index_key(key, i);
-    if (!r_.check_map(f, fkey, {"robot", "leaders", "law"})) continue;
-    FollowerConfig cfg;
-    if (const YAML::Node n = f["robot"]) {
-      if (const auto idx = robot_index(k, n, child_key(fkey, "robot"))) cfg.robot = *idx;
-    } else {
-      r_.error(child_key(fkey, "robot"), ErrorKind::missing_key, "required: the follower's robot name", &f);
-    }
-    const YAML::Node leaders = f["leaders"];
-    if (!leaders) {
-      r_.error(child_key(fkey, "leaders"), ErrorKind::missing_key, "required: the names of the robots it follows", &f);
-    } else if (r_.check_sequence(leaders, child_key(fkey, "leaders"))) {
-      for (std::size_t j = 0; j < leaders.size(); ++j)
-        if (const auto idx = robot_index(k, leaders[j], index_key(child_key(fkey, "leaders"), j))) cfg.leaders.push_back(*idx);
-    }
-    if (const auto law = read_strategy(r_, f["law"], child_key(fkey, "law"), registry_.formations, "formation law")) {
-      cfg.law = *law;
-      const int arity = registry_.formations.find(law->type)->create(law->params)->num_leaders();
-      if (leaders && leaders.IsSequence() && static_cast<int>(leaders.size()) != arity)
-        r_.error(child_key(fkey, "leaders"), ErrorKind::infeasible,
-                 "law '" + law->type + "' needs " + std::to_string(arity) + " leader(s), got " +
-                     std::to_string(leaders.size()),
-                 &leaders);
-    }
-    sc_.teams[k].followers.push_back(cfg);
-    checks_.team_law_key[k].push_back(child_key(fkey, "law"));
-  }
+  detail::read_follower_list(
+      r_, node, key, registry_.formations,
+      [&](const YAML::Node& n, const std::string& name_key) { return robot_index(k, n, name_key); },
+      &sc_.teams[k].followers, &checks_.team_law_key[k]);
 }
 
 void Loader::read_preset(std::size_t k, const YAML::Node& node, const std::string& key) {
-  const YAML::Node preset_node = node["preset"];
-  const auto name = r_.text(preset_node, child_key(key, "preset"));
-  if (!name) return;
-  const auto it = registry_.formation_presets.find(*name);
-  if (it == registry_.formation_presets.end()) {
-    std::vector<std::string> names;
-    std::string known;
-    for (const auto& [n, p] : registry_.formation_presets) {
-      names.push_back(n);
-      known += (known.empty() ? "" : ", ") + n;
-    }
-    std::string reason = "no formation preset named '" + *name + "'";
-    if (const auto guess = closest_match(*name, names)) reason += " (did you mean '" + *guess + "'?)";
-    r_.error(child_key(key, "preset"), ErrorKind::unknown_strategy, reason + "; known: " + known, &preset_node);
-    return;
-  }
-  const FormationPreset& preset = it->second;
-  std::vector<std::string> allowed = {"preset"};
-  for (const ParamInfo& p : preset.params) allowed.push_back(p.name);
-  r_.check_map(node, key, allowed);
-  ParamValues values;
-  for (const ParamInfo& p : preset.params) {
-    const YAML::Node v = node[p.name];
-    if (!v) {
-      values[p.name] = p.default_value;
-    } else if (const auto pv = r_.param(v, child_key(key, p.name), p)) {
-      values[p.name] = *pv;
-    }
-  }
   TeamConfig& team = sc_.teams[k];
-  if (team.num_robots != preset.num_robots) {
-    r_.error(child_key(key, "preset"), ErrorKind::infeasible,
-             "preset '" + *name + "' is for " + std::to_string(preset.num_robots) + " robots, " +
-                 (sc_.teams.size() > 1 ? "team '" + team.name + "'" : std::string("the scenario")) + " has " +
-                 std::to_string(team.num_robots),
-             &node);
-    return;
-  }
-  if (!r_.ok()) return;
-  // The preset names robots by position (robot 1 leads): shift its indices to the team's.
-  team.followers = preset.expand(values, registry_.formations);
-  for (FollowerConfig& f : team.followers) {
-    f.robot += team.first_robot;
-    for (int& l : f.leaders) l += team.first_robot;
-  }
+  auto graph = detail::read_preset_graph(r_, node, key, registry_, team.first_robot, team.num_robots,
+                                         sc_.teams.size() > 1 ? "team '" + team.name + "'" : std::string("the scenario"), {});
+  if (!graph || !r_.ok()) return;
+  team.followers = std::move(graph->followers);
   checks_.team_law_key[k].assign(team.followers.size(), key);
   detail::TeamCheck& tc = checks_.teams[k];
   tc.preset = true;
   tc.preset_key = key;
-  tc.preset_params = preset.params;
-  tc.preset_values = values;
+  tc.preset_params = graph->preset->params;
+  tc.preset_values = graph->values;
 }
 
 void Loader::read_formation(std::size_t k) {
@@ -819,202 +689,30 @@ void Loader::read_formation(std::size_t k) {
   }
 }
 
-namespace {
-
-/// The strongly connected component of every robot in [first, end) of the
-/// graph "robot follows each of edges[robot]" (component ids are robot
-/// indices of a member; robots outside the range: -1). Kosaraju's two passes,
-/// each depth-first with an explicit stack (chains of 10^5 robots).
-std::vector<int> strongly_connected_components(const std::vector<std::vector<int>>& edges, int first, int end) {
-  const std::size_t n = edges.size();
-  std::vector<std::vector<int>> reverse(n);
-  for (int robot = first; robot < end; ++robot)
-    for (int to : edges[static_cast<std::size_t>(robot)])
-      if (to >= first && to < end) reverse[static_cast<std::size_t>(to)].push_back(robot);
-  std::vector<char> seen(n, 0);
-  std::vector<int> order;  // by finishing time
-  for (int start = first; start < end; ++start) {
-    if (seen[static_cast<std::size_t>(start)]) continue;
-    std::vector<std::pair<int, std::size_t>> stack{{start, 0}};
-    seen[static_cast<std::size_t>(start)] = 1;
-    while (!stack.empty()) {
-      auto& [robot, next] = stack.back();
-      const std::vector<int>& out = edges[static_cast<std::size_t>(robot)];
-      if (next < out.size()) {
-        const int to = out[next++];
-        if (to >= first && to < end && !seen[static_cast<std::size_t>(to)]) {
-          seen[static_cast<std::size_t>(to)] = 1;
-          stack.push_back({to, 0});
-        }
-      } else {
-        order.push_back(robot);
-        stack.pop_back();
-      }
-    }
-  }
-  std::vector<int> component(n, -1);
-  for (auto it = order.rbegin(); it != order.rend(); ++it) {
-    if (component[static_cast<std::size_t>(*it)] >= 0) continue;
-    std::vector<int> stack{*it};
-    component[static_cast<std::size_t>(*it)] = *it;
-    while (!stack.empty()) {
-      const int robot = stack.back();
-      stack.pop_back();
-      for (int from : reverse[static_cast<std::size_t>(robot)])
-        if (component[static_cast<std::size_t>(from)] < 0) {
-          component[static_cast<std::size_t>(from)] = *it;
-          stack.push_back(from);
-        }
-    }
-  }
-  return component;
-}
-
-}  // namespace
-
-/// A team's formation graph: exactly one entry per follower robot of the
-/// team, each leader before its follower in the team's robots (so no
-/// cycles), except for laws that need only their neighbours' poses, which may
-/// form cycles among themselves (FormationSpecs). Fills `entry_of` (robot -> entry of the team's followers); false
-/// if the graph is broken.
-bool Loader::check_graph(std::size_t k, std::vector<int>* entry_of) {
+/// A team's formation graph (formation_graph.hpp, check_formation_graph).
+/// Fills `entry_of` (robot -> entry of the team's followers); false if the graph is broken.
+bool Loader::check_graph(std::size_t k, const std::vector<std::string>& names, std::vector<int>* entry_of) {
   const TeamConfig& team = sc_.teams[k];
-  const int n = static_cast<int>(drafts_.size());
-  const int first = team.first_robot;
-  const int end = team.first_robot + team.num_robots;
-  entry_of->assign(static_cast<std::size_t>(n), -1);
   const TeamSource& src = sources_[k];
   const std::string fkey = child_key(src.formation_key, src.formation_is_preset ? "preset" : "followers");
-  const std::string robots_key = sources_[k].prefix + "robots";
-  auto name = [&](int robot) { return "'" + drafts_[static_cast<std::size_t>(robot)].spec.name + "'"; };
-  const std::size_t errors_before = r_.issues().size();
-  for (std::size_t i = 0; i < team.followers.size(); ++i) {
-    const FollowerConfig& f = team.followers[i];
-    const std::string key = index_key(fkey, i);
-    if (f.robot < 0) continue;
-    if (f.robot == first) {
-      r_.error(key + ".robot", ErrorKind::infeasible, robots_key + "[0] is the leader and follows no one");
-      continue;
-    }
-    if ((*entry_of)[static_cast<std::size_t>(f.robot)] >= 0) {
-      r_.error(key + ".robot", ErrorKind::infeasible, "robot " + name(f.robot) + " has two entries");
-      continue;
-    }
-    (*entry_of)[static_cast<std::size_t>(f.robot)] = static_cast<int>(i);
-  }
-  // The leaders of each robot (its first entry), to name a cycle by its robots.
-  std::vector<std::vector<int>> leaders_of(static_cast<std::size_t>(n));
-  for (int robot = first + 1; robot < end; ++robot)
-    if (const int e = (*entry_of)[static_cast<std::size_t>(robot)]; e >= 0)
-      leaders_of[static_cast<std::size_t>(robot)] = team.followers[static_cast<std::size_t>(e)].leaders;
-  // A path from `from` along "follows" to `to`, appended to `trail`:
-  // depth-first with an explicit stack (a chain of 10^5 robots would
-  // overflow the call stack by recursion).
-  auto path = [&](int from, int to, std::vector<int>& trail) {
-    std::vector<char> seen(static_cast<std::size_t>(n), 0);
-    std::vector<std::pair<int, std::size_t>> stack{{from, 0}};  // robot, its next leader to try
-    seen[static_cast<std::size_t>(from)] = 1;
-    while (!stack.empty()) {
-      const int robot = stack.back().first;
-      if (robot == to) {
-        for (const auto& entry : stack) trail.push_back(entry.first);
-        return true;
-      }
-      const std::vector<int>& leaders = leaders_of[static_cast<std::size_t>(robot)];
-      const std::size_t next = stack.back().second++;
-      if (next >= leaders.size()) {
-        stack.pop_back();
-        continue;
-      }
-      const int leader = leaders[next];
-      if (leader >= 0 && leader < n && !seen[static_cast<std::size_t>(leader)]) {
-        seen[static_cast<std::size_t>(leader)] = 1;
-        stack.push_back({leader, 0});
-      }
-    }
-    return false;
-  };
-  // Laws that need only their neighbours' poses (FormationSpecs) may name
-  // robots after them and form cycles among themselves; a law that needs its
-  // leaders' commands of the same step may be part of no cycle.
-  std::vector<char> poses_only(team.followers.size(), 0);
-  bool any_poses_only = false;
-  for (std::size_t i = 0; i < team.followers.size(); ++i)
-    if (const auto* entry = registry_.formations.find(team.followers[i].law.type))
-      any_poses_only |= (poses_only[i] = !entry->create(team.followers[i].law.params)->specs().needs_leader_commands);
-  const std::string only_poses_note =
-      any_poses_only ? " (only laws that need their neighbours' poses alone, such as `consensus`, may form cycles)" : "";
-  auto cycle_text = [&](const std::vector<int>& trail) {
-    std::string cycle;
-    for (std::size_t c = 0; c + 1 < trail.size(); ++c)
-      cycle += name(trail[c]) + " follows " + name(trail[c + 1]) + (c + 2 < trail.size() ? ", " : "");
-    return cycle;
-  };
-  int searched = 0;  // each search is O(n): the cycle is named for the first few entries only
-  for (std::size_t i = 0; i < team.followers.size(); ++i) {
-    const FollowerConfig& f = team.followers[i];
-    if (f.robot <= first) continue;
-    for (int leader : f.leaders) {
-      if (leader < f.robot) continue;
-      if (poses_only[i] && leader != f.robot) continue;  // checked below, with the cycles through other laws
-      const std::string key = index_key(fkey, i) + ".leaders";
-      std::vector<int> trail{f.robot};
-      if (leader == f.robot) {
-        r_.error(key, ErrorKind::infeasible,
-                 "robot " + name(f.robot) + " follows itself: a loop in the formation graph (a follower's leaders are other robots, before it in `" + robots_key + "`)");
-      } else if (++searched <= 20 && path(leader, f.robot, trail)) {
-        r_.error(key, ErrorKind::infeasible,
-                 "the formation graph has a cycle: " + cycle_text(trail) + "; every follower's leaders must come before it in `" + robots_key + "`" +
-                     (any_poses_only ? ": the law of robot " + name(f.robot) + " ('" + f.law.type +
-                                           "') needs its leaders' commands of the same step" + only_poses_note
-                                     : std::string()));
-      } else {
-        r_.error(key, ErrorKind::infeasible,
-                 "leader " + name(leader) + " does not come before its follower " + name(f.robot) +
-                     " in `" + robots_key + "` (the graph must be ordered, without cycles)");
-      }
-    }
-  }
-  if (any_poses_only && r_.issues().size() == errors_before) {
-    // A law that needs commands, whose leaders all come before it, can still
-    // be on a cycle through laws that need poses only: one in a strongly
-    // connected component of more than one robot (Kosaraju, iterative).
-    const std::vector<int> component = strongly_connected_components(leaders_of, first, end);
-    std::vector<int> size(static_cast<std::size_t>(n), 0);
-    for (int robot = first; robot < end; ++robot) ++size[static_cast<std::size_t>(component[static_cast<std::size_t>(robot)])];
-    int named = 0;
-    for (std::size_t i = 0; i < team.followers.size() && named < 20; ++i) {
-      const FollowerConfig& f = team.followers[i];
-      if (poses_only[i] || f.robot <= first) continue;
-      const int c = component[static_cast<std::size_t>(f.robot)];
-      if (size[static_cast<std::size_t>(c)] < 2) continue;
-      for (int leader : f.leaders) {
-        if (leader < first || leader >= end || component[static_cast<std::size_t>(leader)] != c) continue;
-        std::vector<int> trail{f.robot};
-        path(leader, f.robot, trail);
-        ++named;
-        r_.error(index_key(fkey, i) + ".leaders", ErrorKind::infeasible,
-                 "the formation graph has a cycle: " + cycle_text(trail) + "; the law of robot " + name(f.robot) + " ('" +
-                     f.law.type + "') needs its leaders' commands of the same step, so it may be part of no cycle" +
-                     only_poses_note);
-        break;
-      }
-    }
-  }
-  for (int i = first + 1; i < end; ++i) {
-    if ((*entry_of)[static_cast<std::size_t>(i)] < 0)
-      r_.error(fkey, ErrorKind::missing_key, "robot " + name(i) + " has no formation law");
-  }
-  return r_.issues().size() == errors_before;
+  detail::GraphKeys keys;
+  for (std::size_t i = 0; i < team.followers.size(); ++i) keys.entry.push_back(index_key(fkey, i));
+  keys.missing = fkey;
+  keys.robots = src.prefix + "robots";
+  return detail::check_formation_graph(r_, registry_.formations, team.followers, team.first_robot,
+                                       team.first_robot + team.num_robots, names, keys, entry_of);
 }
 
 void Loader::place_and_check() {
   checks_.registry = &registry_;
   checks_.law_key.assign(drafts_.size(), std::string());
   bool graphs_ok = true;
+  std::vector<std::string> names;
+  names.reserve(drafts_.size());
+  for (const RobotDraft& d : drafts_) names.push_back(d.spec.name);
   for (std::size_t k = 0; k < sc_.teams.size(); ++k) {
     std::vector<int> entry_of;
-    if (!check_graph(k, &entry_of)) {
+    if (!check_graph(k, names, &entry_of)) {
       graphs_ok = false;
       continue;
     }

@@ -112,18 +112,10 @@ void emit_robots(YAML::Emitter& out, const Scenario& sc, const TeamConfig& team)
   out << YAML::EndSeq;
 }
 
-/// A team's leader: and formation: maps.
-void emit_team_strategies(YAML::Emitter& out, const Scenario& sc, const TeamConfig& team) {
-  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "reference" << YAML::Value;
-  emit_strategy(out, team.reference);
-  out << YAML::Key << "tracking" << YAML::Value;
-  emit_strategy(out, team.tracking);
-  out << YAML::EndMap;
-  if (team.followers.empty()) return;
-  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap << YAML::Key << "followers" << YAML::Value
-      << YAML::BeginSeq;
-  for (const FollowerConfig& f : team.followers) {
+/// A `followers:` list: each follower's robot, leaders and law (a preset is written expanded).
+void emit_followers(YAML::Emitter& out, const Scenario& sc, const std::vector<FollowerConfig>& followers) {
+  out << YAML::BeginSeq;
+  for (const FollowerConfig& f : followers) {
     out << YAML::BeginMap;
     out << YAML::Key << "robot" << YAML::Value << sc.robots[static_cast<std::size_t>(f.robot)].name;
     out << YAML::Key << "leaders" << YAML::Value << YAML::Flow << YAML::BeginSeq;
@@ -133,7 +125,21 @@ void emit_team_strategies(YAML::Emitter& out, const Scenario& sc, const TeamConf
     emit_strategy(out, f.law);
     out << YAML::EndMap;
   }
-  out << YAML::EndSeq << YAML::EndMap;
+  out << YAML::EndSeq;
+}
+
+/// A team's leader: and formation: maps.
+void emit_team_strategies(YAML::Emitter& out, const Scenario& sc, const TeamConfig& team) {
+  out << YAML::Key << "leader" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "reference" << YAML::Value;
+  emit_strategy(out, team.reference);
+  out << YAML::Key << "tracking" << YAML::Value;
+  emit_strategy(out, team.tracking);
+  out << YAML::EndMap;
+  if (team.followers.empty()) return;
+  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap << YAML::Key << "followers" << YAML::Value;
+  emit_followers(out, sc, team.followers);
+  out << YAML::EndMap;
   // Written only when the team has one, so a file without schedules resolves as before.
   if (team.schedule.empty()) return;
   out << YAML::Key << "formation_schedule" << YAML::Value << YAML::BeginSeq;
@@ -154,13 +160,20 @@ void emit_team_strategies(YAML::Emitter& out, const Scenario& sc, const TeamConf
     out << YAML::Key << "l_accel_max" << YAML::Value << c.limits.l_accel_max;
     out << YAML::Key << "psi_rate_max_deg" << YAML::Value << c.limits.psi_rate_max_deg;
     out << YAML::Key << "psi_accel_max_deg" << YAML::Value << c.limits.psi_accel_max_deg;
-    out << YAML::Key << "setpoints" << YAML::Value << YAML::BeginMap;
-    for (const FollowerSetpoints& g : c.given) {
-      out << YAML::Key << sc.robots[static_cast<std::size_t>(g.follower)].name << YAML::Value << YAML::Flow << YAML::BeginMap;
-      emit_params(out, g.values);
+    if (!c.given.empty()) {
+      out << YAML::Key << "setpoints" << YAML::Value << YAML::BeginMap;
+      for (const FollowerSetpoints& g : c.given) {
+        out << YAML::Key << sc.robots[static_cast<std::size_t>(g.follower)].name << YAML::Value << YAML::Flow << YAML::BeginMap;
+        emit_params(out, g.values);
+        out << YAML::EndMap;
+      }
       out << YAML::EndMap;
     }
-    out << YAML::EndMap << YAML::EndMap;
+    if (!c.followers.empty()) {
+      out << YAML::Key << "followers" << YAML::Value;
+      emit_followers(out, sc, c.followers);
+    }
+    out << YAML::EndMap;
   }
   out << YAML::EndSeq;
 }

@@ -238,6 +238,43 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
     laws_.push_back(std::move(law));
     followers_.push_back(f);
   }
+  num_followers_ = laws_.size();
+  start_constraints_ = labels_.size();
+  law_of_robot_.assign(n, -1);
+  follower_of_robot_.assign(n, -1);
+  for (std::size_t k = 0; k < num_followers_; ++k) {
+    active_law_.push_back(k);
+    law_of_robot_[static_cast<std::size_t>(followers_[k]->robot)] = static_cast<int>(k);
+    follower_of_robot_[static_cast<std::size_t>(followers_[k]->robot)] = static_cast<int>(k);
+  }
+  // The laws of the schedules' new graphs, made now so that a change only
+  // switches between laws (no allocation in the step). They carry no
+  // derivative seeds: the tuner runs a scheduled scenario on values (jet_blocker).
+  std::size_t graph_entries = 0;
+  change_laws_.resize(scenario_.teams.size());
+  for (std::size_t k = 0; k < scenario_.teams.size(); ++k) {
+    for (const FormationChange& change : scenario_.teams[k].schedule) {
+      change_laws_[k].push_back(change.followers.empty() ? -1 : static_cast<int>(laws_.size()));
+      for (const FollowerConfig& f : change.followers) {
+        auto law = create_on<T>(*registry.formations.find(f.law.type), f.law.params, ScalarSeeds{},
+                                StrategySlot{StrategySlot::Kind::follower_law, f.robot});
+        law->setup(FollowerGeometry{scenario_.robots[static_cast<std::size_t>(f.robot)].head_offset});
+        constraint_offset_.push_back(static_cast<int>(labels_.size()));
+        for (int c = 0; c < law->num_constraints(); ++c) {
+          const ConstraintInfo info = law->constraint(c);
+          labels_.push_back({f.robot, f.leaders[static_cast<std::size_t>(info.leader_slot)], info.kind});
+        }
+        max_leaders = std::max(max_leaders, f.leaders.size());
+        law_specs_.push_back(law->specs());
+        laws_.push_back(std::move(law));
+        followers_.push_back(&f);
+        ++graph_entries;
+      }
+    }
+  }
+  graph_events_.reserve(graph_entries);
+  constraint_active_.assign(labels_.size(), 0);
+  std::fill(constraint_active_.begin(), constraint_active_.begin() + static_cast<std::ptrdiff_t>(start_constraints_), 1);
   leader_buffer_.resize(max_leaders + 1);  // + the team leader, for laws that read it (FormationSpecs)
   frame_.constraints.resize(labels_.size());
   make_schedule();  // formation schedules, if any team has one
@@ -275,8 +312,8 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
     dropout_events_.reserve(n);
     handover_events_.reserve(n);
     leads_.assign(n, 0);
-    // Each dropout can make each follower fall back once.
-    fallback_events_.reserve(n * (n + 1));
+    // Each dropout can make each follower fall back once, and so can each new law a change gives it.
+    fallback_events_.reserve(n * (n + 1) + graph_entries);
     if (dropouts) make_fallback_laws(seeds);
   }
   make_filters(seeds);
@@ -339,8 +376,9 @@ void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
   const ParamInfo* fb_psi = with_role(fb->params, kRoleBearingSetpoint);
   const ParamInfo* fb_kl = with_role(fb->params, kRoleDistanceGain);
   const ParamInfo* fb_kpsi = with_role(fb->params, kRoleBearingGain);
-  for (const FollowerConfig* fp : followers_) {
-    const FollowerConfig& f = *fp;
+  // Per follower, with the gains of its law at the start (a change's new law keeps these fallbacks).
+  for (std::size_t k = 0; k < num_followers_; ++k) {
+    const FollowerConfig& f = *followers_[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
     const RobotSpec& spec = scenario_.robots[j];
     const auto* own = registry_.formations.find(f.law.type);
@@ -462,8 +500,8 @@ template <class T>
 void BasicSimulator<T>::update_fallbacks(double t) {
   if (fallback_law_.empty()) return;
   const std::size_t n = scenario_.robots.size();
-  for (const FollowerConfig* fp : followers_) {
-    const FollowerConfig& f = *fp;
+  for (std::size_t k = 0; k < num_followers_; ++k) {
+    const FollowerConfig& f = *followers_[active_law_[k]];  // its graph now (a schedule's change may have rewired it)
     const std::size_t j = static_cast<std::size_t>(f.robot);
     if (dropped(j) || leads_[j]) continue;  // a new leader keeps no constraint
     const int current = active_fallback_[j];
@@ -495,7 +533,8 @@ void BasicSimulator<T>::update_fallbacks(double t) {
       leader = f.leaders.front() < f.robot ? f.leaders.front() : team_leader;
       while (dropped(static_cast<std::size_t>(leader))) {
         // Strictly up the robot order, so that a cycle of neighbours ends at the team's leader.
-        const FollowerConfig* up = scenario_.follower_of(leader);
+        const int up_law = law_of_robot_[static_cast<std::size_t>(leader)];
+        const FollowerConfig* up = up_law < 0 ? nullptr : followers_[static_cast<std::size_t>(up_law)];
         if (up == nullptr) {
           // The team's first leader: whoever leads the team now (a hand-over).
           leader = team_leader;
@@ -617,7 +656,8 @@ void BasicSimulator<T>::compute_controls() {
   for (std::size_t k = 0; k < teams_.size(); ++k) command_leader(k, t, faulty);
   // Formation schedules: which change fires now, and the set-points of the transitions under way.
   for (std::size_t k = 0; k < schedule_.size(); ++k) update_schedule(k, t);
-  for (std::size_t k = 0; k < laws_.size(); ++k) {
+  for (std::size_t follower = 0; follower < num_followers_; ++follower) {
+    const std::size_t k = active_law_[follower];  // the law it runs now (a schedule's change may have replaced it)
     const FollowerConfig& f = *followers_[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
     const FormationSpecs& specs = law_specs_[k];

@@ -17,10 +17,8 @@ void BasicSimulator<T>::make_schedule() {
   std::size_t changes = 0;
   for (const TeamConfig& tc : scenario_.teams) changes += tc.schedule.size();
   if (changes == 0) return;
-  const std::size_t n = scenario_.robots.size();
-  law_of_robot_.assign(n, -1);
-  for (std::size_t k = 0; k < followers_.size(); ++k) law_of_robot_[static_cast<std::size_t>(followers_[k]->robot)] = static_cast<int>(k);
-  // Every constraint's set-point at the start: the law's k-th set-point option (FormationController_::set_setpoint).
+  // Every constraint's set-point at the start: the law's k-th set-point option
+  // (FormationController_::set_setpoint); a change's new law's, its options' values.
   setpoint_.assign(labels_.size(), 0.0);
   for (std::size_t k = 0; k < followers_.size(); ++k) {
     const FollowerConfig& f = *followers_[k];
@@ -35,6 +33,9 @@ void BasicSimulator<T>::make_schedule() {
     }
   }
   transition_from_ = setpoint_;
+  // A new law's samples before its change: no measurement, its set-point (the
+  // tuner's bearing scale reads it; observers skip inactive constraints).
+  for (std::size_t c = start_constraints_; c < labels_.size(); ++c) frame_.constraints[c] = ConstraintSample_<T>{T(0.0), T(setpoint_[c])};
   change_events_.reserve(changes);
   schedule_.assign(teams_.size(), ScheduleState{});
   for (std::size_t k = 0; k < teams_.size(); ++k) schedule_[k].start_width = -1.0;  // measured at the first step
@@ -119,6 +120,7 @@ void BasicSimulator<T>::update_schedule(std::size_t k, double t) {
   if (!st.moving && st.next < schedule.size() && change_fires(k, schedule[st.next], t)) {
     // Fire: every changed set-point starts where it is now; the slowest at its bounds sets the duration.
     const FormationChange& c = schedule[st.next];
+    change_graph(k, st.next, t);  // a new graph: its laws take over, their set-points where they measure
     double duration = 0.0;
     for (const SetpointChange& s : c.setpoints) {
       const auto label = static_cast<std::size_t>(constraint_offset_[static_cast<std::size_t>(law_of_robot_[static_cast<std::size_t>(s.follower)])] + s.constraint);
@@ -156,11 +158,60 @@ void BasicSimulator<T>::update_schedule(std::size_t k, double t) {
   st.last_obstacle = frame_.leaders[k].reference.obstacle;
 }
 
+/// A change's new graph, when it fires at t: each follower it lists leaves
+/// its law (whose constraints end now) for the new one, prepared at set-up,
+/// whose set-points start at what it measures now to its new leaders (as it
+/// sees them: its error is zero at t, so its feedback does not jump); the
+/// transition then moves them to the law's own values. A follower on a
+/// dropout fallback leaves it for its new law, and falls back again at once
+/// if a new leader of it has dropped out.
+template <class T>
+void BasicSimulator<T>::change_graph(std::size_t k, std::size_t change, double t) {
+  const int first = change_laws_[k][change];
+  if (first < 0) return;
+  const FormationChange& c = scenario_.teams[k].schedule[change];
+  for (std::size_t e = 0; e < c.followers.size(); ++e) {
+    const std::size_t a = static_cast<std::size_t>(first) + e;
+    const FollowerConfig& f = *followers_[a];
+    const auto j = static_cast<std::size_t>(f.robot);
+    const auto old = static_cast<std::size_t>(law_of_robot_[j]);
+    int from = followers_[old]->leaders.front();
+    if (active_fallback_[j] >= 0) from = fallback_events_[static_cast<std::size_t>(active_fallback_[j])].leader;
+    // The old law's constraints end: no longer measured, their samples zero.
+    for (int q = 0; q < laws_[old]->num_constraints(); ++q) {
+      const auto slot = static_cast<std::size_t>(constraint_offset_[old] + q);
+      constraint_active_[slot] = 0;
+      frame_.constraints[slot] = ConstraintSample_<T>{};
+    }
+    // What the new law measures now: its own samples, from its leaders' poses
+    // (the samples need no command; its command of this step comes later, in robot order).
+    for (std::size_t s = 0; s < f.leaders.size(); ++s)
+      leader_buffer_[s] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(f.leaders[s])), Twist_<T>{}};
+    const int nc = laws_[a]->num_constraints();
+    const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[a], static_cast<std::size_t>(nc));
+    laws_[a]->command(seen_pose(j), std::span<const LeaderState_<T>>(leader_buffer_.data(), f.leaders.size()), samples);
+    for (int q = 0; q < nc; ++q) {
+      const auto slot = static_cast<std::size_t>(constraint_offset_[a] + q);
+      const double measured = value_of(samples[static_cast<std::size_t>(q)].value);
+      setpoint_[slot] = transition_from_[slot] = measured;
+      laws_[a]->set_setpoint(q, measured);
+      constraint_active_[slot] = 1;
+    }
+    active_law_[static_cast<std::size_t>(follower_of_robot_[j])] = a;
+    law_of_robot_[j] = static_cast<int>(a);
+    active_fallback_[j] = -1;  // its new law replaces a fallback
+    if (graph_events_.size() < graph_events_.capacity())  // always: reserved for every entry
+      graph_events_.push_back(GraphChangeEvent{static_cast<int>(k), static_cast<int>(change), f.robot, from, f.leaders.front(), t});
+  }
+  if (!faults_.empty()) update_fallbacks(t);  // a new leader that has dropped out
+}
+
 #define LCFORM_INSTANTIATE(T)                                                                        \
   template void BasicSimulator<T>::make_schedule();                                                  \
   template double BasicSimulator<T>::formation_width(std::size_t) const;                             \
   template bool BasicSimulator<T>::change_fires(std::size_t, const FormationChange&, double);       \
-  template void BasicSimulator<T>::update_schedule(std::size_t, double);
+  template void BasicSimulator<T>::update_schedule(std::size_t, double);                             \
+  template void BasicSimulator<T>::change_graph(std::size_t, std::size_t, double);
 LCFORM_INSTANTIATE(double)
 LCFORM_INSTANTIATE(Jet)
 #undef LCFORM_INSTANTIATE

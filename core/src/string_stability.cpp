@@ -95,7 +95,7 @@ RatioSummary summarise_ratios(const std::vector<std::optional<double>>& ratios, 
 }
 
 StringStabilityAccumulator::StringStabilityAccumulator(const Simulator& simulator)
-    : from_(simulator.scenario().simulation.string_stability_start()) {
+    : from_(simulator.scenario().simulation.string_stability_start()), simulator_(&simulator) {
   const Scenario& sc = simulator.scenario();
   slot_of_robot_.assign(sc.robots.size(), -1);
   for (std::size_t k = 0; k < sc.teams.size(); ++k) {
@@ -121,6 +121,8 @@ StringStabilityAccumulator::StringStabilityAccumulator(const Simulator& simulato
     if (labels[c].kind == ConstraintKind::distance) distance_label[pair_key(labels[c])] = static_cast<int>(c);
   for (std::size_t c = 0; c < labels.size(); ++c) {
     ConstraintUse& u = constraints_[c];
+    // The start graph's constraints only (a schedule's new laws come after them).
+    if (c >= simulator.start_constraints()) continue;
     u.slot = slot_of_robot_[static_cast<std::size_t>(labels[c].follower)];
     u.bearing = labels[c].kind == ConstraintKind::bearing;
     if (!u.bearing || u.slot < 0) continue;
@@ -132,6 +134,7 @@ StringStabilityAccumulator::StringStabilityAccumulator(const Simulator& simulato
   yaw_rate_.resize(slots);
   ended_.resize(slots);
   sum_sq_.assign(slots, 0.0);
+  rewired_.assign(slots, 0);
 }
 
 void StringStabilityAccumulator::add(const StepFrame& frame) {
@@ -140,6 +143,10 @@ void StringStabilityAccumulator::add(const StepFrame& frame) {
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
     const ConstraintUse& u = constraints_[c];
     if (u.slot < 0) continue;
+    if (!simulator_->constraint_active(c)) {
+      rewired_[static_cast<std::size_t>(u.slot)] = 1;
+      continue;
+    }
     const ConstraintSample& s = frame.constraints[c];
     double e = s.value - s.setpoint;
     if (u.bearing) e = wrap_angle(e) * (u.scale_label >= 0 ? frame.constraints[static_cast<std::size_t>(u.scale_label)].setpoint : 1.0);
@@ -149,6 +156,10 @@ void StringStabilityAccumulator::add(const StepFrame& frame) {
     const double sum_sq = sum_sq_[slot];
     sum_sq_[slot] = 0.0;
     if (ended_[slot]) continue;
+    if (rewired_[slot]) {
+      ended_[slot] = frame.t;
+      continue;
+    }
     const RobotFrame& rf = frame.robots[static_cast<std::size_t>(robot_of_slot_[slot])];
     const unsigned left_its_place = leads_team_[slot] ? kFaultDropped : (kFaultDropped | kFaultFallback | kFaultLeading);
     if (rf.fault_flags & left_its_place) {

@@ -268,6 +268,23 @@ def sub(n, max_points=MAX_POINTS):
     return np.unique(np.linspace(0, n - 1, max_points).round().astype(int))
 
 
+def with_gaps(t, *columns):
+    """A constraint's samples with a NaN row wherever it was not held for a
+    while (a formation schedule's change gave its follower other leaders,
+    and later these again), so that its line breaks there instead of
+    joining across the gap: consecutive times further apart than 1.5 times
+    the usual step."""
+    t = np.asarray(t, dtype=float)
+    if len(t) < 3:
+        return (t,) + tuple(columns)
+    d = np.diff(t)
+    cut = np.nonzero(d > 1.5 * np.median(d))[0] + 1
+    if len(cut) == 0:
+        return (t,) + tuple(columns)
+    return tuple(np.insert(np.asarray(c, dtype=float), cut, np.nan)
+                 for c in (t,) + tuple(columns))
+
+
 def wrap_deg(a):
     """Wrap degrees to (-180, 180]."""
     return 180.0 - np.mod(180.0 - a, 360.0)
@@ -634,8 +651,9 @@ def fig_distances(form, out_dir, written):
         t, v, sp = form["t"][idx], form["value"][idx], form["setpoint"][idx]
         s = sub(len(t))
         lab = constraint_label("l", lea, fol)
-        ax.plot(t[s], v[s], color="red", lw=1.2, label="measured " + lab)
-        ax.plot(t[s], sp[s], color="blue", lw=1.0, ls="--",
+        tg, vg, spg = with_gaps(t[s], v[s], sp[s])
+        ax.plot(tg, vg, color="red", lw=1.2, label="measured " + lab)
+        ax.plot(tg, spg, color="blue", lw=1.0, ls="--",
                 label="set-point")
         emax, note = _max_err_after(t, v - sp, 1000.0)
         ax.set_title("%s (%s follows %s): max |error| (%s) = %.3g mm"
@@ -671,8 +689,9 @@ def fig_bearing(form, out_dir, written):
         shown = sp + err
         s = sub(len(t))
         lab = constraint_label("psi", lea, fol)
-        ax.plot(t[s], shown[s], color="red", lw=1.2, label="measured " + lab)
-        ax.plot(t[s], sp[s], color="blue", lw=1.0, ls="--", label="set-point")
+        tg, shown_g, sp_g = with_gaps(t[s], shown[s], sp[s])
+        ax.plot(tg, shown_g, color="red", lw=1.2, label="measured " + lab)
+        ax.plot(tg, sp_g, color="blue", lw=1.0, ls="--", label="set-point")
         emax, note = _max_err_after(t, err, 1.0)
         ax.set_title("%s (%s follows %s): max |error| (%s) = %.3g deg"
                      % (lab, fol, lea, note, emax), fontsize=10)

@@ -6,12 +6,18 @@
 # reference from its own pose; the followers of r1 keep the (l, psi) they
 # had to r2 at the start (README "Formation schedules", "Leader hand-over").
 #
-# Every follower keeps l-psi to r1, so the wedge and the column are the same
-# graph with other set-points. The transitions' rates and accelerations are
-# stated per change; validation checks them against the drive limits (with
-# the reference's 0.2 m/s on top). The corridor's walls are boxes whose
-# covering discs. r_v circles (r_v = 0.25 m) stay clear of the reference's
-# straight line, so the limit cycle goes straight through.
+# The wedge is a star (every follower keeps l-psi to r1); the column is a
+# chain, each robot keeping (0.25 m, 180 deg) to the one ahead of it (0.3 m
+# between centres: l runs from the leader's centre to the follower's head,
+# d = 0.05 m ahead of its centre). The narrow change gives r3, r4, r5 a new
+# graph (`followers:`) and r2 new set-points to r1; the clear change gives
+# the star back. Each new law starts from what it measures to its new leader
+# when the change fires, then moves to its set-points along the transition.
+# The transitions' rates and accelerations are stated per change; validation
+# checks them against the drive limits (with the reference's 0.2 m/s on
+# top). The corridor's walls are boxes whose covering discs' r_v circles
+# (r_v = 0.25 m) stay clear of the reference's straight line, so the limit
+# cycle goes straight through.
 name: reconfigure
 description: A five-robot wedge that becomes a column to pass a corridor, opens again behind it, and hands its lead over half way
 seed: 1
@@ -47,8 +53,9 @@ formation:
     - {robot: r4, leaders: [r1], law: {type: separation_bearing, l: 0.6, psi_deg: 150, k_l: 2, k_psi: 2}}
     - {robot: r5, leaders: [r1], law: {type: separation_bearing, l: 0.6, psi_deg: 210, k_l: 2, k_psi: 2}}
 formation_schedule:
-  # The wedge becomes a column 0.3 m apart before the corridor: 2 m of look-ahead
-  # leave the 6 s transition (0.6 m of l at 0.15 m/s) 1.2 m of travel to spare.
+  # The wedge becomes a column before the corridor: 2 m of look-ahead leave the
+  # 7.5 s transition (r3 and r5 turn about 100 deg round the robot ahead at
+  # 20 deg/s) 0.5 m of travel to spare before the leader enters.
   - on: narrow
     look_ahead: 2.0
     margin: 0.05
@@ -57,11 +64,12 @@ formation_schedule:
     psi_rate_max_deg: 20
     psi_accel_max_deg: 20
     setpoints:
-      r2: {l: 0.3, psi_deg: 180}
-      r3: {l: 0.6, psi_deg: 180}
-      r4: {l: 0.9, psi_deg: 180}
-      r5: {l: 1.2, psi_deg: 180}
-  # ... and opens into the wedge again once the whole column is out.
+      r2: {l: 0.25, psi_deg: 180}
+    followers:
+      - {robot: r3, leaders: [r2], law: {type: separation_bearing, l: 0.25, psi_deg: 180, k_l: 2, k_psi: 2}}
+      - {robot: r4, leaders: [r3], law: {type: separation_bearing, l: 0.25, psi_deg: 180, k_l: 2, k_psi: 2}}
+      - {robot: r5, leaders: [r4], law: {type: separation_bearing, l: 0.25, psi_deg: 180, k_l: 2, k_psi: 2}}
+  # ... and opens into the wedge (the star) again once the whole column is out.
   - on: clear
     look_ahead: 0.5
     margin: 0.05
@@ -71,9 +79,10 @@ formation_schedule:
     psi_accel_max_deg: 20
     setpoints:
       r2: {l: 0.3, psi_deg: 150}
-      r3: {l: 0.3, psi_deg: 210}
-      r4: {l: 0.6, psi_deg: 150}
-      r5: {l: 0.6, psi_deg: 210}
+    followers:
+      - {robot: r3, leaders: [r1], law: {type: separation_bearing, l: 0.3, psi_deg: 210, k_l: 2, k_psi: 2}}
+      - {robot: r4, leaders: [r1], law: {type: separation_bearing, l: 0.6, psi_deg: 150, k_l: 2, k_psi: 2}}
+      - {robot: r5, leaders: [r1], law: {type: separation_bearing, l: 0.6, psi_deg: 210, k_l: 2, k_psi: 2}}
 faults:
   dropouts:
     dropouts:

@@ -231,8 +231,11 @@ std::string summary_json(const RunResult& run) {
 
   // faults: what the faults in the loop did (README "Faults"); constraints of a
   // follower that dropped out or fell back leave the metrics at formation[].ended.
-  for (std::size_t c = 0; c < s.constraints.size(); ++c)
+  for (std::size_t c = 0; c < s.constraints.size(); ++c) {
     j["formation"][c]["ended"] = s.constraints[c].ended ? nlohmann::json(*s.constraints[c].ended) : nlohmann::json(nullptr);
+    // When a formation schedule's change brought it in (null: held from the start).
+    j["formation"][c]["started"] = s.constraints[c].started ? nlohmann::json(*s.constraints[c].started) : nlohmann::json(nullptr);
+  }
   nlohmann::json faults;
   faults["active"] = s.faults.active;
   faults["fault_steps"] = nlohmann::json::object();
@@ -256,9 +259,15 @@ std::string summary_json(const RunResult& run) {
                                    {"max_psi_error_deg", number(f.max_psi_error, rad_to_deg(1.0))}});
   j["faults"] = faults;
   // handovers: every leader hand-over (README "Leader hand-over"), and every
-  // rewiring with its time (the new leader, and each follower that lost its
-  // leader and keeps its start (l, psi) to another robot since); only with dropouts.
-  if (run.simulator->has_faults() && !s.faults.dropouts.empty()) {
+  // rewiring with its time and cause (the new leader; each follower that lost
+  // its leader and keeps its start (l, psi) to another robot since; each
+  // follower a formation schedule's change gave a new law and leaders); with
+  // dropouts or a schedule that changes a graph.
+  const bool dropouts = run.simulator->has_faults() && !s.faults.dropouts.empty();
+  bool graphs = false;
+  for (const TeamConfig& team : sc.teams)
+    for (const FormationChange& c : team.schedule) graphs = graphs || !c.followers.empty();
+  if (dropouts || graphs) {
     nlohmann::json handovers = nlohmann::json::array();
     nlohmann::json rewirings = nlohmann::json::array();
     for (const HandoverEvent& e : run.simulator->handover_events()) {
@@ -268,10 +277,20 @@ std::string summary_json(const RunResult& run) {
                            {"to", robot_name(e.to)},
                            {"reference_restarted", e.reference_moved},
                            {"reference_jump", e.jump}});
-      rewirings.push_back({{"time", e.time}, {"robot", robot_name(e.to)}, {"from", robot_name(e.from)}, {"to", "lead"}});
+      rewirings.push_back({{"time", e.time}, {"robot", robot_name(e.to)}, {"from", robot_name(e.from)}, {"to", "lead"},
+                           {"cause", "handover"}});
     }
     for (const FallbackEvent& f : run.simulator->fallback_events())
-      rewirings.push_back({{"time", f.time}, {"robot", robot_name(f.follower)}, {"from", robot_name(f.lost)}, {"to", robot_name(f.leader)}});
+      rewirings.push_back({{"time", f.time}, {"robot", robot_name(f.follower)}, {"from", robot_name(f.lost)}, {"to", robot_name(f.leader)},
+                           {"cause", "fallback"}});
+    for (const GraphChangeEvent& g : run.simulator->graph_changes()) {
+      const FormationChange& c = sc.teams[static_cast<std::size_t>(g.team)].schedule[static_cast<std::size_t>(g.change)];
+      const auto entry = std::find_if(c.followers.begin(), c.followers.end(), [&](const FollowerConfig& f) { return f.robot == g.follower; });
+      nlohmann::json leaders = nlohmann::json::array();
+      for (int l : entry->leaders) leaders.push_back(robot_name(l));
+      rewirings.push_back({{"time", g.time}, {"robot", robot_name(g.follower)}, {"from", robot_name(g.from)}, {"to", robot_name(g.to)},
+                           {"cause", "formation_change"}, {"change", g.change}, {"law", entry->law.type}, {"leaders", leaders}});
+    }
     std::stable_sort(rewirings.begin(), rewirings.end(),
                      [](const nlohmann::json& a, const nlohmann::json& b) { return a["time"].get<double>() < b["time"].get<double>(); });
     j["handovers"] = handovers;
@@ -293,12 +312,20 @@ std::string summary_json(const RunResult& run) {
           if (std::holds_alternative<double>(value)) values[name] = std::get<double>(value);
         setpoints[robot_name(g.follower)] = values;
       }
+      // A new graph: each follower it gives a law, with its leaders and the law's set-points (as the resolved file gives them).
+      nlohmann::json followers = nlohmann::json::array();
+      for (const FollowerConfig& f : c.followers) {
+        nlohmann::json leaders = nlohmann::json::array();
+        for (int l : f.leaders) leaders.push_back(robot_name(l));
+        followers.push_back({{"robot", robot_name(f.robot)}, {"leaders", leaders}, {"law", f.law.type}});
+      }
       changes.push_back({{"team", team.name},
                          {"change", e.change},
                          {"trigger", to_string(c.trigger)},
                          {"time", e.time},
                          {"transition_time", e.duration},
-                         {"setpoints", setpoints}});
+                         {"setpoints", setpoints},
+                         {"followers", followers}});
     }
     j["formation_changes"] = changes;
   }

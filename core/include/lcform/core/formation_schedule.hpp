@@ -1,7 +1,10 @@
 // Formation schedules (README "Formation schedules", docs/equations.md
-// section 17): a team's list of set-point changes, each fired at a time or by
-// an event, and the smooth transition that moves every changed set-point from
-// where it is to its new value with bounded rate and acceleration.
+// section 17): a team's list of changes, each fired at a time or by an event,
+// each giving new set-points or a new graph for some followers (their laws and
+// leaders), and the smooth transition that moves every changed set-point from
+// where it is to its new value with bounded rate and acceleration. A follower
+// given a new law starts it from the values it measures to its new leaders
+// when the change fires (no error, so no jump of its feedback).
 //
 // The transition profile is a trapezoid of rates in thirds: accelerate over
 // the first third of its duration T, cruise, decelerate over the last third.
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/follower_config.hpp"
 #include "lcform/core/params.hpp"
 #include "lcform/core/types.hpp"
 
@@ -71,8 +75,14 @@ struct FormationChange {
   double margin = 0.05;              // narrow, clear: [m]
   std::optional<double> width;       // narrow, clear: [m]; absent: narrow the formation's width now, clear its width at the start
   TransitionLimits limits;
-  std::vector<FollowerSetpoints> given;  // as in the file
-  std::vector<SetpointChange> setpoints; // resolved: one per changed constraint
+  std::vector<FollowerSetpoints> given;  // `setpoints:` as in the file
+  /// A new graph for some followers (`followers:`, or a preset's expansion),
+  /// in robot order: each replaces that follower's law and leaders when the
+  /// change fires; the followers it does not list keep theirs.
+  std::vector<FollowerConfig> followers;
+  /// Resolved: one per changed constraint (of `setpoints:`, and every
+  /// set-point of each new law: from what it measures at the change to its options' value).
+  std::vector<SetpointChange> setpoints;
 };
 
 /// A change that fired in a run (summary.json `formation_changes`).

@@ -31,8 +31,11 @@ struct ConstraintMetrics {
   std::optional<double> max_error;    // after settling, absolute
   std::optional<double> final_error;  // signed, at the last frame (absent: no frame)
   /// When the constraint left the metrics: its follower dropped out or fell
-  /// back after losing a leader (rms and max cover the time before).
+  /// back after losing a leader, or a formation schedule's change gave it a
+  /// new law (rms and max cover the time before).
   std::optional<double> ended;
+  /// When a formation schedule's change brought the constraint in (absent: held from the start).
+  std::optional<double> started;
 };
 
 /// A follower that lost a leader (a dropout) and the fallback law's figures since.
@@ -176,6 +179,7 @@ class MetricsObserver : public StepObserver {
   std::vector<double> setpoint_;
   SafetyMetrics safety_;
   std::vector<std::optional<double>> constraint_ended_;
+  std::vector<std::optional<double>> constraint_started_;
   std::vector<std::int64_t> fault_steps_;
   std::vector<Accumulator> fallback_l_, fallback_psi_;  // per fallback event
   StringStabilityAccumulator string_stability_;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lcform/core/follower_config.hpp"
 #include "lcform/core/formation_schedule.hpp"
 #include "lcform/core/params.hpp"
 #include "lcform/core/robot.hpp"
@@ -17,14 +18,6 @@
 #include "lcform/core/world.hpp"
 
 namespace lcform {
-
-/// One follower of a formation graph: robot index, its leaders (indices of
-/// robots of its team that come before it) and the law that keeps its constraints.
-struct FollowerConfig {
-  int robot = -1;
-  std::vector<int> leaders;
-  StrategyConfig law;
-};
 
 /// One formation (a team; README "Several formations"): its robots, the
 /// leader's reference and tracking law, the follower graph and its target.
@@ -42,7 +35,7 @@ struct TeamConfig {
   std::vector<FollowerConfig> followers;  // one per robot after the leader, in robot order
   std::optional<Vec2> target;             // where the leader is sent; absent: the team only tracks its reference
   double arrival_radius = 0.05;           // [m] leader centre within this of the target: reached
-  /// `formation_schedule:` set-point changes during the run, in file order (formation_schedule.hpp).
+  /// `formation_schedule:` changes of set-points or graph during the run, in file order (formation_schedule.hpp).
   std::vector<FormationChange> schedule;
 
   int leader() const { return first_robot; }

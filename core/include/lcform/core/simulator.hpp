@@ -114,6 +114,18 @@ struct DropoutEvent {
   Availability mode = Availability::stopped;
 };
 
+/// A follower that a formation schedule's change gave a new law and leaders
+/// (README "Formation schedules"): it keeps its new constraints from `time` on,
+/// starting from the values it measured then.
+struct GraphChangeEvent {
+  int team = 0;
+  int change = 0;       // index into the team's schedule
+  int follower = -1;    // robot index
+  int from = -1;        // the robot it followed just before (its law's first leader, or its fallback's)
+  int to = -1;          // its new law's first leader
+  double time = 0.0;    // [s] the step the change fired at
+};
+
 /// A follower that lost a leader and what it does since.
 struct FallbackEvent {
   int follower = -1;    // robot index
@@ -282,7 +294,17 @@ class BasicSimulator {
   const StrategyRegistry& registry() const { return registry_; }
   /// The set-up of team `team`'s reference generator.
   const SetupResult& setup_result(std::size_t team = 0) const { return teams_[team].setup; }
+  /// Every constraint a law of the run can hold: the followers' laws at the
+  /// start (their constraints first, in follower order), then the laws a
+  /// formation schedule's change brings in. frame().constraints has one
+  /// sample per label; only the active ones are measured at a step.
   const std::vector<ConstraintLabel>& constraint_labels() const { return labels_; }
+  /// Whether constraint `c` is held at this step: a law of the start until a
+  /// change replaces it, a scheduled law from its change on (always true
+  /// without graph changes). An inactive constraint's sample is zero.
+  bool constraint_active(std::size_t c) const { return constraint_active_[c] != 0; }
+  /// The number of constraints held from the start (the first labels).
+  std::size_t start_constraints() const { return start_constraints_; }
   std::span<const Pose_<T>> poses() const { return poses_; }
   /// The per-step compute time of run() (empty for other loops, and when
   /// set_step_timing(false)).
@@ -349,6 +371,8 @@ class BasicSimulator {
   // Formation schedules (TeamConfig::schedule; none: the step is the unscheduled one, bit for bit).
   /// Every change that fired, in the order it fired.
   const std::vector<FormationChangeEvent>& formation_changes() const { return change_events_; }
+  /// Every follower a change gave a new law and leaders, in the order the changes fired.
+  const std::vector<GraphChangeEvent>& graph_changes() const { return graph_events_; }
   /// Whether team `team`'s set-points are moving (a transition is under way).
   bool in_transition(std::size_t team) const { return !schedule_.empty() && schedule_[team].moving; }
 
@@ -390,6 +414,7 @@ class BasicSimulator {
     bool blocked = false;        // on: clear: the span was not clear at a step since the change is watched
   };
   void update_schedule(std::size_t team, double t);
+  void change_graph(std::size_t team, std::size_t change, double t);
   bool change_fires(std::size_t team, const FormationChange& change, double t);
   double formation_width(std::size_t team) const;
   void make_schedule();
@@ -437,10 +462,18 @@ class BasicSimulator {
 
   std::vector<Team> teams_;
   std::vector<int> team_of_;                                    // per robot
-  std::vector<std::unique_ptr<FormationController_<T>>> laws_;  // one per follower (every team), in robot order
+  // Formation laws: one per follower (every team) in robot order, then those
+  // of the schedules' new graphs (made at set-up: a change allocates nothing).
+  std::vector<std::unique_ptr<FormationController_<T>>> laws_;
   std::vector<const FollowerConfig*> followers_;                // the same order: each law's entry
   std::vector<FormationSpecs> law_specs_;                       // the same order: what each law reads
-  std::vector<int> constraint_offset_;                          // per follower, into frame_.constraints
+  std::vector<int> constraint_offset_;                          // the same order: into frame_.constraints
+  std::size_t num_followers_ = 0;                               // laws of the start: the first ones
+  std::vector<std::size_t> active_law_;                         // per follower (robot order): the law it runs now
+  std::vector<int> law_of_robot_;                               // per robot: index into laws_ of its law now, -1 for a leader
+  std::vector<int> follower_of_robot_;                          // per robot: its index among the followers, -1 for a leader
+  std::vector<char> constraint_active_;                         // per constraint label: held at this step
+  std::size_t start_constraints_ = 0;                           // the labels of the start's laws: the first ones
 
   std::vector<Pose_<T>> poses_;
   std::vector<Twist_<T>> previous_applied_;
@@ -488,8 +521,9 @@ class BasicSimulator {
   std::vector<ScheduleState> schedule_;                 // per team
   std::vector<double> setpoint_;                        // per constraint label: its set-point now [m | rad]
   std::vector<double> transition_from_;                 // per constraint label: where its transition started
-  std::vector<int> law_of_robot_;                       // per robot: index into laws_, -1 for a leader
   std::vector<FormationChangeEvent> change_events_;     // reserved: every change of every team
+  std::vector<std::vector<int>> change_laws_;           // per team and change: its new graph's first law in laws_, -1: none
+  std::vector<GraphChangeEvent> graph_events_;          // reserved: every entry of every change's new graph
 };
 
 /// The worse of two final statuses, in the order (worst first) invalid,

@@ -133,6 +133,10 @@ class StringStabilityAccumulator {
   std::vector<Peak> error_, yaw_rate_;       // per slot
   std::vector<std::optional<double>> ended_; // per slot
   std::vector<double> sum_sq_;               // per slot, scratch of one frame
+  // A formation schedule's change that rewires a follower ends its slot (the
+  // chain is the start graph's): its start constraints are no longer held.
+  const Simulator* simulator_ = nullptr;
+  std::vector<char> rewired_;                // per slot, scratch of one frame
 };
 
 }  // namespace lcform

@@ -93,7 +93,7 @@ class CostObserver final : public BasicStepObserver<T> {
     }
   }
 
-  void on_step(const BasicSimulator<T>& /*simulator*/, const StepFrame_<T>& frame) override {
+  void on_step(const BasicSimulator<T>& simulator, const StepFrame_<T>& frame) override {
     const std::int64_t k = frame.step;
     if (k > m_.steps) return;
     leader_distance(k, frame.robots[0].pose);
@@ -107,6 +107,11 @@ class CostObserver final : public BasicStepObserver<T> {
     }
     if (wants(CostTerm::formation)) {
       for (std::size_t c = 0; c < frame.constraints.size(); ++c) {
+        // A constraint a formation schedule's change has replaced, or not brought in yet, costs nothing.
+        if (!simulator.constraint_active(c)) {
+          put(CostTerm::formation, k, static_cast<int>(c), T(0.0));
+          continue;
+        }
         const ConstraintSample_<T>& s = frame.constraints[c];
         const double scale = m_.bearing_scale[c];
         put(CostTerm::formation, k, static_cast<int>(c),
