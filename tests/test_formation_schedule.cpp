@@ -439,6 +439,20 @@ TEST(FormationScheduleGraph, SummaryListsTheRewiringAndTheConstraintsItEndsAndSt
   }
   EXPECT_EQ(ended, 2);
   EXPECT_EQ(started, 2);
+  // String stability is measured on the start's graph: r3 leaves it at its rewiring, r2 stays.
+  ASSERT_EQ(j["string_stability"].size(), 1u);
+  int checked = 0;
+  for (const nlohmann::json& r : j["string_stability"][0]["robots"]) {
+    if (r["robot"] == "r3") {
+      EXPECT_NEAR(r["ended"].get<double>(), 2.0, 1e-9);
+      ++checked;
+    }
+    if (r["robot"] == "r2") {
+      EXPECT_TRUE(r["ended"].is_null());
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 2);
 }
 
 TEST(FormationScheduleGraph, APresetChangeExpandsByThePresetsOwnExpanderAndReloads) {
