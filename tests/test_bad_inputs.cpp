@@ -221,6 +221,11 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_schedule_too_fast.yaml", S, "formation_schedule[0].l_rate_max", K::infeasible, nullptr, "cannot follow the transition"},
     {"scn_schedule_too_hard.yaml", S, "formation_schedule[0].l_accel_max", K::infeasible, nullptr, "accelerate"},
     {"scn_schedule_ll_no_triangle.yaml", S, "formation_schedule[0].setpoints.r3", K::infeasible, nullptr, "side of its leaders"},
+    // A consensus law's offsets in a schedule (kRoleDisplacementSetpoint).
+    {"scn_schedule_offsets_length.yaml", S, "formation_schedule[0].setpoints.r2.offsets", K::wrong_type, nullptr, "whole list of 2"},
+    {"scn_schedule_offsets_text.yaml", S, "formation_schedule[0].setpoints.r2.offsets[0][1]", K::wrong_type},
+    {"scn_schedule_offsets_l_psi.yaml", S, "formation_schedule[0].setpoints.r2.l", K::unknown_key},
+    {"scn_schedule_offsets_too_fast.yaml", S, "formation_schedule[0].l_rate_max", K::infeasible, nullptr, "asks 0.5536 m/s"},
     // String stability (issue 17): the window's start.
     {"scn_string_stability_from_negative.yaml", S, "simulation.string_stability_from", K::out_of_range, nullptr, ">= 0"},
     {"scn_string_stability_from_beyond_duration.yaml", S, "simulation.string_stability_from", K::out_of_range, nullptr, "after the duration"},
@@ -236,7 +241,6 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_schedule_graph_cycle_kept.yaml", S, "formation_schedule[0].followers[0].leaders", K::infeasible, nullptr, "'r3' follows 'r2'"},
     {"scn_schedule_graph_self_loop.yaml", S, "formation_schedule[0].followers[0].leaders", K::infeasible, nullptr, "follows itself"},
     {"scn_schedule_graph_leader_follows.yaml", S, "formation_schedule[0].followers[0].robot", K::infeasible, nullptr, "is the leader"},
-    {"scn_schedule_graph_consensus.yaml", S, "formation_schedule[0].followers[0].law", K::infeasible, nullptr, "cannot start from the geometry it measures"},
     {"scn_schedule_graph_setpoints_same_robot.yaml", S, "formation_schedule[0].setpoints.r3", K::infeasible, nullptr, "new law"},
     {"scn_schedule_graph_gain.yaml", S, "formation_schedule[0].followers[0].law.k_l", K::out_of_range, nullptr, "must be <= 1"},
     {"scn_schedule_graph_too_fast.yaml", S, "formation_schedule[0].psi_rate_max_deg", K::infeasible, nullptr, "previous formation"},

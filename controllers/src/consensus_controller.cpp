@@ -19,7 +19,8 @@ const ParamTable<typename ConsensusController_<T>::Options>& ConsensusController
               Range::positive())
         .points("offsets", &Options::offsets, "m",
                 "desired displacement [dx, dy] of this follower's head point from each neighbour's head point "
-                "(p_self - p_neighbour) in the frame, one per entry of `leaders`, in its order")
+                "(p_self - p_neighbour) in the frame, one per entry of `leaders`, in its order",
+                kRoleDisplacementSetpoint)  // constraints 2j, 2j + 1 (dx, dy): a schedule moves them
         .choice("frame", &Options::frame, {"world", "leader"},
                 "frame of the offsets: world, or leader (rotated by the team leader's sensed heading)")
         .flag("feedforward", &Options::feedforward, "add the team leader's head-point velocity (its heard command)")

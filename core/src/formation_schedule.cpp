@@ -20,6 +20,26 @@ const char* to_string(ScheduleTrigger trigger) {
   return "time";
 }
 
+std::vector<LawSetpoint> law_setpoints(const std::vector<ParamInfo>& params, const ParamValues& values) {
+  std::vector<LawSetpoint> out;
+  for (const ParamInfo& p : params) {
+    const auto it = values.find(p.name);
+    const ParamValue& v = it != values.end() ? it->second : p.default_value;
+    if ((p.roles & kRoleDisplacementSetpoint) != 0 && std::holds_alternative<std::vector<Vec2>>(v)) {
+      const std::vector<Vec2>& points = std::get<std::vector<Vec2>>(v);
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        out.push_back(LawSetpoint{&p, static_cast<int>(j), 0, false, points[j].x * p.si_per_unit});
+        out.push_back(LawSetpoint{&p, static_cast<int>(j), 1, false, points[j].y * p.si_per_unit});
+      }
+    } else if ((p.roles & (kRoleDistanceSetpoint | kRoleBearingSetpoint)) != 0 && std::holds_alternative<double>(v)) {
+      const bool bearing = (p.roles & kRoleBearingSetpoint) != 0;
+      const double si = std::get<double>(v) * p.si_per_unit;
+      out.push_back(LawSetpoint{&p, -1, 0, bearing, bearing ? wrap_angle(si) : si});
+    }
+  }
+  return out;
+}
+
 namespace {
 
 double nearest_surface(const World& world, Vec2 p) {

@@ -32,20 +32,14 @@ std::string num(double v) {
   return buf;
 }
 
-/// The options of a law that carry a set-point role, in table order: the
-/// k-th is constraint k's set-point (FormationController_::set_setpoint).
+/// The options of a law that carry a set-point role, in table order (a
+/// distance or bearing option is one set-point, a displacement list two per
+/// point: law_setpoints).
 std::vector<const ParamInfo*> setpoint_options(const std::vector<ParamInfo>& params) {
   std::vector<const ParamInfo*> out;
   for (const ParamInfo& p : params)
-    if ((p.roles & (kRoleDistanceSetpoint | kRoleBearingSetpoint)) != 0) out.push_back(&p);
+    if ((p.roles & (kRoleDistanceSetpoint | kRoleBearingSetpoint | kRoleDisplacementSetpoint)) != 0) out.push_back(&p);
   return out;
-}
-
-double option_si(const ParamValues& values, const ParamInfo& p) {
-  const auto it = values.find(p.name);
-  const double v = it != values.end() && std::holds_alternative<double>(it->second) ? std::get<double>(it->second)
-                                                                                   : std::get<double>(p.default_value);
-  return v * p.si_per_unit;
 }
 
 int robot_in_team(const Scenario& sc, const TeamConfig& team, const std::string& name) {
@@ -54,38 +48,30 @@ int robot_in_team(const Scenario& sc, const TeamConfig& team, const std::string&
   return -1;
 }
 
-/// One follower's set-points [m | rad] (bearings wrapped) and which are bearings, in constraint order.
-struct Setpoints {
-  std::vector<double> value;
-  std::vector<bool> bearing;
-};
-
-Setpoints setpoints_of(const FollowerConfig& f, const StrategyRegistry& registry) {
-  Setpoints s;
+/// One follower's set-points in constraint order (law_setpoints); empty for an unknown law.
+std::vector<LawSetpoint> setpoints_of(const FollowerConfig& f, const StrategyRegistry& registry) {
   const auto* entry = registry.formations.find(f.law.type);
-  if (entry == nullptr) return s;
-  for (const ParamInfo* p : setpoint_options(entry->params)) {
-    const bool bearing = (p->roles & kRoleBearingSetpoint) != 0;
-    const double v = option_si(f.law.params, *p);
-    s.value.push_back(bearing ? wrap_angle(v) : v);
-    s.bearing.push_back(bearing);
-  }
-  return s;
+  return entry == nullptr ? std::vector<LawSetpoint>{} : law_setpoints(entry->params, f.law.params);
+}
+
+/// The constraint kind a set-point is for, by the convention of set_setpoint.
+ConstraintKind kind_of(const LawSetpoint& p) {
+  if (p.bearing) return ConstraintKind::bearing;
+  if (p.point < 0) return ConstraintKind::distance;
+  return p.axis == 0 ? ConstraintKind::displacement_x : ConstraintKind::displacement_y;
 }
 
 /// Whether the law of `f` can change its set-points during a run, by the
-/// convention of set_setpoint (the k-th set-point option is constraint k's, of its kind).
+/// convention of set_setpoint (the k-th set-point of law_setpoints is constraint k's, of its kind).
 bool adjustable(const FollowerConfig& f, const StrategyRegistry& registry) {
   const auto* entry = registry.formations.find(f.law.type);
   if (entry == nullptr) return false;
-  const std::vector<const ParamInfo*> options = setpoint_options(entry->params);
+  const std::vector<LawSetpoint> points = law_setpoints(entry->params, f.law.params);
   const auto law = entry->create(f.law.params);
-  bool ok = static_cast<int>(options.size()) == law->num_constraints() && !options.empty();
-  for (std::size_t o = 0; ok && o < options.size(); ++o) {
-    const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
-    ok = (law->constraint(static_cast<int>(o)).kind == ConstraintKind::bearing) == is_bearing &&
-         law->set_setpoint(static_cast<int>(o), option_si(f.law.params, *options[o]));
-  }
+  bool ok = static_cast<int>(points.size()) == law->num_constraints() && !points.empty();
+  for (std::size_t o = 0; ok && o < points.size(); ++o)
+    ok = law->constraint(static_cast<int>(o)).kind == kind_of(points[o]) &&
+         law->set_setpoint(static_cast<int>(o), points[o].value);
   return ok;
 }
 
@@ -132,7 +118,7 @@ std::map<int, Pose> place_graph(const Scenario& sc, const TeamConfig& team, cons
 /// What the law of `f` measures with every robot at `placed` [m | rad], in
 /// constraint order (its own samples); empty if a pose is missing.
 std::vector<double> measured_at(const FollowerConfig& f, const std::map<int, Pose>& placed, const Scenario& sc,
-                                const StrategyRegistry& registry) {
+                                const StrategyRegistry& registry, int team_leader) {
   const auto self = placed.find(f.robot);
   if (self == placed.end()) return {};
   std::vector<LeaderState> leaders;
@@ -142,6 +128,12 @@ std::vector<double> measured_at(const FollowerConfig& f, const std::map<int, Pos
     leaders.push_back(LeaderState{it->second, Twist{}});
   }
   auto law = registry.formations.find(f.law.type)->create(f.law.params);
+  // A law that reads its team leader (a consensus law's leader frame) is given it, as in the run.
+  if (law->specs().reads_team_leader) {
+    const auto it = placed.find(team_leader);
+    if (it == placed.end()) return {};
+    leaders.push_back(LeaderState{it->second, Twist{}});
+  }
   law->setup(FollowerGeometry{sc.robots[static_cast<std::size_t>(f.robot)].head_offset});
   std::vector<ConstraintSample> samples(static_cast<std::size_t>(law->num_constraints()));
   law->command(self->second, leaders, samples);
@@ -370,17 +362,35 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
         }
         FollowerSetpoints given;
         given.follower = robot;
-        for (std::size_t o = 0; o < options.size(); ++o) {
-          const YAML::Node v = item.second[options[o]->name];
+        const std::vector<LawSetpoint> before = law_setpoints(entry->params, f.law.params);
+        for (const ParamInfo* option : options) {
+          const YAML::Node v = item.second[option->name];
           if (!v) continue;
-          const auto value = r.param(v, child_key(fkey, options[o]->name), *options[o]);
+          const std::string okey = child_key(fkey, option->name);
+          const auto value = r.param(v, okey, *option);
           if (!value) { ok = false; continue; }
-          given.values[options[o]->name] = *value;
-          f.law.params[options[o]->name] = *value;  // the graph after the change keeps them
-          const bool is_bearing = (options[o]->roles & kRoleBearingSetpoint) != 0;
-          const double si = std::get<double>(*value) * options[o]->si_per_unit;
-          change.setpoints.push_back(SetpointChange{robot, static_cast<int>(o), is_bearing, is_bearing ? wrap_angle(si) : si});
+          if ((option->roles & kRoleDisplacementSetpoint) != 0) {
+            // The whole list, one point per neighbour: the law's constraints stay the same.
+            const std::size_t has = static_cast<std::size_t>(
+                std::count_if(before.begin(), before.end(), [&](const LawSetpoint& q) { return q.option == option && q.axis == 0; }));
+            const std::size_t got = std::get<std::vector<Vec2>>(*value).size();
+            if (got != has) {
+              r.error(okey, ErrorKind::wrong_type,
+                      "expected the whole list of " + std::to_string(has) + " [dx, dy] point(s), one per neighbour of robot '" +
+                          *name + "' in the order of its leaders, got " + std::to_string(got),
+                      v);
+              ok = false;
+              continue;
+            }
+          }
+          given.values[option->name] = *value;
+          f.law.params[option->name] = *value;  // the graph after the change keeps them
         }
+        // Every set-point of the options given, in constraint order (a displacement list: 2 per point).
+        const std::vector<LawSetpoint> now = law_setpoints(entry->params, f.law.params);
+        for (std::size_t q = 0; q < now.size(); ++q)
+          if (given.values.count(now[q].option->name))
+            change.setpoints.push_back(SetpointChange{robot, static_cast<int>(q), now[q].bearing, now[q].value});
         change.given.push_back(given);
       }
       if (!ok) continue;
@@ -388,9 +398,9 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
     if (r.issues().size() != errors_before) continue;
     // Every set-point of each new law moves from what it measures at the change to its option's value.
     for (const FollowerConfig& f : change.followers) {
-      const Setpoints to = setpoints_of(f, registry);
-      for (std::size_t o = 0; o < to.value.size(); ++o)
-        change.setpoints.push_back(SetpointChange{f.robot, static_cast<int>(o), to.bearing[o], to.value[o]});
+      const std::vector<LawSetpoint> to = setpoints_of(f, registry);
+      for (std::size_t q = 0; q < to.size(); ++q)
+        change.setpoints.push_back(SetpointChange{f.robot, static_cast<int>(q), to[q].bearing, to[q].value});
     }
 
     // Static checks. Where each set-point starts: a kept law's set-point as
@@ -403,17 +413,21 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
     std::map<int, std::vector<double>> from;  // robot -> per constraint [m | rad]; absent: not known before the run
     std::map<int, std::vector<double>> to;
     std::map<int, std::vector<bool>> bearing;
+    std::map<int, std::vector<LawSetpoint>> slots;  // robot -> its set-points after the change
     std::set<int> checked;  // the followers the change moves
     for (const SetpointChange& s : change.setpoints) checked.insert(s.follower);
     for (int robot : checked) {
-      const Setpoints now = setpoints_of(after.at(robot), registry);
-      to[robot] = now.value;
-      bearing[robot] = now.bearing;
+      const std::vector<LawSetpoint> now = setpoints_of(after.at(robot), registry);
+      slots[robot] = now;
+      for (const LawSetpoint& q : now) {
+        to[robot].push_back(q.value);
+        bearing[robot].push_back(q.bearing);
+      }
       if (regraphed.count(robot)) {
-        std::vector<double> m = measured_at(after.at(robot), before_placed, sc, registry);
-        if (m.size() == now.value.size()) from[robot] = m;
+        std::vector<double> m = measured_at(after.at(robot), before_placed, sc, registry, team.first_robot);
+        if (m.size() == now.size()) from[robot] = m;
       } else {
-        from[robot] = setpoints_of(graph.at(robot), registry).value;
+        for (const LawSetpoint& q : setpoints_of(graph.at(robot), registry)) from[robot].push_back(q.value);
       }
     }
     // The transition's duration: the slowest set-point at its bounds.
@@ -447,10 +461,21 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
       if (from_it != from.end()) {
         const std::vector<double>& f = from_it->second;
         const std::vector<double>& t = to[robot];
+        const std::vector<LawSetpoint>& q = slots[robot];
         double l_max = 0.0, l_rate = 0.0, l_accel = 0.0, psi_rate = 0.0, psi_accel = 0.0;
+        double offset_rate = 0.0, offset_accel = 0.0;  // the fastest displacement set-point (offset vector)
         for (std::size_t o = 0; o < f.size(); ++o)
-          if (!bearing[robot][o]) l_max = std::max({l_max, f[o], t[o]});
+          if (!q[o].bearing && q[o].point < 0) l_max = std::max({l_max, f[o], t[o]});
         for (std::size_t o = 0; o < f.size() && duration > 0.0; ++o) {
+          if (q[o].point >= 0) {
+            // A displacement (dx, dy; law_setpoints gives x then y): the head
+            // point moves relative to that neighbour's at the offset vector's rate.
+            if (q[o].axis != 0 || o + 1 >= f.size()) continue;
+            const double delta = std::hypot(t[o] - f[o], t[o + 1] - f[o + 1]);
+            offset_rate = std::max(offset_rate, kTransitionPeakRate * delta / duration);
+            offset_accel = std::max(offset_accel, kTransitionPeakAccel * delta / (duration * duration));
+            continue;
+          }
           const double delta = bearing[robot][o] ? std::abs(bearing_step(f[o], t[o])) : std::abs(t[o] - f[o]);
           const double rate_o = kTransitionPeakRate * delta / duration;
           const double accel_o = kTransitionPeakAccel * delta / (duration * duration);
@@ -458,7 +483,10 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
           (bearing[robot][o] ? psi_accel : l_accel) += accel_o;
         }
         // The head point relative to its leader: radial l' and tangential l psi';
-        // its acceleration: l'' + l psi'' + l psi'^2 + 2 l' psi'.
+        // its acceleration: l'' + l psi'' + l psi'^2 + 2 l' psi'. Relative to a
+        // consensus neighbour: |d offset| 1.5 / T, accelerating at |d offset| 4.5 / T^2.
+        l_rate += offset_rate;
+        l_accel += offset_accel;
         const double speed = v_ref + l_rate + l_max * psi_rate;
         const double accel = l_accel + l_max * psi_accel + l_max * psi_rate * psi_rate + 2.0 * l_rate * psi_rate;
         const double v_cap = std::min(spec.limits.v_max, spec.limits.wheel_speed_max);
@@ -487,7 +515,7 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
       // change, placed on its set-points; not checked where that cannot be placed.
       const FollowerConfig& f = after.at(robot);
       const std::vector<bool>& b = bearing[robot];
-      if (f.leaders.size() != 2 || b.size() != 2 || b[0] || b[1]) continue;
+      if (f.leaders.size() != 2 || b.size() != 2 || b[0] || b[1] || slots[robot][0].point >= 0) continue;
       double L = -1.0;
       if (!moved.count(f.leaders[0]) && !moved.count(f.leaders[1])) {
         const Pose& pa = sc.robots[static_cast<std::size_t>(f.leaders[0])].initial_pose;

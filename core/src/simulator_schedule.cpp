@@ -17,20 +17,14 @@ void BasicSimulator<T>::make_schedule() {
   std::size_t changes = 0;
   for (const TeamConfig& tc : scenario_.teams) changes += tc.schedule.size();
   if (changes == 0) return;
-  // Every constraint's set-point at the start: the law's k-th set-point option
-  // (FormationController_::set_setpoint); a change's new law's, its options' values.
+  // Every constraint's set-point at the start: the law's k-th set-point
+  // (law_setpoints, FormationController_::set_setpoint); a change's new law's, its options' values.
   setpoint_.assign(labels_.size(), 0.0);
   for (std::size_t k = 0; k < followers_.size(); ++k) {
     const FollowerConfig& f = *followers_[k];
-    const auto* entry = registry_.formations.find(f.law.type);
-    int c = 0;
-    for (const ParamInfo& p : entry->params) {
-      if ((p.roles & (kRoleDistanceSetpoint | kRoleBearingSetpoint)) == 0 || c >= laws_[k]->num_constraints()) continue;
-      const auto it = f.law.params.find(p.name);
-      const double v = (it != f.law.params.end() ? std::get<double>(it->second) : std::get<double>(p.default_value)) * p.si_per_unit;
-      setpoint_[static_cast<std::size_t>(constraint_offset_[k] + c)] = (p.roles & kRoleBearingSetpoint) != 0 ? wrap_angle(v) : v;
-      ++c;
-    }
+    const std::vector<LawSetpoint> points = law_setpoints(registry_.formations.find(f.law.type)->params, f.law.params);
+    for (std::size_t c = 0; c < points.size() && static_cast<int>(c) < laws_[k]->num_constraints(); ++c)
+      setpoint_[static_cast<std::size_t>(constraint_offset_[k]) + c] = points[c].value;
   }
   transition_from_ = setpoint_;
   // A new law's samples before its change: no measurement, its set-point (the
@@ -185,11 +179,17 @@ void BasicSimulator<T>::change_graph(std::size_t k, std::size_t change, double t
     }
     // What the new law measures now: its own samples, from its leaders' poses
     // (the samples need no command; its command of this step comes later, in robot order).
+    // A law that reads its team leader (a consensus law's leader frame) is
+    // given its pose as sensed, as in the step (the samples read no command:
+    // none is heard here, so no communication fault is drawn twice).
     for (std::size_t s = 0; s < f.leaders.size(); ++s)
       leader_buffer_[s] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(f.leaders[s])), Twist_<T>{}};
+    std::size_t given = f.leaders.size();
+    if (law_specs_[a].reads_team_leader)
+      leader_buffer_[given++] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(teams_[k].leader)), Twist_<T>{}};
     const int nc = laws_[a]->num_constraints();
     const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[a], static_cast<std::size_t>(nc));
-    laws_[a]->command(seen_pose(j), std::span<const LeaderState_<T>>(leader_buffer_.data(), f.leaders.size()), samples);
+    laws_[a]->command(seen_pose(j), std::span<const LeaderState_<T>>(leader_buffer_.data(), given), samples);
     for (int q = 0; q < nc; ++q) {
       const auto slot = static_cast<std::size_t>(constraint_offset_[a] + q);
       const double measured = value_of(samples[static_cast<std::size_t>(q)].value);

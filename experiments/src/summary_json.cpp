@@ -309,7 +309,13 @@ std::string summary_json(const RunResult& run) {
       for (const FollowerSetpoints& g : c.given) {
         nlohmann::json values = nlohmann::json::object();
         for (const auto& [name, value] : g.values)
-          if (std::holds_alternative<double>(value)) values[name] = std::get<double>(value);
+          if (std::holds_alternative<double>(value)) {
+            values[name] = std::get<double>(value);
+          } else if (std::holds_alternative<std::vector<Vec2>>(value)) {  // a displacement list (consensus offsets)
+            nlohmann::json points = nlohmann::json::array();
+            for (const Vec2& q : std::get<std::vector<Vec2>>(value)) points.push_back({q.x, q.y});
+            values[name] = points;
+          }
         setpoints[robot_name(g.follower)] = values;
       }
       // A new graph: each follower it gives a law, with its leaders and the law's set-points (as the resolved file gives them).

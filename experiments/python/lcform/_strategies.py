@@ -22,7 +22,8 @@ class Option:
     ``roles``: what the option means to lcform's core, as a built-in law's
     options declare it: ``distance_setpoint`` (l_d [m]) and
     ``bearing_setpoint`` (psi_d, unit ``deg`` or rad) mark a formation law's
-    set-points in constraint order (a formation schedule moves them through
+    set-points in constraint order, ``displacement_setpoint`` a ``point_list``
+    [m] whose points are two set-points each (dx, dy) (a formation schedule moves them through
     ``set_setpoint``); ``decay_rate``, ``distance_gain``, ``bearing_gain``
     mark gains (the k dt <= 1 check). A unit ``deg`` is pi / 180 rad.
     """

@@ -93,11 +93,12 @@ std::vector<ParamInfo> param_infos(const py::list& options) {
       if (role == "decay_rate") p.roles |= kRoleDecayRate;
       else if (role == "distance_setpoint") p.roles |= kRoleDistanceSetpoint;
       else if (role == "bearing_setpoint") p.roles |= kRoleBearingSetpoint;
+      else if (role == "displacement_setpoint") p.roles |= kRoleDisplacementSetpoint;
       else if (role == "distance_gain") p.roles |= kRoleDistanceGain;
       else if (role == "bearing_gain") p.roles |= kRoleBearingGain;
       else
         throw py::value_error("option '" + p.name + "': role '" + role +
-                              "': expected decay_rate, distance_setpoint, bearing_setpoint, distance_gain or bearing_gain");
+                              "': expected decay_rate, distance_setpoint, bearing_setpoint, displacement_setpoint, distance_gain or bearing_gain");
     }
     if (p.unit == "deg") p.si_per_unit = kPi / 180.0;  // how core sets a value it measured (a bearing set-point)
     out.push_back(std::move(p));

@@ -57,6 +57,15 @@ class ConsensusController_ final : public FormationController_<T> {
   /// The head at the first neighbour's head plus its offset (in the leader
   /// frame rotated by the first neighbour's heading); `mirror` is ignored.
   std::optional<Pose> place_on_setpoints(std::span<const Pose> leaders, double theta, bool mirror) const override;
+  /// Constraint 2 j: offsets[j].x, 2 j + 1: offsets[j].y [m] (the option
+  /// `offsets` declares kRoleDisplacementSetpoint): a formation schedule moves
+  /// the offsets during a run (docs/equations.md section 17.7). No allocation.
+  bool set_setpoint(int index, double value) override {
+    if (index < 0 || index >= 2 * static_cast<int>(offsets_.size())) return false;
+    Vec2& r = offsets_[static_cast<std::size_t>(index / 2)];
+    (index % 2 == 0 ? r.x : r.y) = value;
+    return true;
+  }
 
   const ConsensusLaw_<T>& law() const { return law_; }
 

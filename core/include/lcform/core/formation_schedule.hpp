@@ -52,11 +52,27 @@ struct TransitionLimits {
   double psi_accel_max() const { return psi_accel_max_deg * kPi / 180.0; }  // [rad/s^2]
 };
 
+/// One set-point of a formation law, as its options declare it: constraint
+/// k's set-point (FormationController_::set_setpoint(k, value)) is the k-th
+/// of law_setpoints(). An option with kRoleDistanceSetpoint or
+/// kRoleBearingSetpoint gives one; a point list with
+/// kRoleDisplacementSetpoint gives two per point, its x then its y [m]
+/// (constraint kinds dx, dy). One mechanism for every law: core knows no
+/// option by name.
+struct LawSetpoint {
+  const ParamInfo* option = nullptr;
+  int point = -1;        // a displacement's point in the option's list; -1 for a distance or bearing
+  int axis = 0;          // a displacement's component: 0 x, 1 y
+  bool bearing = false;  // psi [rad] (wrapped), else [m]
+  double value = 0.0;    // [m] or [rad], from `values` (else the option's default)
+};
+std::vector<LawSetpoint> law_setpoints(const std::vector<ParamInfo>& params, const ParamValues& values);
+
 /// One new set-point: constraint `constraint` of follower robot `follower`.
 struct SetpointChange {
   int follower = -1;    // robot index
   int constraint = 0;   // the law's constraint index (its k-th set-point option)
-  bool bearing = false; // psi [rad] (wrapped; moves the short way round), else l [m]
+  bool bearing = false; // psi [rad] (wrapped; moves the short way round), else l, dx or dy [m]
   double value = 0.0;   // [m] or [rad]
 };
 

@@ -65,6 +65,9 @@ enum ParamRole : unsigned {
   kRoleBearingSetpoint = 1u << 2,   // psi_d of the law's bearing constraint(s)
   kRoleDistanceGain = 1u << 3,      // decay rate of a distance error [1/s]
   kRoleBearingGain = 1u << 4,       // decay rate of a bearing error [1/s]
+  // A point list [[dx, dy], ...] [m] whose points are the set-points of the
+  // law's displacement constraints, two per point (x then y: kinds dx, dy).
+  kRoleDisplacementSetpoint = 1u << 5,
 };
 
 /// An allowed range of a real or integer parameter, in the file's units.
@@ -196,8 +199,9 @@ class ParamTable {
     return *this;
   }
   ParamTable& points(std::string name, std::vector<Vec2> Options::*member, std::string unit,
-                     std::string description) {
+                     std::string description, unsigned roles = kRoleNone) {
     Entry& e = add(std::move(name), ParamKind::point_list, std::move(unit), std::move(description), Range{});
+    e.info.roles = roles;
     e.set = [member](Options& o, const ParamValue& v) { o.*member = std::get<std::vector<Vec2>>(v); };
     e.get = [member](const Options& o) { return ParamValue{o.*member}; };
     return *this;
