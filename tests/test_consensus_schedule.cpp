@@ -257,10 +257,11 @@ TEST(ConsensusSchedule, AfterTheTransitionEachModeDecaysAtItsLaplacianRate) {
   }
 }
 
-/// A leader on a line at 0.2 m/s and two l-psi followers in a wedge, on their
-/// set-points; at 2 s r3 leaves its l-psi law to r1 for a consensus law with
-/// r2 as its neighbour (the offsets in the leader's frame).
-const char* kBringsConsensus = R"(name: brings_consensus
+/// A leader on `reference` at 0.2 m/s and two l-psi followers in a wedge,
+/// on their set-points; at 2 s r3 leaves its l-psi law to r1 for a
+/// consensus law with r2 as its neighbour (the offsets in the leader's frame).
+std::string brings_consensus(const std::string& reference) {
+  return std::string(R"(name: brings_consensus
 simulation: {dt: 0.01, duration: 9, integrator: exact}
 world: {target: null}
 robot_defaults: {head_offset: 0.05, limits: {v_max: 0.5, accel_max: 2.0}}
@@ -269,7 +270,7 @@ robots:
   - {name: r2, pose: setpoints}
   - {name: r3, pose: setpoints}
 leader:
-  reference: {type: line, speed: 0.2}
+  reference: )") + reference + R"(
   tracking: {type: kanayama}
 formation:
   followers:
@@ -279,6 +280,27 @@ formation_schedule:
   - {at: 2, l_rate_max: 0.1, l_accel_max: 0.2,
      followers: [{robot: r3, leaders: [r2], law: {type: consensus, k: 2, frame: leader, offsets: [[0.05, -0.4]]}}]}
 )";
+}
+const std::string kBringsConsensus = brings_consensus("{type: line, speed: 0.2}");
+
+TEST(ConsensusSchedule, ANewConsensusLawMeasuresInItsTeamLeadersFrame) {
+  // The leader turns on a circle of 2 m, so r2's heading (the law's first
+  // neighbour) differs from the leader's by about 0.13 rad: the start
+  // offsets are measured in the leader's frame, as the law's step measures
+  // them, so the error is zero at the change (it would be about 4 cm if
+  // they were measured in r2's heading).
+  const auto run = run_text(brings_consensus("{type: circle, speed: 0.2, radius: 2.0}"));
+  const Simulator& sim = *run.simulator;
+  ASSERT_EQ(sim.graph_changes().size(), 1u);
+  ASSERT_EQ(sim.constraint_labels().size(), sim.start_constraints() + 2);
+  for (std::size_t c = sim.start_constraints(); c < sim.constraint_labels().size(); ++c) {
+    const auto rows = rows_of(run, c);
+    ASSERT_GT(rows.size(), 2u);
+    EXPECT_EQ(rows[0].second.setpoint, rows[0].second.value) << "constraint " << c;
+    // One step later: at most a step's motion of the formation (0.2 m/s x dt).
+    EXPECT_LT(std::abs(rows[1].second.value - rows[1].second.setpoint), 0.2 * 0.01) << "constraint " << c;
+  }
+}
 
 TEST(ConsensusSchedule, AChangeBringingInAConsensusLawStartsWithZeroError) {
   const auto run = run_text(kBringsConsensus);
