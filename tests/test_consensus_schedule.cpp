@@ -7,12 +7,17 @@
 // the new shape's error decays at the rate its eigenvalue predicts; a change
 // that brings a consensus law into the graph starts it with zero error (its
 // offsets at what it measures), moves them to the declared ones, and its
-// error then decays at k; the shipped consensus_reshape.yaml becomes a line
-// in the corridor and opens into the square behind it.
+// error then decays at k (in the leader's frame, the start offsets are
+// measured in the team leader's heading, as the law's step measures them);
+// the tuner differentiates such a scenario by central differences; the
+// shipped consensus_reshape.yaml becomes a line in the corridor and opens
+// into the square behind it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <sstream>
@@ -25,6 +30,10 @@
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
+#include "lcform/tuning/tuning_problem.hpp"
+#include "lcform/tuning/tuning_spec.hpp"
+
+#include <unistd.h>
 
 namespace lcform {
 namespace {
@@ -188,6 +197,44 @@ TEST(ConsensusSchedule, OffsetsFollowTheTrapezoidWithinTheDistanceBounds) {
     EXPECT_EQ(a[k].follower, b[k].follower);
     EXPECT_EQ(a[k].constraint, b[k].constraint);
     EXPECT_EQ(a[k].value, b[k].value);
+  }
+}
+
+TEST(ConsensusSchedule, TheTunerDifferentiatesAConsensusScheduleByCentralDifferences) {
+  // The ring's gains k of two followers, tuned over the reshaping run: the
+  // scenario has a formation_schedule, so the tuner takes central
+  // differences, and its gradient agrees with those of its own cost.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("lcform_consensus_schedule_tune_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "ring.yaml") << ring_yaml(2.0);
+  const std::string text = "name: t\nseed: 3\nhorizon_tail: 0.5\nbackend: {type: ceres, max_iterations: 5, threads: 1}\nparameters:\n"
+                           "  - {key: 'formation.followers[f1].law.k', min: 0.2, max: 8}\n"
+                           "  - {key: 'formation.followers[f4].law.k', min: 0.2, max: 8}\n"
+                           "train: {scenarios: [" + (dir / "ring.yaml").string() + "]}\n"
+                           "test: {scenarios: [" + (dir / "ring.yaml").string() + "]}\ncost: {tracking: 1, formation: 1}\n";
+  const tuning::TuningSpec spec = tuning::load_tuning_text(text, "t.yaml", dir.string());
+  tuning::TuningProblem problem = tuning::build_problem(spec, experiments::strategies());
+  fs::remove_all(dir);
+  ASSERT_EQ(problem.parameters.size(), 2u);
+  const tuning::ParameterBinding& b = problem.train->members()[0].bindings[0];
+  EXPECT_NE(b.numeric_reason.find("formation_schedule"), std::string::npos) << b.numeric_reason;
+  std::vector<double> x;
+  for (const auto& p : problem.parameters) x.push_back(p.initial * 1.05);
+  const tuning::SetEvaluation e = problem.train->evaluate(x.data(), true);
+  ASSERT_TRUE(e.ok);
+  ASSERT_TRUE(std::isfinite(e.cost));
+  const std::size_t n = x.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    double g = 0.0;
+    for (std::size_t row = 0; row < e.residuals[0].size(); ++row) g += 2.0 * e.residuals[0][row] * e.jacobians[0][row * n + p];
+    const double h = 1e-6 * std::max(1.0, std::abs(x[p]));
+    std::vector<double> xp = x, xm = x;
+    xp[p] += h;
+    xm[p] -= h;
+    const double fd = (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
+    EXPECT_NE(fd, 0.0) << problem.parameters[p].spec.name() << ": the cost depends on it";
+    EXPECT_NEAR(g, fd, 1e-3 * std::abs(fd)) << problem.parameters[p].spec.name();
   }
 }
 
