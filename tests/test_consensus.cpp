@@ -292,6 +292,35 @@ TEST(Consensus, CycleAmongConsensusLawsLoads) {
   EXPECT_EQ(again.teams.front().followers[1].leaders, (std::vector<int>{1}));
 }
 
+// Offsets no formation meets (around a cycle they do not sum to zero; two
+// robots that keep offsets to each other must keep opposite ones): loaded,
+// with a warning that names the edge that does not close and by how much.
+TEST(Consensus, InconsistentOffsetsAreNamedInAWarning) {
+  auto load = [](const std::string& r3_offset) {
+    const std::string yaml = std::string(kThree) +
+                             "    - {robot: r2, leaders: [r1, r3], law: {type: consensus, offsets: [[-0.3, 0.2], [0, 0.4]]}}\n"
+                             "    - {robot: r3, leaders: [r2], law: {type: consensus, offsets: [" + r3_offset + "]}}\n";
+    std::vector<ScenarioIssue> warnings;
+    LoadOptions o;
+    o.warnings = &warnings;
+    load_scenario_text(yaml, "graph.yaml", experiments::strategies(), o);
+    return warnings;
+  };
+  EXPECT_TRUE(load("[0, -0.4]").empty());  // r3 - r2 = -(r2 - r3): consistent
+  const std::vector<ScenarioIssue> w = load("[0, -0.5]");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].kind, ErrorKind::infeasible);
+  EXPECT_EQ(w[0].key, "formation.followers[1].law.offsets");
+  EXPECT_NE(w[0].reason.find("inconsistent"), std::string::npos) << w[0].reason;
+  EXPECT_NE(w[0].reason.find("misses by 0.1 m"), std::string::npos) << w[0].reason;
+  // The shipped cyclic graph is consistent (around each of its cycles the offsets sum to zero).
+  std::vector<ScenarioIssue> shipped;
+  LoadOptions o;
+  o.warnings = &shipped;
+  load_scenario_file(std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/consensus.yaml", experiments::strategies(), o);
+  EXPECT_TRUE(shipped.empty()) << shipped.front().reason;
+}
+
 TEST(Consensus, ShippedScenarioReachesWithoutCollision) {
   // experiments/scenarios/consensus.yaml: four consensus followers on a graph
   // with cycles round the paper's obstacle, with the FCL safety monitor.

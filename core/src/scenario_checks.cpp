@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -208,6 +209,76 @@ void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckConte
                   num(ca.setpoint) + " m from '" + robot_name(sc, ca.leader) + "'s centre and " + num(cb.setpoint) +
                   " m from '" + robot_name(sc, cb.leader) + "'s, so those centres must be " + num(lo) + " to " +
                   num(hi) + " m apart; but " + why);
+  }
+}
+
+void check_displacement_consistency(YamlReader& r, const Scenario& sc, const CheckContext& ctx,
+                                    std::vector<ScenarioIssue>* warnings) {
+  if (warnings == nullptr) return;
+  struct Edge {
+    int follower, neighbour;
+    Vec2 offset;  // p_follower - p_neighbour [m]
+  };
+  for (const TeamConfig& team : sc.teams) {
+    std::vector<Edge> edges;
+    for (const FollowerConfig& f : team.followers) {
+      const std::vector<Constraint> cs = constraints_of(f, sc, *ctx.registry);
+      for (std::size_t c = 0; c + 1 < cs.size(); ++c)
+        if (cs[c].kind == ConstraintKind::displacement_x && cs[c + 1].kind == ConstraintKind::displacement_y &&
+            cs[c].leader == cs[c + 1].leader)
+          edges.push_back({f.robot, cs[c].leader, Vec2{cs[c].setpoint, cs[c + 1].setpoint}});
+    }
+    if (edges.size() < 2) continue;
+    // Place the head points along a spanning tree (breadth first from each
+    // edge's first robot not yet placed), then check every edge.
+    std::map<int, Vec2> placed;
+    std::map<int, std::vector<std::size_t>> at;  // robot -> its edges
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      at[edges[e].follower].push_back(e);
+      at[edges[e].neighbour].push_back(e);
+    }
+    double scale = 0.0;
+    for (const Edge& e : edges) scale = std::max(scale, std::hypot(e.offset.x, e.offset.y));
+    for (const Edge& root : edges) {
+      if (placed.count(root.follower) != 0) continue;
+      placed[root.follower] = Vec2{0.0, 0.0};
+      std::vector<int> queue{root.follower};
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const int u = queue[q];
+        const Vec2 pu = placed[u];
+        for (const std::size_t ei : at[u]) {
+          const Edge& e = edges[ei];
+          const int v = e.follower == u ? e.neighbour : e.follower;
+          if (placed.count(v) != 0) continue;
+          // p_follower = p_neighbour + offset
+          placed[v] = e.follower == v ? Vec2{pu.x + e.offset.x, pu.y + e.offset.y} : Vec2{pu.x - e.offset.x, pu.y - e.offset.y};
+          queue.push_back(v);
+        }
+      }
+    }
+    const Edge* worst = nullptr;
+    double miss = 0.0;
+    for (const Edge& e : edges) {
+      const Vec2 pf = placed[e.follower], pn = placed[e.neighbour];
+      const double m = std::hypot(pf.x - pn.x - e.offset.x, pf.y - pn.y - e.offset.y);
+      if (m > miss) {
+        miss = m;
+        worst = &e;
+      }
+    }
+    if (worst == nullptr || miss <= 1e-9 * std::max(1.0, scale)) continue;
+    const auto& entry = *ctx.registry->formations.find(sc.follower_of(worst->follower)->law.type);
+    std::string option = "law";
+    for (const ParamInfo& p : entry.params)
+      if ((p.roles & kRoleDisplacementSetpoint) != 0) option = p.name;
+    warnings->push_back(r.issue(
+        child_key(ctx.law_key[static_cast<std::size_t>(worst->follower)], option), ErrorKind::infeasible,
+        "the displacement set-points of " + (team.name.empty() ? std::string("the formation") : "team '" + team.name + "'") +
+            " are inconsistent: no formation meets them all. Placed along " +
+            "the others, robot '" + robot_name(sc, worst->follower) + "'s offset [" + num(worst->offset.x) + ", " +
+            num(worst->offset.y) + "] m from '" + robot_name(sc, worst->neighbour) + "' misses by " + num(miss) +
+            " m (around a cycle the offsets must sum to zero; two robots that keep offsets to each other keep opposite ones): "
+            "the law settles where the squared errors' sum is least, and its errors do not decay to zero"));
   }
 }
 

@@ -47,6 +47,20 @@ struct CheckContext {
 /// other for every heading. Run before the followers are placed.
 void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
 
+/// Displacement set-points (a consensus law's offsets: constraints dx, dy to
+/// a neighbour, p_follower - p_neighbour between head points) that no
+/// formation meets: placed along a spanning tree of each team's displacement
+/// graph, every other edge must close (around every cycle the offsets sum to
+/// zero; two neighbours that keep offsets to each other keep opposite ones).
+/// The offsets are compared as given, in one frame: a team whose laws state
+/// them in different frames is compared as at a leader's heading of 0. An
+/// inconsistency goes to `warnings` (if given), naming the edge that does not
+/// close and by how much: the run is well defined (the law settles where the
+/// sum of the squared displacement errors is least) but its errors cannot
+/// reach zero.
+void check_displacement_consistency(YamlReader& r, const Scenario& sc, const CheckContext& ctx,
+                                    std::vector<ScenarioIssue>* warnings);
+
 /// The start, after placement: robots overlapping obstacles or each other,
 /// the target inside an obstacle.
 void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx);

@@ -964,6 +964,7 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
   }
   if (r_.ok()) check_arrival();
   if (options.check_reference && r_.ok()) detail::check_reference_setup(r_, sc_, checks_, options.warnings);
+  if (r_.ok()) detail::check_displacement_consistency(r_, sc_, checks_, options.warnings);
   if (r_.ok()) check_size(options);
   return sc_;
 }
