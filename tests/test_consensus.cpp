@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "ring_modes.hpp"
 #include "lcform/core/scenario_error.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/core/simulator.hpp"
@@ -120,27 +121,12 @@ RingRun run_ring(const std::string& yaml, double duration) {
 
 /// Amplitude of Laplacian mode m (1 .. N/2) of the disagreement e = p - p_d - mean.
 double mode_amplitude(const std::vector<Point>& heads, int m) {
-  Point mean;
   std::vector<Point> e(kRing);
   for (int i = 0; i < kRing; ++i) {
     const Point q = desired(i);
     e[static_cast<std::size_t>(i)] = {heads[static_cast<std::size_t>(i)].x - q.x, heads[static_cast<std::size_t>(i)].y - q.y};
-    mean.x += e[static_cast<std::size_t>(i)].x / kRing;
-    mean.y += e[static_cast<std::size_t>(i)].y / kRing;
   }
-  // The eigenvectors of C_N's Laplacian for lambda_m: cos(2 pi m i / N) and sin(2 pi m i / N).
-  double sum = 0.0;
-  for (const bool use_sin : {false, true}) {
-    double cx = 0.0, cy = 0.0;
-    for (int i = 0; i < kRing; ++i) {
-      const double a = 2.0 * kPi * m * i / kRing;
-      const double w = use_sin ? std::sin(a) : std::cos(a);
-      cx += w * (e[static_cast<std::size_t>(i)].x - mean.x);
-      cy += w * (e[static_cast<std::size_t>(i)].y - mean.y);
-    }
-    sum += cx * cx + cy * cy;
-  }
-  return std::sqrt(sum);
+  return ring_test::ring_mode_amplitude(e, m);
 }
 
 /// Least-squares slope of log(amplitude) over t in [t0, t1].

@@ -26,6 +26,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ring_modes.hpp"
+#include "lcform/testing/plugin_checks.hpp"
 #include "lcform/core/formation_schedule.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/run.hpp"
@@ -221,44 +223,14 @@ TEST(ConsensusSchedule, TheTunerDifferentiatesAConsensusScheduleByCentralDiffere
   EXPECT_NE(b.numeric_reason.find("formation_schedule"), std::string::npos) << b.numeric_reason;
   std::vector<double> x;
   for (const auto& p : problem.parameters) x.push_back(p.initial * 1.05);
-  const tuning::SetEvaluation e = problem.train->evaluate(x.data(), true);
-  ASSERT_TRUE(e.ok);
-  ASSERT_TRUE(std::isfinite(e.cost));
-  const std::size_t n = x.size();
-  for (std::size_t p = 0; p < n; ++p) {
-    double g = 0.0;
-    for (std::size_t row = 0; row < e.residuals[0].size(); ++row) g += 2.0 * e.residuals[0][row] * e.jacobians[0][row * n + p];
-    const double h = 1e-6 * std::max(1.0, std::abs(x[p]));
-    std::vector<double> xp = x, xm = x;
-    xp[p] += h;
-    xm[p] -= h;
-    const double fd = (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
-    EXPECT_NE(fd, 0.0) << problem.parameters[p].spec.name() << ": the cost depends on it";
-    EXPECT_NEAR(g, fd, 1e-3 * std::abs(fd)) << problem.parameters[p].spec.name();
-  }
+  testing::expect_cost_gradient_matches(problem, x, 1e-3, 0.0, /*depends=*/true);
 }
 
-/// Amplitude of Laplacian mode m (1 .. N/2) of the error e = p - p_d, less its mean, in `shape`.
+/// Amplitude of Laplacian mode m of the error p - p_d, the desired head points in `shape`.
 double mode_amplitude(const std::vector<Point>& heads, const std::vector<Point>& shape, int m) {
-  Point mean;
-  std::vector<Point> e(kRing);
-  for (std::size_t i = 0; i < e.size(); ++i) {
-    e[i] = {heads[i].x - shape[i].x, heads[i].y - shape[i].y};
-    mean.x += e[i].x / kRing;
-    mean.y += e[i].y / kRing;
-  }
-  double sum = 0.0;  // the projections on C_6's eigenvectors cos(2 pi m i / N), sin(2 pi m i / N)
-  for (const bool use_sin : {false, true}) {
-    double cx = 0.0, cy = 0.0;
-    for (int i = 0; i < kRing; ++i) {
-      const double a = 2.0 * kPi * m * i / kRing;
-      const double w = use_sin ? std::sin(a) : std::cos(a);
-      cx += w * (e[static_cast<std::size_t>(i)].x - mean.x);
-      cy += w * (e[static_cast<std::size_t>(i)].y - mean.y);
-    }
-    sum += cx * cx + cy * cy;
-  }
-  return std::sqrt(sum);
+  std::vector<Point> e(heads.size());
+  for (std::size_t i = 0; i < e.size(); ++i) e[i] = {heads[i].x - shape[i].x, heads[i].y - shape[i].y};
+  return ring_test::ring_mode_amplitude(e, m);
 }
 
 TEST(ConsensusSchedule, AfterTheTransitionEachModeDecaysAtItsLaplacianRate) {

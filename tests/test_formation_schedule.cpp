@@ -23,6 +23,7 @@
 
 #include <unistd.h>
 
+#include "lcform/testing/plugin_checks.hpp"
 #include "lcform/core/formation_schedule.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/compare.hpp"
@@ -608,18 +609,7 @@ TEST(FormationScheduleGraph, TheTunerDifferentiatesAGraphChangeByCentralDifferen
   ASSERT_EQ(e.constraint_cost.at(0).size(), 6u);
   for (double cc : e.constraint_cost[0]) EXPECT_TRUE(std::isfinite(cc));
   // The gradient 2 J^T r from the tuner's numeric Jacobian against central differences of the cost.
-  const std::size_t n = x.size();
-  for (std::size_t p = 0; p < n; ++p) {
-    double g = 0.0;
-    for (std::size_t row = 0; row < e.residuals[0].size(); ++row) g += 2.0 * e.residuals[0][row] * e.jacobians[0][row * n + p];
-    const double h = 1e-6 * std::max(1.0, std::abs(x[p]));
-    std::vector<double> xp = x, xm = x;
-    xp[p] += h;
-    xm[p] -= h;
-    const double fd = (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
-    EXPECT_NE(fd, 0.0) << problem.parameters[p].spec.name() << ": the cost depends on it";
-    EXPECT_NEAR(g, fd, 1e-3 * std::abs(fd)) << problem.parameters[p].spec.name();
-  }
+  testing::expect_cost_gradient_matches(problem, x, 1e-3, 0.0, /*depends=*/true);
 }
 
 std::string reconfigure_path() { return std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/reconfigure.yaml"; }

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <set>
 
+#include "lcform/testing/plugin_checks.hpp"
 #include "lcform/controllers/formation_laws.hpp"
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/core/simulator.hpp"
@@ -81,29 +82,11 @@ const std::string kEveryTerm =
     "{tracking: 1, formation: 1, effort: 0.1, limit_violation: 1, clearance_barrier: 1, safety_distance: 0.6, "
     "time_to_target: 0.1, scales: {limit_violation: 1.0e-4}}";
 
-/// The gradient of the set's cost, 2 J^T r, against central differences of the cost.
+/// The gradient of the set's cost, 2 J^T r, against central differences of the cost, off the file's values.
 void expect_gradient_matches(TuningProblem& problem, double tolerance) {
   std::vector<double> x;
-  for (const TunedParameter& p : problem.parameters) x.push_back(p.initial * 1.05);  // off the file's values
-  const SetEvaluation e = problem.train->evaluate(x.data(), true);
-  ASSERT_TRUE(e.ok);
-  const std::size_t n = x.size();
-  std::vector<double> gradient(n, 0.0);
-  for (std::size_t s = 0; s < e.residuals.size(); ++s)
-    for (std::size_t row = 0; row < e.residuals[s].size(); ++row)
-      for (std::size_t p = 0; p < n; ++p) gradient[p] += 2.0 * e.residuals[s][row] * e.jacobians[s][row * n + p];
-  double norm = 0.0;
-  for (double g : gradient) norm += g * g;
-  norm = std::sqrt(norm);
-  for (std::size_t p = 0; p < n; ++p) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[p]));
-    std::vector<double> xp = x, xm = x;
-    xp[p] += h;
-    xm[p] -= h;
-    const double fd = (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
-    EXPECT_NEAR(gradient[p], fd, tolerance * std::max(std::abs(fd), 1e-3 * norm))
-        << problem.parameters[p].spec.name() << ": exact " << gradient[p] << ", central difference " << fd;
-  }
+  for (const TunedParameter& p : problem.parameters) x.push_back(p.initial * 1.05);
+  testing::expect_cost_gradient_matches(problem, x, tolerance, 1e-3);
 }
 
 TEST(TuningSimulator, JetRunHasTheValuesOfTheDoubleRun) {

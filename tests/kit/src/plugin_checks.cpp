@@ -58,8 +58,14 @@ void expect_tuning_gradient_exact(const std::string& tuning_file, double toleran
   }
   std::vector<double> x;
   for (const tuning::TunedParameter& p : problem.parameters) x.push_back(p.initial * 1.05);
+  expect_cost_gradient_matches(problem, x, tolerance, 1e-3, /*depends=*/false);
+}
+
+void expect_cost_gradient_matches(const tuning::TuningProblem& problem, const std::vector<double>& x, double tolerance,
+                                  double floor, bool depends) {
   const tuning::SetEvaluation e = problem.train->evaluate(x.data(), true);
   ASSERT_TRUE(e.ok) << "a training run did not finish with finite residuals";
+  ASSERT_TRUE(std::isfinite(e.cost));
   const std::size_t n = x.size();
   std::vector<double> gradient(n, 0.0);
   for (std::size_t s = 0; s < e.residuals.size(); ++s)
@@ -76,8 +82,11 @@ void expect_tuning_gradient_exact(const std::string& tuning_file, double toleran
     xm[p] -= h;
     const double fd =
         (problem.train->evaluate(xp.data(), false).cost - problem.train->evaluate(xm.data(), false).cost) / (2.0 * h);
-    EXPECT_NEAR(gradient[p], fd, tolerance * std::max(std::abs(fd), 1e-3 * norm))
-        << problem.parameters[p].spec.name() << ": exact " << gradient[p] << ", central difference " << fd;
+    if (depends) {
+      EXPECT_NE(fd, 0.0) << problem.parameters[p].spec.name() << ": the cost depends on it";
+    }
+    EXPECT_NEAR(gradient[p], fd, tolerance * std::max(std::abs(fd), floor * norm))
+        << problem.parameters[p].spec.name() << ": from the Jacobians " << gradient[p] << ", central difference " << fd;
   }
 }
 

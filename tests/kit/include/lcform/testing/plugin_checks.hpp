@@ -25,8 +25,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "lcform/testing/conformance.hpp"
+#include "lcform/tuning/tuning_problem.hpp"
 
 namespace lcform::testing {
 
@@ -37,5 +39,13 @@ int expect_plugin_conforms(const std::string& plugin_file, const ConformanceOpti
 /// The tuner's exact derivatives for the tuning file `tuning_file` (see above).
 /// `tolerance`: relative, of each gradient component against its central difference.
 void expect_tuning_gradient_exact(const std::string& tuning_file, double tolerance = 1e-5);
+
+/// The gradient of `problem`'s training cost at x, 2 sum_s J_s^T r_s from the
+/// evaluator's Jacobians (exact or central differences, as each parameter is
+/// differentiated), against a central difference of the cost (step 1e-6
+/// max(1, |x_p|)) per parameter: within tolerance * max(|fd|, floor * |gradient|).
+/// `depends`: also expect every central difference and the gradient to be non-zero.
+void expect_cost_gradient_matches(const tuning::TuningProblem& problem, const std::vector<double>& x, double tolerance,
+                                  double floor = 1e-3, bool depends = false);
 
 }  // namespace lcform::testing
