@@ -12,6 +12,10 @@ endif()
 option(LCFORM_BUILD_TESTS "Build the test suite" ON)
 option(LCFORM_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
 option(LCFORM_BUILD_FUZZERS "Build the libFuzzer targets (clang only, see quickstart.sh fuzz)" OFF)
+# Warnings are errors only where the project asks for it: .ci/run turns this on
+# (LCFORM_WERROR=1 ./quickstart.sh test), so CI fails on a warning of g++ 12 or
+# clang 14, while a user's build with another compiler still builds.
+option(LCFORM_WERROR "Treat warnings in lcform's own code as errors (CI)" OFF)
 
 # lcform's libraries are shared, each with the SONAME of its exact version: a
 # plugin (a shared library loaded by `lcform --plugin`) links against the same
@@ -52,7 +56,7 @@ endif()
 
 # Warnings for lcform's own code only (not for third-party headers).
 add_library(lcform_warnings INTERFACE)
-target_compile_options(lcform_warnings INTERFACE -Wall -Wextra -Werror)
+target_compile_options(lcform_warnings INTERFACE -Wall -Wextra $<$<BOOL:${LCFORM_WERROR}>:-Werror>)
 # g++ 12 at -O3 reports false -Wrestrict errors inside std::string's operator+
 # (GCC bug 105329, fixed in 13); the warning stays on for every other compiler.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

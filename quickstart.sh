@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # lcform quick start. On a fresh Debian 12 machine, as root (or with sudo):
-#   ./quickstart.sh paper   installs what is missing, builds, runs the paper's scenario with its figures
-#   ./quickstart.sh test    installs what is missing, builds, runs the whole test suite (build/, g++, Release);
+#   ./quickstart.sh paper   installs what is missing, builds the `lcform` program (only what the paper's run and
+#                           its figures need), runs the paper's scenario with its figures
+#   ./quickstart.sh test    installs what is missing, builds everything, runs the whole test suite (build/, g++, Release);
 #                           then one clang tree (build-asan) with AddressSanitizer + UndefinedBehaviorSanitizer
 #                           runs the suite (less the tests labelled `figures` and `install`, see
 #                           sanitized_tests) and fuzzes the loaders and writers for a bounded time (60 s in
@@ -37,11 +38,20 @@ SANITIZERS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-r
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # ccache, where it is installed, for the rebuilds of a working copy (a fresh
-# clone gains nothing from it); LCFORM_CCACHE=0 builds without it.
+# clone gains nothing from it); LCFORM_CCACHE=0 builds without it. It changes
+# the speed of a build, never what is built: the flags, headers and the
+# tests' precompiled header are the same with it and without (its sloppiness
+# lets it cache the compilations that read the precompiled header).
 LAUNCHER=()
 if [ "${LCFORM_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null; then
   LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}
 fi
+# -Werror only where asked for (.ci/run): the same flags otherwise.
+case "${LCFORM_WERROR:-0}" in
+  1|ON|on|yes) WERROR=ON ;;
+  *) WERROR=OFF ;;
+esac
 
 install_packages() {
   local missing=()
@@ -56,10 +66,12 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# build [TARGET...]: configures $BUILD_DIR and builds the targets named (all without).
 build() {
-  echo "== building in $BUILD_DIR ($JOBS jobs)"
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 "${LAUNCHER[@]}" >/dev/null
-  cmake --build "$BUILD_DIR" -j "$JOBS"
+  echo "== building ${*:-everything} in $BUILD_DIR ($JOBS jobs)"
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DLCFORM_WERROR="$WERROR" "${LAUNCHER[@]}" >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS" ${1:+--target "$@"}
 }
 
 # The sanitizer tree: the libraries, the whole test suite and the fuzzers,
@@ -71,7 +83,7 @@ build() {
 # (the MPI form is tested in the plain build).
 configure_sanitized() {
   cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ -DLCFORM_BUILD_FUZZERS=ON \
-    -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DLCFORM_WITH_MPI=OFF "${LAUNCHER[@]}" \
+    -DLCFORM_BUILD_BENCHMARKS=OFF -DLCFORM_WITH_PYTHON=OFF -DLCFORM_WITH_MPI=OFF -DLCFORM_WERROR="$WERROR" "${LAUNCHER[@]}" \
     -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
 }
 
@@ -129,7 +141,9 @@ fuzz() {
 case "${1:-paper}" in
   paper)
     install_packages
-    build
+    # Only the program: its libraries and nothing else (the tests, benchmarks,
+    # Python module and conformance kit are `test`'s).
+    build lcform
     echo "== running experiments/scenarios/paper.yaml"
     "$BUILD_DIR/lcform" run experiments/scenarios/paper.yaml --out out/paper
     ;;

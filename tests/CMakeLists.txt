@@ -22,16 +22,11 @@ endfunction()
 # tenth under g++ -O3 (8 test files 58 -> 52 CPU s, plus 12 s for the
 # header itself). Only headers of other projects and of the standard library:
 # an edit of an lcform header rebuilds just the tests that include it.
-# Off by default under ccache, which does not cache a compilation that reads
-# a precompiled header (unless its sloppiness allows it): there the cache
-# does more for a rebuild than the header would. OFF also compiles each test
-# file on its own (a check that every test includes what it uses).
-if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
-  set(lcform_test_pch_default OFF)
-else()
-  set(lcform_test_pch_default ON)
-endif()
-option(LCFORM_TEST_PCH "Compile the tests with one shared precompiled header" ${lcform_test_pch_default})
+# On in every build, whatever launcher compiles it: what is built never
+# depends on what is installed (ccache caches these compilations too where its
+# sloppiness allows precompiled headers, which quickstart.sh sets). OFF compiles
+# each test file on its own (a check that every test includes what it uses).
+option(LCFORM_TEST_PCH "Compile the tests with one shared precompiled header" ON)
 if(LCFORM_TEST_PCH)
   file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp CONTENT "// The precompiled header's own translation unit.\n")
   add_library(lcform_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)

@@ -341,7 +341,9 @@ TEST(CompareDistributed, MergeRefusesForeignDuplicatedAndMissingShardsNamingThem
     std::size_t at = csv.find('\n') + 1;
     for (int column = 0; column < 8; ++column) at = csv.find(',', at) + 1;
     ASSERT_NE(csv[at], ',');
-    csv.insert(csv.find(',', at), "0");
+    const std::size_t cell_end = csv.find(',', at);
+    ASSERT_NE(cell_end, std::string::npos);
+    csv.insert(cell_end, 1, '0');
     std::ofstream(edited / "results.csv") << csv;
   }
   std::string said;

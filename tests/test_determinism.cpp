@@ -90,7 +90,8 @@ TEST(Determinism, CompareHashesDoNotDependOnJobs) {
   o.seeds = 1;
   o.scenario_overrides.push_back(parse_override("simulation.duration=30"));
   o.scenario_overrides.push_back(parse_override(kFaults));
-  const Suite suite = load_suite_file(std::string(LCFORM_SOURCE_DIR) + "/experiments/suites/smoke.yaml", strategies(), o);
+  // One literal (not std::string + "..."): g++ 12 reports a false -Warray-bounds in the inlined operator+.
+  const Suite suite = load_suite_file(LCFORM_SOURCE_DIR "/experiments/suites/smoke.yaml", strategies(), o);
   ASSERT_TRUE(suite.reproducible);
   bool has_ompl = false;
   for (const MethodSpec& m : suite.methods) has_ompl = has_ompl || m.reference_type == "ompl_path";

@@ -14,7 +14,8 @@ message(STATUS "lcform ${lcform_VERSION} from ${lcform_DIR}")
 # MODULE: a library loaded at run time (`lcform run --plugin`), never linked.
 add_library(external_strategy MODULE plugin.cpp vortex_field.cpp)
 target_link_libraries(external_strategy PRIVATE lcform::controllers lcform::core)
-target_compile_options(external_strategy PRIVATE -Wall -Wextra -Werror)
+# Warnings; errors only where the builder asks (-DCMAKE_COMPILE_WARNING_AS_ERROR=ON, as lcform's CI does).
+target_compile_options(external_strategy PRIVATE -Wall -Wextra)
 
 # The plugin's own tests: the built file through lcform's conformance kit.
 enable_testing()

@@ -14,6 +14,7 @@ add_test(NAME PackageInstall.ExternalPluginRuns
                  -DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -DWARNINGS_AS_ERRORS=${LCFORM_WERROR}
                  "-DPYTHON=$<$<TARGET_EXISTS:_lcform>:${Python3_EXECUTABLE}>"
                  "-DPYTHON_PACKAGE_DIR=${LCFORM_PYTHON_INSTALL_DIR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

@@ -11,4 +11,5 @@ message(STATUS "lcform ${lcform_VERSION} from ${lcform_DIR}")
 # MODULE: a library to be loaded at run time (`lcform run --plugin`), not linked.
 add_library(damped_kanayama MODULE damped_kanayama.cpp)
 target_link_libraries(damped_kanayama PRIVATE lcform::controllers lcform::core)
-target_compile_options(damped_kanayama PRIVATE -Wall -Wextra -Werror)
+# Warnings; errors only where the builder asks (-DCMAKE_COMPILE_WARNING_AS_ERROR=ON, as lcform's CI does).
+target_compile_options(damped_kanayama PRIVATE -Wall -Wextra)
