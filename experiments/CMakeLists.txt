@@ -24,8 +24,10 @@ add_dependencies(lcform_experiments lcform_git_info)
 target_include_directories(lcform_experiments PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            PRIVATE ${LCFORM_BUILD_INFO_DIR})
 target_link_libraries(lcform_experiments
-  PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_collision lcform_core nlohmann_json::nlohmann_json CLI11::CLI11
-  PRIVATE lcform_stb lcform_warnings ${CMAKE_DL_LIBS})
+  PUBLIC lcform_tuning lcform_controllers lcform_planners lcform_collision lcform_core nlohmann_json::nlohmann_json
+  # CLI11 parses the program's command lines only: no installed header names
+  # it, so a plugin builds without it.
+  PRIVATE CLI11::CLI11 lcform_stb lcform_warnings ${CMAKE_DL_LIBS})
 # An installed library finds its data (figure scripts, example files) at this
 # path from its own folder (data_files.cpp, cmake/lcformInstall.cmake).
 file(RELATIVE_PATH lcform_lib_to_data /prefix/${CMAKE_INSTALL_LIBDIR} /prefix/${CMAKE_INSTALL_DATADIR}/lcform)
