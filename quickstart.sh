@@ -87,7 +87,9 @@ configure_sanitized() {
     -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=fuzzer-no-link $SANITIZERS" >/dev/null
 }
 
-# The test suite under the sanitizers, less the tests labelled `install`
+# The test suite under the sanitizers, less the tests labelled `results`
+# (the shipped scenarios' recorded hashes: a plain-build check of the results,
+# not of memory) and `install`
 # (PackageInstall.ExternalPluginRuns: cmake --install and two small external
 # projects built and run, 45 s under ASan) and `figures` (FigureFormats.*:
 # matplotlib and ffmpeg drawing the figures and animations of runs that
@@ -103,7 +105,7 @@ sanitized_tests() {
   # has no frame pointers, so the leak's stack ends inside it: suppress by module.
   printf 'leak:libompl.so\n' >"$ASAN_DIR/lsan.supp"
   LSAN_OPTIONS=suppressions="$PWD/$ASAN_DIR/lsan.supp" ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" \
-    --label-exclude '^(install|figures)$'
+    --label-exclude '^(install|figures|results)$'
 }
 
 # libFuzzer on the loaders and writers for $1 seconds in all, split evenly

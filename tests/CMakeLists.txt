@@ -66,6 +66,14 @@ endif()
 add_test(NAME Repository.NamesNoPathOutsideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repo/names_no_outside_path.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Repository.NamesNoPathOutsideIt PROPERTIES SKIP_RETURN_CODE 77)
 
+# Every shipped scenario gives the trajectory hash recorded in
+# tests/repo/results_recorded.json (a change that moves one on purpose records
+# it anew: tests/repo/results_unchanged.py --record, and says why). The suites
+# are checked by hand (--suites, minutes). Label `results`: the plain build only.
+add_test(NAME Repository.ShippedScenariosGiveRecordedResults
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/repo/results_unchanged.py --lcform $<TARGET_FILE:lcform>)
+set_tests_properties(Repository.ShippedScenariosGiveRecordedResults PROPERTIES LABELS results)
+
 # The Python API's tests (tests/python, pytest), where the module is built
 # (LCFORM_WITH_PYTHON; the sanitizer and fuzz builds leave it out).
 if(TARGET _lcform)
