@@ -16,6 +16,7 @@
 
 #include "lcform/core/abi.hpp"
 #include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/plugins.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/experiments/version.hpp"
@@ -229,6 +230,24 @@ TEST(Plugins, MalformedPluginsListIsABadFile) {
   EXPECT_TRUE(contains(m.err, "key 'plugins[0]': no such plugin file: " + (dir / "no_such_plugin.so").string())) << m.err;
 }
 
+// A file that names its plugin where it was built elsewhere runs with a
+// --plugin of the same file name; a --plugin of another name does not stand in.
+TEST(Plugins, CommandLinePluginOfTheSameFileNameStandsInForAMissingOne) {
+  const fs::path dir = fresh_dir("stand-in");
+  std::string text = read(kPaper);
+  const std::string tracking = "tracking: {type: kanayama,";
+  const std::size_t at = text.find(tracking);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, tracking.size(), "tracking: {type: kanayama_plugin,");
+  const std::string file_name = fs::path(kTracker).filename().string();
+  write(dir / "elsewhere.yaml", text + "plugins: [/nonexistent/build/" + file_name + "]\n");
+  const Result stood_in = lcform("validate " + (dir / "elsewhere.yaml").string() + " --plugin " + kTracker, dir);
+  EXPECT_EQ(stood_in.exit_code, 0) << stood_in.err;
+  const Result other = lcform("validate " + (dir / "elsewhere.yaml").string() + " --plugin " + LCFORM_TEST_NO_ENTRY_PLUGIN, dir);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_TRUE(contains(other.err, "key 'plugins[0]': no such plugin file: /nonexistent/build/" + file_name)) << other.err;
+}
+
 std::map<std::string, std::string> hashes_by_method_and_episode(const std::string& csv) {
   std::istringstream in(csv);
   std::string header;
@@ -293,6 +312,28 @@ TEST(Plugins, TuningFilesListPluginsToo) {
   const Result allowed = lcform("validate " + (dir / "tune.yaml").string() + " --allow-plugins", dir);
   EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
   EXPECT_TRUE(contains(allowed.out, "valid tuning file 'plugin_tune'")) << allowed.out;
+}
+
+// The command report.md prints to rerun one episode loads the plugins the
+// suite was read with, so that it runs as printed.
+TEST(Plugins, EpisodeRerunCommandCarriesThePlugins) {
+  const fs::path dir = fresh_dir("episode-rerun");
+  write(dir / "suite.yaml", "name: plugin_rerun\nseed: 3\nbase_scenario: " + kPaper +
+                                "\nset: [simulation.duration=10]\n"
+                                "methods:\n  - {name: plugin, reference: {type: limit_cycle}, set: [leader.tracking.type=kanayama_plugin]}\n"
+                                "families:\n  - {type: single_obstacle, seeds: 1}\n");
+  experiments::load_plugin(LCFORM_TEST_TRACKER_PLUGIN);
+  const experiments::Suite suite =
+      experiments::load_suite_file((dir / "suite.yaml").string(), experiments::strategies(), {});
+  const std::string command = experiments::episode_command(suite, 0, 0, 0);
+  EXPECT_TRUE(contains(command, " --plugin " + kTracker + " ")) << command;
+  ASSERT_EQ(command.rfind("lcform ", 0), 0u) << command;
+  // As printed (the program's name aside), from the folder it names its output in.
+  const Result rerun = lcform("--version >/dev/null && cd '" + dir.string() + "' && " + kLcform.string() + " " +
+                                   command.substr(7) + " --no-plots --quiet",
+                               dir);
+  EXPECT_EQ(rerun.exit_code, 0) << command << "\n" << rerun.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "plugin_rerun-episodes" / "plugin_single_obstacle_0" / "summary.json")) << rerun.out;
 }
 
 // The library API: load_plugin marks the origin and loads a file once.

@@ -282,7 +282,13 @@ int load_requested_plugins(const PluginRequest& request, const std::string& file
   for (const DeclaredPlugin& d : declared) {
     std::error_code ec;
     if (!fs::exists(d.path, ec)) {
-      problems.push_back(d.location + ": no such plugin file: " + d.path);
+      // A file written on another machine names its plugin where it was
+      // built there; a --plugin of the same file name is that plugin here.
+      bool stands_in = false;
+      for (const std::string& p : request.plugins)
+        stands_in = stands_in || fs::path(p).filename() == fs::path(d.path).filename();
+      if (!stands_in)
+        problems.push_back(d.location + ": no such plugin file: " + d.path + " (--plugin FILE loads a build of it from elsewhere)");
       continue;
     }
     bool named = false;

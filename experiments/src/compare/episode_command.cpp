@@ -28,6 +28,7 @@ std::string episode_command(const Suite& suite, int method, int family, int seed
   const std::string& m = suite.methods.at(static_cast<std::size_t>(method)).name;
   const std::string& f = suite.families.at(static_cast<std::size_t>(family)).name;
   std::string cmd = "lcform compare " + shell_word(suite.file);
+  for (const std::string& plugin : suite.cli_plugins) cmd += " --plugin " + shell_word(plugin);
   for (const Override& o : suite.cli_overrides) cmd += " --set " + shell_word(o.path + "=" + o.value);
   for (const Override& o : suite.cli_scenario_overrides) cmd += " --scenario-set " + shell_word(o.path + "=" + o.value);
   if (suite.cli_seeds > 0) cmd += " --seeds " + std::to_string(suite.cli_seeds);

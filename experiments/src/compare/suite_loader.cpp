@@ -13,6 +13,7 @@
 
 #include "lcform/core/yaml_reader.hpp"
 #include "lcform/experiments/compare.hpp"
+#include "lcform/experiments/plugins.hpp"
 #include "lcform/core/occupancy_map.hpp"
 #include "lcform/core/scenario_family.hpp"
 #include "lcform/core/simulator.hpp"
@@ -416,6 +417,7 @@ Suite read_suite(const std::string& text, const std::string& file_name, const st
   suite.cli_overrides = options.overrides;
   suite.cli_scenario_overrides = options.scenario_overrides;
   suite.cli_seeds = options.seeds;
+  for (const LoadedPlugin& plugin : loaded_plugins()) suite.cli_plugins.push_back(plugin.path);
   read_formation_radius(r, registry, &suite);
   const YAML::Node methods = root["methods"];
   if (methods && methods.IsSequence() && methods.size() > 1000) {

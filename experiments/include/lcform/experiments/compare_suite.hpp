@@ -86,6 +86,10 @@ struct Suite {
   std::vector<Override> cli_overrides;
   std::vector<Override> cli_scenario_overrides;
   int cli_seeds = 0;
+  /// The plugins loaded when the suite was read (absolute paths, load
+  /// order): the rerun command loads them too (--plugin), since the suite's
+  /// strategies may come from them.
+  std::vector<std::string> cli_plugins;
 };
 
 /// What the command line changes in a suite before it is checked.
