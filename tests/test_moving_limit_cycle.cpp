@@ -2,10 +2,10 @@
 // true; docs/equations.md section 15): in the obstacle's frame the reference
 // runs the static cycle exactly; its velocity is the field's plus the
 // obstacle's, its turn rate that of this velocity; with zero-velocity
-// obstacles it is the paper's generator bit for bit (on the generator and on
-// the paper's run: trajectory hash 399c41f8a6984bfe); an obstacle that
-// crosses the path keeps the reference outside its cycle where the paper's
-// generator, planning on t = 0, runs into it.
+// obstacles it is the paper's generator bit for bit (on the generator, and on
+// the simulator: the trajectory hash of the unchanged paper's run); an
+// obstacle that crosses the path keeps the reference outside its cycle where
+// the paper's generator, planning on t = 0, runs into it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -241,17 +241,26 @@ TEST(MovingLimitCycle, OtherTeamsRobotsAreMovingDiscsOfOneGroup) {
 }
 
 // On the simulator: the paper's run with moving_obstacles on, and with its
-// obstacle given a zero-velocity motion, is the paper's run bit for bit.
-TEST(MovingLimitCycle, PapersRunKeepsItsTrajectoryHash) {
+// obstacle given a zero-velocity motion, is the unchanged paper's run, run in
+// this test, bit for bit (that the unchanged run keeps the paper's hash is
+// test_paper_scenario's PaperScenario.KeepsItsTrajectoryHash).
+TEST(MovingLimitCycle, PapersRunWithMovingObstaclesOnIsTheUnchangedPapersRunBitForBit) {
   const std::string paper = std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/paper.yaml";
+  auto run_paper = [&paper](const std::vector<std::string>& sets) {
+    LoadOptions o;
+    for (const auto& s : sets) o.overrides.push_back(parse_override(s));
+    const Scenario sc = load_scenario_file(paper, experiments::strategies(), o);
+    return experiments::simulate(sc, experiments::strategies());
+  };
+  const experiments::RunResult unchanged = run_paper({});
+  ASSERT_EQ(unchanged.summary.status, RunStatus::reached);
   for (const std::vector<std::string>& sets :
        {std::vector<std::string>{"leader.reference.moving_obstacles=true"},
         std::vector<std::string>{"leader.reference.moving_obstacles=true",
                                  "world.obstacles[0].motion={type: constant_velocity, velocity: [0, 0]}"}}) {
-    LoadOptions o;
-    for (const auto& s : sets) o.overrides.push_back(parse_override(s));
-    const Scenario sc = load_scenario_file(paper, experiments::strategies(), o);
-    EXPECT_EQ(experiments::simulate(sc, experiments::strategies()).trajectory_hash, "399c41f8a6984bfe") << sets.back();
+    EXPECT_EQ(run_paper(sets).trajectory_hash, unchanged.trajectory_hash)
+        << "with " << sets.back() << " the paper's run is no longer the unchanged one: the moving limit cycle at "
+        << "zero velocity left the paper's code path (docs/equations.md 15.4)";
   }
 }
 

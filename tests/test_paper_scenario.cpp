@@ -2,7 +2,9 @@
 // image reproduce what the seed's Figs. 7-10 show: the target is reached, the
 // leader goes round the obstacle clockwise (counter-clockwise in the mirror),
 // every robot keeps clear, and after settling l12, l13, l23 stay within
-// 0.5 mm of 0.2 m and psi12 within 0.05 degree of 260 degrees.
+// 0.5 mm of 0.2 m and psi12 within 0.05 degree of 260 degrees; and the run
+// keeps the paper's trajectory hash (tests/reference_hashes.hpp), the one
+// test that holds the paper's run to that constant.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
+#include "reference_hashes.hpp"
 
 namespace lcform {
 namespace {
@@ -92,6 +95,10 @@ TEST_F(PaperScenario, ReachesTheTarget) {
   // Straight line 6 m at 0.2 m/s is 30 s; the detour round r_v = 1 m adds some.
   EXPECT_GT(*cw_->summary.time_to_target, 30.0);
   EXPECT_LT(*cw_->summary.time_to_target, 60.0);
+}
+
+TEST_F(PaperScenario, KeepsItsTrajectoryHash) {
+  EXPECT_EQ(cw_->trajectory_hash, lcform::testing::kPaperTrajectoryHash) << lcform::testing::kPaperTrajectoryChanged;
 }
 
 TEST_F(PaperScenario, GoesRoundTheObstacleClockwise) {

@@ -16,5 +16,6 @@ add_test(NAME PackageInstall.ExternalPluginRuns
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                  "-DPYTHON=$<$<TARGET_EXISTS:_lcform>:${Python3_EXECUTABLE}>"
                  "-DPYTHON_PACKAGE_DIR=${LCFORM_PYTHON_INSTALL_DIR}"
+                 -DREFERENCE_HASHES=${CMAKE_CURRENT_SOURCE_DIR}/../reference_hashes.hpp
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(PackageInstall.ExternalPluginRuns PROPERTIES LABELS install TIMEOUT 600)

@@ -1,5 +1,6 @@
 # cmake -DBUILD_DIR=... -DPROJECT_TEMPLATE=... -DEXAMPLE_DIR=... -DCXX_COMPILER=... [-DCXX_COMPILER_LAUNCHER=...]
-#       [-DCXX_FLAGS=...] [-DBUILD_TYPE=...] -P install_test.cmake
+#       [-DCXX_FLAGS=...] [-DBUILD_TYPE=...] [-DPYTHON=... -DPYTHON_PACKAGE_DIR=... -DREFERENCE_HASHES=...]
+#       -P install_test.cmake
 # Installs the build tree BUILD_DIR into a temporary prefix, builds the plugin
 # project PROJECT_TEMPLATE (a copy, so that nothing in it can point back into
 # the source tree) against the installed package, and checks with the
@@ -67,16 +68,25 @@ step("install" COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${pre
 
 # The Python package (issue 14), where the build has it: installed under the
 # prefix, it imports from there (its libraries by its RPATH) and runs the
-# installed paper.yaml with the paper's trajectory hash.
+# installed paper.yaml with the paper's trajectory hash (kPaperTrajectoryHash
+# of REFERENCE_HASHES, tests/reference_hashes.hpp: the one place it is written).
 if(PYTHON)
   if(IS_ABSOLUTE "${PYTHON_PACKAGE_DIR}")
     message(FATAL_ERROR "LCFORM_PYTHON_INSTALL_DIR is absolute (${PYTHON_PACKAGE_DIR}): the install test would write outside its prefix")
   endif()
+  file(STRINGS "${REFERENCE_HASHES}" definition REGEX "kPaperTrajectoryHash = \"[0-9a-f]+\";")
+  string(REGEX MATCH "\"([0-9a-f]+)\"" quoted "${definition}")
+  string(LENGTH "${CMAKE_MATCH_1}" digits)
+  if(NOT digits EQUAL 16)
+    message(FATAL_ERROR "'${REFERENCE_HASHES}' defines no kPaperTrajectoryHash of 16 hex digits (kept ${root})")
+  endif()
+  set(paper_trajectory_hash "${CMAKE_MATCH_1}")
   step("import the installed lcform (Python)" COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${prefix}/${PYTHON_PACKAGE_DIR}"
        "${PYTHON}" -c "import lcform\nprint(lcform.__file__)\nprint(lcform.run('${prefix}/share/lcform/scenarios/paper.yaml').trajectory_hash)"
        OUT_VAR python_out)
   expect_contains("the installed Python package" "${python_out}" "${prefix}/${PYTHON_PACKAGE_DIR}/lcform/__init__.py")
-  expect_contains("the installed Python package's run" "${python_out}" "399c41f8a6984bfe")
+  expect_contains("the installed Python package's run of paper.yaml (kPaperTrajectoryHash, tests/reference_hashes.hpp)"
+                  "${python_out}" "${paper_trajectory_hash}")
 endif()
 
 file(COPY "${PROJECT_TEMPLATE}/" DESTINATION "${project}")

@@ -1,5 +1,6 @@
 """pytest set-up for the Python API's tests: the module built in the build
-tree (ctest sets PYTHONPATH to <build>/python), the repository's files."""
+tree (ctest sets PYTHONPATH to <build>/python), the repository's files and
+the paper's run, the reference path the tests compare other runs with."""
 
 import os
 import pathlib
@@ -29,3 +30,11 @@ def lcform_program():
     if not path:
         pytest.skip("LCFORM_PROGRAM not set (ctest sets it)")
     return path
+
+
+@pytest.fixture(scope="session")
+def paper_run(paper):
+    """lcform.run of experiments/scenarios/paper.yaml (test_run.py holds it to
+    the paper's trajectory hash, reference_hashes.PAPER_TRAJECTORY_HASH)."""
+    import lcform
+    return lcform.run(paper)

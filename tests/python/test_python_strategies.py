@@ -40,10 +40,11 @@ def test_registering_again_swaps_the_class_if_the_options_are_the_same(graph):
             super().__init__(options)
             Again.made += 1
 
+    built_in = lcform.run(graph)
     lcform.register("py_lpsi", Again)  # a notebook cell run twice
     try:
         assert lcform.run(graph, set={"formation.followers[r2].law.type": "py_lpsi"}).trajectory_hash \
-            == "399c41f8a6984bfe"
+            == built_in.trajectory_hash
         assert Again.made >= 1
     finally:
         lcform.register("py_lpsi", PythonSeparationBearing)
@@ -55,9 +56,9 @@ def test_registering_again_swaps_the_class_if_the_options_are_the_same(graph):
         lcform.register("py_lpsi", OtherOptions)
 
 
-def test_the_python_law_gives_the_built_in_run_bit_for_bit(graph):
+def test_the_python_law_gives_the_built_in_run_bit_for_bit(graph, paper_run):
     built_in = lcform.run(graph)
-    assert built_in.trajectory_hash == "399c41f8a6984bfe"  # the graph is the paper's preset
+    assert built_in.trajectory_hash == paper_run.trajectory_hash  # the graph is the paper's preset
     python = lcform.run(graph, set={"formation.followers[r2].law.type": "py_lpsi"})
     assert python.status == "reached"
     assert python.trajectory_hash == built_in.trajectory_hash
@@ -226,12 +227,12 @@ class PythonKanayama(lcform.TrackingController):
         return vr * math.cos(e3) + o["k1"] * e1, wr + o["k2"] * vr * e2 + o["k3"] * vr * math.sin(e3)
 
 
-def test_python_reference_and_tracking_give_the_built_in_runs(paper):
+def test_python_reference_and_tracking_give_the_built_in_runs(paper, paper_run):
     for name, cls in (("py_line", PythonLine), ("py_kanayama", PythonKanayama)):
         if name not in lcform.strategies()["reference" if name == "py_line" else "tracking"]:
             lcform.register(name, cls)
-    # Kanayama in Python on the paper's run: the CLI's hash.
-    assert lcform.run(paper, set={"leader.tracking.type": "py_kanayama"}).trajectory_hash == "399c41f8a6984bfe"
+    # Kanayama in Python on the paper's run: the built-in law's run.
+    assert lcform.run(paper, set={"leader.tracking.type": "py_kanayama"}).trajectory_hash == paper_run.trajectory_hash
     # A line at 17 degrees, 10 s without a target: the built-in line's run.
     common = {"world.target": None, "simulation.duration": 10, "robots[r1].pose_deg": [0.0, 0.1, 17.0],
               "leader.reference": {"type": "line", "speed": 0.15}}

@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 import lcform
-
-PAPER_HASH = "399c41f8a6984bfe"  # `lcform run experiments/scenarios/paper.yaml`: provenance.trajectory_hash
+from reference_hashes import PAPER_TRAJECTORY_CHANGED, PAPER_TRAJECTORY_HASH
 
 
 def csv_field(text):
@@ -43,14 +42,22 @@ def csv_text(columns, header):
 
 
 @pytest.fixture(scope="module")
-def paper_run(paper):
-    return lcform.run(paper)
+def cli_paper_folder(paper, lcform_program, tmp_path_factory):
+    """`lcform run experiments/scenarios/paper.yaml` (the same build's program): its run folder."""
+    out = tmp_path_factory.mktemp("cli") / "paper"
+    subprocess.run([lcform_program, "run", str(paper), "--out", str(out), "--no-plots", "--quiet"], check=True)
+    return out
 
 
-def test_paper_run_has_the_clis_trajectory_hash(paper_run):
-    assert paper_run.trajectory_hash == PAPER_HASH
-    assert paper_run.summary["provenance"]["trajectory_hash"] == PAPER_HASH
+def test_paper_run_keeps_the_papers_trajectory_hash(paper_run):
     assert paper_run.status == "reached"
+    assert paper_run.trajectory_hash == PAPER_TRAJECTORY_HASH, PAPER_TRAJECTORY_CHANGED
+    assert paper_run.summary["provenance"]["trajectory_hash"] == paper_run.trajectory_hash
+
+
+def test_paper_run_has_the_clis_trajectory_hash(paper_run, cli_paper_folder):
+    summary = json.loads((cli_paper_folder / "summary.json").read_text())
+    assert paper_run.trajectory_hash == summary["provenance"]["trajectory_hash"]
 
 
 def test_arrays_are_the_run_as_full_doubles(paper_run):
@@ -67,7 +74,7 @@ def test_arrays_are_the_run_as_full_doubles(paper_run):
     data = np.stack([tr["t"], tr["x"], tr["y"], tr["theta"], tr["v"], tr["omega"]], axis=1).astype("<f8").tobytes()
     for b in data:
         h = ((h ^ b) * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
-    assert "%016x" % h == PAPER_HASH
+    assert "%016x" % h == paper_run.trajectory_hash
 
 
 def test_csv_text_is_rebuilt_from_the_arrays(paper_run, tmp_path):
@@ -79,27 +86,25 @@ def test_csv_text_is_rebuilt_from_the_arrays(paper_run, tmp_path):
         header = text.split("\n", 1)[0].split(",")
         assert list(columns) == header
         assert csv_text(columns, header) == text, name
-    assert json.loads((out / "summary.json").read_text())["provenance"]["trajectory_hash"] == PAPER_HASH
+    assert json.loads((out / "summary.json").read_text())["provenance"]["trajectory_hash"] == paper_run.trajectory_hash
     assert (out / "scenario.resolved.yaml").read_text() == paper_run.resolved_yaml
     manifest = json.loads((out / ".lcform-manifest.json").read_text())
     assert "trajectory.csv" in json.dumps(manifest)
 
 
-def test_the_cli_writes_the_same_csv_files(paper_run, paper, lcform_program, tmp_path):
-    subprocess.run([lcform_program, "run", str(paper), "--out", str(tmp_path / "cli"), "--no-plots", "--quiet"],
-                   check=True)
+def test_the_cli_writes_the_same_csv_files(paper_run, cli_paper_folder, tmp_path):
     paper_run.write(tmp_path / "py", figures=False)
     for name in ("trajectory.csv", "leader.csv", "formation.csv", "scenario.resolved.yaml"):
-        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+        assert (tmp_path / "py" / name).read_bytes() == (cli_paper_folder / name).read_bytes(), name
 
 
-def test_overrides_seed_and_sources(paper):
+def test_overrides_seed_and_sources(paper, paper_run):
     text = paper.read_text()
     from_text = lcform.run(text)
-    assert from_text.trajectory_hash == PAPER_HASH
+    assert from_text.trajectory_hash == paper_run.trajectory_hash  # the file's text is the file's run
     halved = lcform.run(paper, set={"simulation.dt": 0.005})
     assert len(halved.leader["t"]) > 6000
-    assert halved.summary["provenance"]["trajectory_hash"] != PAPER_HASH
+    assert halved.summary["provenance"]["trajectory_hash"] != paper_run.trajectory_hash
     assert lcform.run(paper, set=["simulation.dt=0.005"]).trajectory_hash == halved.trajectory_hash
     # The resolved scenario reruns bit for bit, from a YAML text.
     assert lcform.run(halved.resolved_yaml).trajectory_hash == halved.trajectory_hash
@@ -152,14 +157,14 @@ def test_the_interpreter_lock_is_released_while_the_simulator_runs(paper):
     assert inside[0] > 1000, inside[0]
 
 
-def test_plugins_are_loaded_as_by_the_cli(paper):
+def test_plugins_are_loaded_as_by_the_cli(paper, paper_run):
     import os
     plugin = os.environ.get("LCFORM_TRACKER_PLUGIN")
     if not plugin:
         pytest.skip("LCFORM_TRACKER_PLUGIN not set (ctest sets it)")
     # tests/plugins/tracker_plugin.cpp: Kanayama's law under another name.
     run = lcform.run(paper, set={"leader.tracking.type": "kanayama_plugin"}, plugins=[plugin])
-    assert run.trajectory_hash == PAPER_HASH
+    assert run.trajectory_hash == paper_run.trajectory_hash  # the built-in law's run
     entry = lcform.strategies()["tracking"]["kanayama_plugin"]
     assert entry["origin"] == os.path.realpath(plugin) and entry["exact_derivatives"]
     assert "plugins:" in run.resolved_yaml and os.path.realpath(plugin) in run.resolved_yaml
