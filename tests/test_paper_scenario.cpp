@@ -3,8 +3,8 @@
 // leader goes round the obstacle clockwise (counter-clockwise in the mirror),
 // every robot keeps clear, and after settling l12, l13, l23 stay within
 // 0.5 mm of 0.2 m and psi12 within 0.05 degree of 260 degrees; and the run
-// keeps the paper's trajectory hash (tests/reference_hashes.hpp), the one
-// test that holds the paper's run to that constant.
+// keeps the paper's trajectory hash (tests/reference_hashes.hpp): the one
+// C++ test that holds the paper's run to that constant.
 #include <gtest/gtest.h>
 
 #include <cmath>
