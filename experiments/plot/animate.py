@@ -4,7 +4,8 @@
 Usage:
     /usr/bin/python3 experiments/plot/animate.py RUN_DIR --out FILE [--gif] [--fps N]
 
-Reads RUN_DIR/{trajectory.csv, leader.csv, summary.json} and writes FILE:
+Reads RUN_DIR/{trajectory.csv, leader.csv, summary.json} (and obstacles.csv,
+map.png where the run has them) and writes FILE:
 an H.264 MP4 (ffmpeg, libx264), or with --gif a GIF (ffmpeg's palette
 filters). Simulated time runs at real speed: frame k shows the recorded
 frame nearest to t0 + k / fps. Each frame shows every robot's footprint and
@@ -13,6 +14,7 @@ obstacles, the avoidance circles (the limit cycle's r_v about every
 covering disc; those of the active obstacle highlighted), the target and
 the time with the reference's mode.
 
+The world is drawn by lcform_plot (beside this script), as in paths.png.
 Speed: the static picture is drawn once and each frame only redraws the
 moving artists onto a copy of it (matplotlib blitting); the raw RGBA frames
 go through a pipe to one single-threaded ffmpeg. Only the Python standard
@@ -22,8 +24,6 @@ ffmpeg fails.
 """
 
 import argparse
-import csv
-import json
 import math
 import os
 import shutil
@@ -32,114 +32,54 @@ import sys
 import tempfile
 
 import numpy as np
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from lcform_plot import InputError, readers, world
+from lcform_plot.output import colour_cycle
+import matplotlib.pyplot as plt  # noqa: E402  (after lcform_plot chose Agg)
+from matplotlib.patches import Circle  # noqa: E402
 
 WIDTH, HEIGHT = 8.0, 6.0             # inches
 DPI, GIF_DPI = 100, 80               # MP4 800 x 600 pixels (even, for yuv420p), GIF 640 x 480
 
 
-class InputError(Exception):
-    """An input is missing or malformed, or ffmpeg failed; the message says which."""
-
-
-def read_columns(path, columns, text=()):
-    if not os.path.isfile(path):
-        raise InputError("%s: file not found" % path)
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise InputError("%s: empty file" % path)
-        missing = [c for c in columns if c not in header]
-        if missing:
-            raise InputError("%s: lacks column(s) %s" % (path, ", ".join(missing)))
-        idx = [header.index(c) for c in columns]
-        rows = [[r[i] for i in idx] for r in reader if r]
-    out = {}
-    for j, c in enumerate(columns):
-        values = [r[j] for r in rows]
-        if c in text:
-            out[c] = np.array(values, dtype=str)
-        else:
-            try:
-                out[c] = np.array(values, dtype=float)
-            except ValueError:
-                raise InputError("%s: column %s is not numeric" % (path, c))
-    return out
-
-
 def read_run(run_dir):
-    try:
-        with open(os.path.join(run_dir, "summary.json")) as f:
-            summary = json.load(f)
-    except (OSError, ValueError) as exc:
-        raise InputError("%s: %s" % (os.path.join(run_dir, "summary.json"), exc))
-    traj = read_columns(os.path.join(run_dir, "trajectory.csv"), ["t", "robot", "x", "y", "theta"], {"robot"})
-    leader = read_columns(os.path.join(run_dir, "leader.csv"), ["t", "x_r", "y_r", "mode", "obstacle"], {"mode"})
+    """The run as frames: every robot's pose per recorded step, each team's
+    reference, the world (readers.read_run's summary)."""
+    run = readers.read_run(run_dir, formation=False)
+    summary, leader = run["summary"], run["leader"]
+    robots = readers.run_robots(run["traj"], summary)
+    if not robots or run["traj"]["_n"] == 0:
+        raise InputError("%s: no robots or no trajectory rows" % run_dir)
+    if len({len(r["t"]) for r in robots}) != 1:
+        raise InputError("%s: trajectory.csv rows are not a whole number of frames of %d robots"
+                         % (run_dir, len(robots)))
     # Several teams: one reference per team (rows of every team at each step);
     # the clock and the active circle follow the first team.
-    try:
-        team = read_columns(os.path.join(run_dir, "leader.csv"), ["team"], {"team"})["team"]
-    except InputError:
-        team = np.array(["team1"] * len(leader["t"]), dtype=str)
-    team_names = list(dict.fromkeys(team.tolist()))
     refs = []
-    for name in team_names:
-        rows = np.nonzero(team == name)[0]
+    for _, rows in readers.team_rows(leader):
         refs.append({"t": leader["t"][rows], "x": leader["x_r"][rows], "y": leader["y_r"][rows],
                      "mode": leader["mode"][rows], "active": leader["obstacle"][rows].astype(int)})
-    # Moving obstacles (obstacles.csv): the reference point of each at every recorded frame.
-    moving = {}
-    path = os.path.join(run_dir, "obstacles.csv")
-    if os.path.isfile(path):
-        obs = read_columns(path, ["t", "obstacle", "x", "y"], {"obstacle"})
-        for name in dict.fromkeys(obs["obstacle"].tolist()):
-            rows = np.nonzero(obs["obstacle"] == name)[0]
-            moving[name] = {"t": obs["t"][rows], "x": obs["x"][rows], "y": obs["y"][rows]}
-    robots = [r["name"] for r in summary.get("robots", [])]
-    if not robots or len(traj["t"]) == 0:
-        raise InputError("%s: no robots or no trajectory rows" % run_dir)
-    n = len(robots)
-    if len(traj["t"]) % n:
-        raise InputError("%s: trajectory.csv rows are not a whole number of frames of %d robots" % (run_dir, n))
-    frames = len(traj["t"]) // n
-    shape = (frames, n)
+    if not refs or len(refs[0]["t"]) == 0:
+        raise InputError("%s: leader.csv has no rows" % os.path.join(run_dir, "leader.csv"))
     return {
         "summary": summary,
-        "robots": robots,
-        "radius": [float(r.get("radius") or 0.05) for r in summary["robots"]],
-        "t": traj["t"].reshape(shape)[:, 0],
-        "x": traj["x"].reshape(shape),
-        "y": traj["y"].reshape(shape),
-        "theta": traj["theta"].reshape(shape),
+        "robots": [r["name"] for r in robots],
+        "radius": [r["radius"] for r in robots],
+        "t": robots[0]["t"],
+        "x": np.stack([r["x"] for r in robots], axis=1),
+        "y": np.stack([r["y"] for r in robots], axis=1),
+        "theta": np.stack([r["theta"] for r in robots], axis=1),
         "refs": refs,
         "ref_t": refs[0]["t"],
-        "ref_x": refs[0]["x"],
-        "ref_y": refs[0]["y"],
         "mode": refs[0]["mode"],
         "active": refs[0]["active"],
-        "moving": moving,
     }
 
 
 def extent(run):
-    world = run["summary"].get("world", {})
-    xs = [run["x"].min(), run["x"].max()] + [v for r in run["refs"] for v in (r["x"].min(), r["x"].max())]
-    ys = [run["y"].min(), run["y"].max()] + [v for r in run["refs"] for v in (r["y"].min(), r["y"].max())]
-    for o in world.get("obstacles", []):
-        c, r = o["center"], o["radius"]
-        xs += [c[0] - r, c[0] + r]
-        ys += [c[1] - r, c[1] + r]
-    if world.get("target"):
-        xs.append(world["target"][0])
-        ys.append(world["target"][1])
-    pad = 0.3 + 2.0 * max(run["radius"])
-    x0, x1, y0, y1 = min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
+    """The world's fitted limits, grown to the video's aspect ratio."""
+    paths = [(run["x"], run["y"])] + [(r["x"], r["y"]) for r in run["refs"]]
+    x0, x1, y0, y1 = world.fitted_limits(run["summary"], paths, pad=2.0 * max(run["radius"]))
     # keep the figure's aspect ratio with equal axes
     want = (WIDTH * 0.92) / (HEIGHT * 0.86)
     w, h = x1 - x0, y1 - y0
@@ -170,7 +110,6 @@ def run_ffmpeg(args):
 
 def animate(run, out, fps, gif):
     summary = run["summary"]
-    world = summary.get("world", {})
     fig = plt.figure(figsize=(WIDTH, HEIGHT), dpi=GIF_DPI if gif else DPI)
     ax = fig.add_axes([0.07, 0.08, 0.9, 0.86])
     x0, x1, y0, y1 = extent(run)
@@ -180,33 +119,21 @@ def animate(run, out, fps, gif):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(True, lw=0.4, alpha=0.5)
-    ax.set_title("%s: %s" % (summary.get("scenario", {}).get("name", "?"),
-                             summary.get("outcome", {}).get("status", "?")), fontsize=10)
-    # Static: obstacles, every avoidance circle (thin), the target. A moving
-    # obstacle is drawn each frame where obstacles.csv has it, its path dotted.
+    ax.set_title("%s: %s" % (summary["scenario"], summary["status"]), fontsize=10)
+    # Static: the world (map, obstacles, every avoidance circle, the target,
+    # moving obstacles' paths dotted). A moving obstacle itself is drawn each
+    # frame where obstacles.csv has it.
+    world.draw_world(ax, summary, skip_moving=True, ends=False)
+    ax.set_xlim(x0, x1)   # the map image must not move the limits
+    ax.set_ylim(y0, y1)
     moving_obstacles = []
-    for o in world.get("obstacles", []):
-        track = run["moving"].get(o["name"]) if o.get("motion") else None
-        if track is not None and len(track["t"]):
-            ax.plot(track["x"], track["y"], ":", color="0.45", lw=0.8, zorder=1)
-            if o.get("points"):
-                patch = Polygon(o["points"], closed=True, facecolor="0.4", edgecolor="0.2", zorder=2, animated=True)
-            else:
-                patch = Circle(o["center"], o["radius"], facecolor="0.4", edgecolor="0.2", zorder=2, animated=True)
-            ax.add_patch(patch)
-            moving_obstacles.append((o, track, patch))
-            continue
-        if o.get("points"):
-            ax.add_patch(Polygon(o["points"], closed=True, facecolor="0.55", edgecolor="0.3", zorder=1))
-        else:
-            ax.add_patch(Circle(o["center"], o["radius"], facecolor="0.55", edgecolor="0.3", zorder=1))
-    circles = world.get("avoidance_circles") or []
-    names = [o["name"] for o in world.get("obstacles", [])]
-    for c in circles:
-        ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.6", ls="--", lw=0.7, zorder=1))
-    if world.get("target"):
-        ax.plot([world["target"][0]], [world["target"][1]], "*", color="darkgoldenrod", ms=14, mec="k", mew=0.5)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for o, track in world.moving_tracks(summary):
+        patch = world.obstacle_patch(o, facecolor="0.4", edgecolor="0.2", zorder=2, animated=True)
+        ax.add_patch(patch)
+        moving_obstacles.append((o, track, patch))
+    circles = summary["avoidance_circles"]
+    names = [o["name"] for o in summary["obstacles"]]
+    colours = colour_cycle()
     n = len(run["robots"])
     # Moving artists, drawn over the cached background each frame.
     trails = [ax.plot([], [], color=colours[i % len(colours)], lw=2.0 if i == 0 else 1.1, zorder=3,
@@ -228,10 +155,7 @@ def animate(run, out, fps, gif):
               [clock])
     # Legend once, in the static picture.
     ax.plot([], [], "k--", lw=0.9, label="reference")
-    ax.plot([], [], ls="--", color="0.6", lw=0.7, label="avoidance circles $r_v$")
     ax.plot([], [], color="crimson", lw=1.6, label="active $r_v$")
-    if moving_obstacles:
-        ax.plot([], [], ":", color="0.45", lw=0.8, label="moving obstacles' paths")
     for i, name in enumerate(run["robots"]):
         ax.plot([], [], color=colours[i % len(colours)], lw=2, label=name)
     ax.legend(loc="upper right", fontsize=7, framealpha=0.85)
@@ -272,7 +196,7 @@ def animate(run, out, fps, gif):
                 if o.get("points"):
                     patch.set_xy([(px + dx, py + dy) for px, py in o["points"]])
                 else:
-                    patch.center = (o["center"][0] + dx, o["center"][1] + dy)
+                    patch.set_center((o["center"][0] + dx, o["center"][1] + dy))
             act = run["active"][kr]
             act_name = names[act] if 0 <= act < len(names) else None
             for c, a in zip(circles, active):

@@ -22,6 +22,8 @@ import math
 import os
 import sys
 
+from lcform_plot import readers
+
 
 RADIUS = 0.05        # robot footprint radius [m]
 HEAD = 0.05          # head offset d [m]
@@ -185,12 +187,10 @@ def main(argv=None):
                                  ("%d" % x if isinstance(x, int) else
                                   "%.6g" % x) for x in r) + "\n")
 
-    write("trajectory.csv",
-          "t,robot,x,y,theta,v_cmd,omega_cmd,v,omega,v_left,v_right,"
-          "singular,limited", traj_rows)
-    write("leader.csv",
-          "t,x_r,y_r,theta_r,v_r,omega_r,e1,e2,e3,mode,obstacle", lead_rows)
-    write("formation.csv", "t,follower,leader,kind,value,setpoint", form_rows)
+    # the columns the readers require (lcform_plot.readers)
+    write("trajectory.csv", ",".join(readers.TRAJ_COLS), traj_rows)
+    write("leader.csv", ",".join(readers.LEADER_COLS), lead_rows)
+    write("formation.csv", ",".join(readers.FORM_COLS), form_rows)
     summary = {
         "scenario": {"name": "sample_limit_cycle"},
         "robots": [{"name": n, "radius": RADIUS, "head_offset": HEAD}

@@ -12,22 +12,10 @@ Usage: plot_string_stability.py DIR [DIR ...] --out FILE [--label TEXT ...]
        [--gain G] (a dashed line at the ratio G, e.g. l / d = 4)
 """
 import argparse
-import json
-import os
+import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def chain_of(folder):
-    """The run's name, outcome and its first chain-like team's entry."""
-    summary = json.load(open(os.path.join(folder, "summary.json")))
-    for team in summary.get("string_stability", []):
-        if team["chain_like"]:
-            return summary, team
-    raise SystemExit("%s: no chain-like team in summary.json" % folder)
+from lcform_plot import InputError, readers
+import matplotlib.pyplot as plt  # noqa: E402  (after lcform_plot chose Agg)
 
 
 def series(team, key):
@@ -39,7 +27,7 @@ def series(team, key):
 def main(folders, out, labels, gain):
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 9.0), sharex=True)
     for i, folder in enumerate(folders):
-        summary, team = chain_of(folder)
+        summary, team = readers.read_chain(folder)
         outcome = summary["outcome"]
         label = labels[i] if i < len(labels) else summary["scenario"]["name"]
         label += " (%s at %.2f s; from %.1f s)" % (outcome["status"], outcome["end_time"], team["from"])
@@ -78,4 +66,8 @@ if __name__ == "__main__":
     parser.add_argument("--label", action="append", default=[])
     parser.add_argument("--gain", type=float, default=None)
     args = parser.parse_args()
-    main(args.dirs, args.out, args.label, args.gain)
+    try:
+        main(args.dirs, args.out, args.label, args.gain)
+    except (InputError, KeyError, TypeError) as exc:
+        print("plot_string_stability.py: error: %s" % exc, file=sys.stderr)
+        sys.exit(2)

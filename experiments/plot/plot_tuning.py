@@ -7,24 +7,16 @@ Usage: plot_tuning.py DIR [--format png|pdf|svg]
        (reads DIR/history.csv and DIR/report.json, writes DIR/cost.<format>)
 """
 import argparse
-import csv
-import json
-import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from lcform_plot import InputError, readers
+from lcform_plot.output import FORMATS, save
+import matplotlib.pyplot as plt  # noqa: E402  (after lcform_plot chose Agg)
 
 
 def main(folder, fmt="png"):
-    rows = list(csv.DictReader(open(os.path.join(folder, "history.csv"))))
-    report = json.load(open(os.path.join(folder, "report.json")))
-    ev = [int(r["evaluation"]) for r in rows]
-    train = [float(r["train_cost"]) for r in rows]
-    best = [float(r["best_train_cost"]) for r in rows]
-    test = [(int(r["evaluation"]), float(r["test_cost"])) for r in rows if r["test_cost"] != ""]
+    history = readers.read_tuning(folder)
+    report, ev, train, best, test = (history[k] for k in ("report", "evaluation", "train", "best", "test"))
     fig, ax = plt.subplots(figsize=(7, 4.2))
     ax.plot(ev, train, ".", color="0.6", markersize=3, label="training cost, each evaluation")
     ax.plot(ev, best, "-", color="C0", label="training cost, best so far")
@@ -39,12 +31,17 @@ def main(folder, fmt="png"):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(folder, "cost." + fmt), dpi=120, format=fmt)
+    save(fig, folder, "cost.png", fmt, dpi=120)
+    return 0
 
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(usage=__doc__)
     parser.add_argument("dir")
-    parser.add_argument("--format", default="png", choices=("png", "pdf", "svg"))
+    parser.add_argument("--format", default="png", choices=FORMATS)
     args = parser.parse_args()
-    main(args.dir, args.format)
+    try:
+        sys.exit(main(args.dir, args.format))
+    except InputError as exc:
+        print("plot_tuning.py: error: %s" % exc, file=sys.stderr)
+        sys.exit(2)
