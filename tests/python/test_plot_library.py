@@ -134,3 +134,27 @@ def test_plot_run_paths_figure_follows_the_label_rule(tmp_path, count):
         assert lx0 <= cx - r and cx + r <= lx1 and ly0 <= cy - r and cy + r <= ly1
     margin = max(world.MARGIN_FRACTION * max(x1 - x0, y1 - y0), 0.1)
     assert math.isclose(x0 - lx0, margin) and math.isclose(lx1 - x1, margin)
+
+
+def test_cluster_cycles_are_drawn_apart_from_covering_discs_circles():
+    # summary.json of a cluster limit-cycle run (lcform run paper.yaml with
+    # cluster: true, three discs merged, a wall covered by two discs): the
+    # cluster's one cycle names its first member, its body larger than it.
+    w = a_world([{"name": "a", "center": (3.0, -0.3), "radius": 0.2, "avoidance_radius": 0.88, "points": None,
+                  "moving": False},
+                 {"name": "b", "center": (3.3, 0.0), "radius": 0.2, "avoidance_radius": 0.88, "points": None,
+                  "moving": False},
+                 {"name": "wall", "center": (4.5, 0.5), "radius": 0.51, "avoidance_radius": 0.54,
+                  "points": [(4.4, 0.0), (4.6, 0.0), (4.6, 1.0), (4.4, 1.0)], "moving": False}], target=(6.0, 0.0))
+    w["avoidance_circles"] = [{"obstacle": "a", "center": (3.02, -0.02), "radius": 0.48, "r_v": 0.88},
+                              {"obstacle": "wall", "center": (4.5, 0.2), "radius": 0.14, "r_v": 0.54},
+                              {"obstacle": "wall", "center": (4.5, 0.8), "radius": 0.14, "r_v": 0.54}]
+    assert world.cluster_cycles(w) == {0}
+    fig, ax, limits = draw(w, [])
+    by_label = {p.get_label(): p for p in ax.patches}
+    assert "cluster cycle (one per cluster)" in by_label
+    assert by_label["cluster cycle (one per cluster)"].get_radius() == 0.88
+    assert r"avoidance circles $r_v$ (per covering disc)" in by_label
+    # few obstacles: the whole cycles are in the frame
+    assert limits[2] <= -0.02 - 0.88 and limits[3] >= 0.8 + 0.54
+    plt.close(fig)

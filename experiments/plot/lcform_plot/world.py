@@ -124,14 +124,33 @@ def draw_avoidance_circles(ax, world):
                                 label=r"avoidance circle $r_v$" if first else None))
             first = False
         return
+    clusters = cluster_cycles(world)
+    first_disc = True
     for k, c in enumerate(circles):
-        ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.35", linestyle="--",
-                            lw=0.5 if thin else 0.9, zorder=1,
-                            label=r"avoidance circles $r_v$ (per covering disc)" if k == 0 else None))
+        if k in clusters:
+            ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="tab:purple", linestyle="-.",
+                                lw=0.6 if thin else 1.1, zorder=1,
+                                label="cluster cycle (one per cluster)" if k == min(clusters) else None))
+        else:
+            ax.add_patch(Circle(c["center"], c["r_v"], fill=False, edgecolor="0.5" if thin else "0.35",
+                                linestyle="--", lw=0.5 if thin else 0.9, zorder=1,
+                                label=r"avoidance circles $r_v$ (per covering disc)" if first_disc else None))
+            first_disc = False
         # (on a map, hundreds of covering discs: the image shows the cells)
         if not on_map and len(circles) > len(world["obstacles"]):
             ax.add_patch(Circle(c["center"], c["radius"], fill=False, edgecolor="0.55", linestyle=":",
                                 lw=0.7, zorder=1, label="covering discs" if k == 0 else None))
+
+
+def cluster_cycles(world):
+    """Indices of the avoidance circles that are a cluster's one cycle (the
+    cluster limit cycle, docs/cluster_limit_cycle.md): summary.json names
+    its lowest-index member, and its body (the enclosing circle of the
+    members) is larger than that member's covering circle, which no
+    covering disc of one obstacle is."""
+    radius = {o["name"]: o["radius"] for o in world["obstacles"]}
+    return {k for k, c in enumerate(world.get("avoidance_circles") or [])
+            if c["obstacle"] in radius and c["radius"] > radius[c["obstacle"]] * (1.0 + 1e-9) + 1e-9}
 
 
 def targets(world):
