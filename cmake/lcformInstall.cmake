@@ -48,6 +48,8 @@ foreach(dir core/include core/collision/include controllers/include planners/inc
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 
+# The figure scripts and, beside them, their library lcform_plot/ (a script
+# run by path finds the package in its own folder).
 install(DIRECTORY experiments/plot/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform/plot
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY experiments/scenarios experiments/suites experiments/tuning experiments/maps

@@ -14,6 +14,7 @@ from .runs import mark_collision
 from .stats import colours
 
 SNAPSHOT_EVERY = 8.0       # [s] formation snapshots in the path overlays
+WORLD_LABELS = {"obstacle", "target", "arrival radius"}   # plain in every panel: not in the legend
 
 
 def fig_family_paths(paths_dir, rows, methods, families, out, fmt):
@@ -27,7 +28,7 @@ def fig_family_paths(paths_dir, rows, methods, families, out, fmt):
         marked = set()
         for ax, (seed, wpath) in zip(axes[0], worlds):
             w = readers.read_compare_world(wpath)
-            world.draw_world(ax, w, circles=False, labels=False)
+            world.draw_world(ax, w, circles=False, labels=False, target_size=10)
             paths = []
             for m in methods:
                 p = os.path.join(paths_dir, "%s_%s_%s.csv" % (fam, seed, m))
@@ -66,9 +67,9 @@ def fig_family_paths(paths_dir, rows, methods, families, out, fmt):
         handles, labels = [], []
         for ax in axes[0]:
             for h, lab in zip(*ax.get_legend_handles_labels()):
-                if lab not in labels:
+                if lab not in labels and lab not in WORLD_LABELS:
                     handles.append(h)
                     labels.append(lab)
         axes[0][0].legend(handles, labels, fontsize=7)
         fig.tight_layout()
-        save(fig, out, "paths_%s.png" % fam, fmt)
+        save(fig, out, "paths_%s.png" % fam, fmt, tight=True)

@@ -204,15 +204,16 @@ def draw_tracks(ax, world, ends=True, max_points=2000):
             ax.add_patch(obstacle_patch(o, dx, dy, fill=False, edgecolor="0.3", linestyle="--", lw=1.0, zorder=2))
 
 
-def draw_world(ax, world, circles=True, labels=True, skip_moving=False, ends=True):
+def draw_world(ax, world, circles=True, labels=True, skip_moving=False, ends=True, target_size=14):
     """The whole world: map, obstacles (named by the label rule), avoidance
-    circles, moving obstacles' paths, target(s) and start."""
+    circles, moving obstacles' paths, target(s) (a star of target_size
+    points) and start."""
     draw_map(ax, world)
     texts = draw_obstacles(ax, world, skip_moving=skip_moving, labels=labels)
     if circles:
         draw_avoidance_circles(ax, world)
     draw_tracks(ax, world, ends=ends)
-    draw_targets(ax, world)
+    draw_targets(ax, world, ms=target_size)
     draw_start(ax, world)
     return texts
 
