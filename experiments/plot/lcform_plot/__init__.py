@@ -31,4 +31,6 @@ try:  # the figures draw off-screen (Agg); readers alone need only numpy
 except ImportError:
     pass
 
-from .readers import InputError  # noqa: E402,F401
+from .readers import InputError  # noqa: E402
+
+__all__ = ["InputError"]

@@ -459,6 +459,8 @@ def read_compare_path(path, world):
     """paths/<family>_<seed>_<method>.csv: the robots' paths as run_robots
     gives them (name: the robot's index; no heading), the leader first."""
     table = read_csv(path, ["t", "robot", "x", "y"], {"robot"})
+    if not all(re.match(r"^\d+$", k) for k in set(table["robot"])):
+        raise InputError("%s: column 'robot' must hold robot indices 0, 1, ..." % path)
     radii = [r["radius"] for r in world["robots"]]
     robots = []
     for name, g in sorted(split_by(table["robot"]).items(), key=lambda kv: int(kv[0])):

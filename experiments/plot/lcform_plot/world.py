@@ -108,8 +108,9 @@ def draw_obstacles(ax, world, skip_moving=False, labels=True, label="obstacle"):
 
 def draw_avoidance_circles(ax, world):
     """The circles the reference generator keeps out of: r_v about every
-    covering disc (or a cluster's one enclosing cycle), dashed; where the
-    obstacles have more covering discs than themselves, the discs dotted.
+    covering disc, dashed, and a cluster's one enclosing cycle, dash-dot;
+    where the obstacles have more covering discs than themselves, the discs
+    (a cluster's: its body) dotted.
     Runs written before the generator recorded them: each obstacle's r_v."""
     circles = world.get("avoidance_circles") or []
     on_map = world.get("map") is not None
