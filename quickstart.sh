@@ -91,7 +91,7 @@ sanitized_tests() {
   # has no frame pointers, so the leak's stack ends inside it: suppress by module.
   printf 'leak:libompl.so\n' >"$ASAN_DIR/lsan.supp"
   LSAN_OPTIONS=suppressions="$PWD/$ASAN_DIR/lsan.supp" ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" \
-    --label-exclude '^(install|figures)$'
+    --label-exclude '^(install|figures|docs)$'
 }
 
 # libFuzzer on the loaders and writers for $1 seconds in all, split evenly

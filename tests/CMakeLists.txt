@@ -80,3 +80,21 @@ if(TARGET _lcform)
   set_tests_properties(python_api PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LCFORM_PROGRAM=$<TARGET_FILE:lcform>;PYTHONDONTWRITEBYTECODE=1;LCFORM_TRACKER_PLUGIN=$<TARGET_FILE:lcform_test_tracker_plugin>")
 endif()
+
+# The manual stays true: every shell block of README.md, docs/*.md and
+# tests/README.md runs (tests/docs/run_doc_commands.py; the rule is in
+# docs/development.md, "The doc test"), and every relative link and image of
+# the Markdown files names something that exists. Label `docs`: quickstart.sh
+# runs them in the plain build's suite only (the sanitizers would check
+# nothing here that the other tests do not).
+find_package(Python3 QUIET COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Docs.CommandsRun
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py
+                   --source ${CMAKE_SOURCE_DIR} --build ${CMAKE_BINARY_DIR} --lcform $<TARGET_FILE:lcform>
+                   --python ${Python3_EXECUTABLE} --jobs 2)
+  set_tests_properties(Docs.CommandsRun PROPERTIES LABELS docs PROCESSORS 2 TIMEOUT 600)
+  add_test(NAME Docs.LinksResolve
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py --links --source ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Docs.LinksResolve PROPERTIES LABELS docs)
+endif()
