@@ -8,7 +8,7 @@
 #                           sanitized_tests) and fuzzes the loaders and writers for a bounded time (60 s in
 #                           all, split across the targets)
 #   ./quickstart.sh fuzz [SECONDS]   a longer fuzzing run of every target (default 600 s in all, build-asan)
-# All are idempotent; .ci/run calls `./quickstart.sh test` (what it takes: README.md, "Quick start").
+# All are idempotent; .ci/run calls `LCFORM_WERROR=1 ./quickstart.sh test` (what it takes: docs/install.md).
 # Knobs: LCFORM_BUILD_DIR, LCFORM_JOBS, LCFORM_ASAN_DIR, LCFORM_FUZZ_SECONDS (the bounded run
 # inside `test`; 0 skips it), LCFORM_SANITIZE=0 (skips the sanitized suite), LCFORM_CCACHE=0 (no ccache).
 set -euo pipefail
@@ -89,7 +89,8 @@ configure_sanitized() {
 
 # The test suite under the sanitizers, less the tests labelled `results`
 # (the shipped scenarios' recorded hashes: a plain-build check of the results,
-# not of memory) and `install`
+# not of memory), `docs` (the manual's commands: what they run is tested
+# under the sanitizers by the tests of each command) and `install`
 # (PackageInstall.ExternalPluginRuns: cmake --install and two small external
 # projects built and run, 45 s under ASan) and `figures` (FigureFormats.*:
 # matplotlib and ffmpeg drawing the figures and animations of runs that
@@ -105,7 +106,7 @@ sanitized_tests() {
   # has no frame pointers, so the leak's stack ends inside it: suppress by module.
   printf 'leak:libompl.so\n' >"$ASAN_DIR/lsan.supp"
   LSAN_OPTIONS=suppressions="$PWD/$ASAN_DIR/lsan.supp" ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" \
-    --label-exclude '^(install|figures|results)$'
+    --label-exclude '^(install|figures|results|docs)$'
 }
 
 # libFuzzer on the loaders and writers for $1 seconds in all, split evenly
