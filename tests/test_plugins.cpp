@@ -230,6 +230,40 @@ TEST(Plugins, MalformedPluginsListIsABadFile) {
   EXPECT_TRUE(contains(m.err, "key 'plugins[0]': no such plugin file: " + (dir / "no_such_plugin.so").string())) << m.err;
 }
 
+// An unknown strategy name may be a plugin's: the error says which plugins
+// are loaded and how to load one, for run, validate, compare and tune alike.
+TEST(Plugins, UnknownStrategyNameSaysWhichPluginsAreLoaded) {
+  const fs::path dir = fresh_dir("unknown-name");
+  std::string text = read(kPaper);
+  const std::string tracking = "tracking: {type: kanayama,";
+  const std::size_t at = text.find(tracking);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, tracking.size(), "tracking: {type: tangent_tracker,");
+  write(dir / "unknown.yaml", text);
+  const std::string hint = "hint: a strategy from a plugin needs the plugin loaded: --plugin FILE";
+  const Result none = lcform("validate " + (dir / "unknown.yaml").string(), dir);
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(contains(none.err, "no tracking controller named 'tangent_tracker'")) << none.err;
+  EXPECT_TRUE(contains(none.err, hint)) << none.err;
+  EXPECT_TRUE(contains(none.err, "plugins loaded: none")) << none.err;
+  const Result one = lcform("run " + (dir / "unknown.yaml").string() + " --no-plots --plugin " + kTracker + " --out " +
+                                (dir / "out").string(), dir);
+  EXPECT_EQ(one.exit_code, 2);
+  EXPECT_TRUE(contains(one.err, "plugins loaded: " + kTracker + "\n")) << one.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  write(dir / "suite.yaml", "name: unknown_suite\nbase_scenario: " + kPaper +
+                                "\nmethods:\n  - {name: m, reference: {type: tangent_bug}}\n"
+                                "families:\n  - {type: single_obstacle, seeds: 1}\n");
+  const Result suite = lcform("compare " + (dir / "suite.yaml").string() + " --no-plots --out " + (dir / "out").string(), dir);
+  EXPECT_EQ(suite.exit_code, 2);
+  EXPECT_TRUE(contains(suite.err, "methods[0].reference.type")) << suite.err;
+  EXPECT_TRUE(contains(suite.err, hint)) << suite.err;
+  // A refusal that names no unknown strategy gives no hint.
+  const Result other = lcform("validate " + (dir / "unknown.yaml").string() + " --set leader.tracking.type=kanayama --set simulation.dt=-1", dir);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_FALSE(contains(other.err, "hint:")) << other.err;
+}
+
 // A file that names its plugin where it was built elsewhere runs with a
 // --plugin of the same file name; a --plugin of another name does not stand in.
 TEST(Plugins, CommandLinePluginOfTheSameFileNameStandsInForAMissingOne) {
@@ -314,28 +348,6 @@ TEST(Plugins, TuningFilesListPluginsToo) {
   EXPECT_TRUE(contains(allowed.out, "valid tuning file 'plugin_tune'")) << allowed.out;
 }
 
-// The command report.md prints to rerun one episode loads the plugins the
-// suite was read with, so that it runs as printed.
-TEST(Plugins, EpisodeRerunCommandCarriesThePlugins) {
-  const fs::path dir = fresh_dir("episode-rerun");
-  write(dir / "suite.yaml", "name: plugin_rerun\nseed: 3\nbase_scenario: " + kPaper +
-                                "\nset: [simulation.duration=10]\n"
-                                "methods:\n  - {name: plugin, reference: {type: limit_cycle}, set: [leader.tracking.type=kanayama_plugin]}\n"
-                                "families:\n  - {type: single_obstacle, seeds: 1}\n");
-  experiments::load_plugin(LCFORM_TEST_TRACKER_PLUGIN);
-  const experiments::Suite suite =
-      experiments::load_suite_file((dir / "suite.yaml").string(), experiments::strategies(), {});
-  const std::string command = experiments::episode_command(suite, 0, 0, 0);
-  EXPECT_TRUE(contains(command, " --plugin " + kTracker + " ")) << command;
-  ASSERT_EQ(command.rfind("lcform ", 0), 0u) << command;
-  // As printed (the program's name aside), from the folder it names its output in.
-  const Result rerun = lcform("--version >/dev/null && cd '" + dir.string() + "' && " + kLcform.string() + " " +
-                                   command.substr(7) + " --no-plots --quiet",
-                               dir);
-  EXPECT_EQ(rerun.exit_code, 0) << command << "\n" << rerun.err;
-  EXPECT_TRUE(fs::exists(dir / "out" / "plugin_rerun-episodes" / "plugin_single_obstacle_0" / "summary.json")) << rerun.out;
-}
-
 // The library API: load_plugin marks the origin and loads a file once.
 TEST(Plugins, LoadPluginExtendsTheProgramsRegistry) {
   EXPECT_EQ(experiments::strategies().trackers.find("kanayama_plugin"), nullptr);
@@ -352,6 +364,29 @@ TEST(Plugins, LoadPluginExtendsTheProgramsRegistry) {
   EXPECT_THROW(experiments::load_plugin(LCFORM_TEST_CLASH_PLUGIN), experiments::PluginError);
   EXPECT_EQ(experiments::strategies().trackers.find("kanayama_clash_new"), nullptr);  // all or nothing
   EXPECT_EQ(experiments::strategies().dropout_fallback, "separation_bearing");
+}
+
+// The command report.md prints to rerun one episode loads the plugins the
+// suite was read with, so that it runs as printed. (After the test of
+// load_plugin, which needs the plugin not yet loaded when the tests share a process.)
+TEST(Plugins, EpisodeRerunCommandCarriesThePlugins) {
+  const fs::path dir = fresh_dir("episode-rerun");
+  write(dir / "suite.yaml", "name: plugin_rerun\nseed: 3\nbase_scenario: " + kPaper +
+                                "\nset: [simulation.duration=40]\n"
+                                "methods:\n  - {name: plugin, reference: {type: limit_cycle}, set: [leader.tracking.type=kanayama_plugin]}\n"
+                                "families:\n  - {type: single_obstacle, seeds: 1}\n");
+  experiments::load_plugin(LCFORM_TEST_TRACKER_PLUGIN);
+  const experiments::Suite suite =
+      experiments::load_suite_file((dir / "suite.yaml").string(), experiments::strategies(), {});
+  const std::string command = experiments::episode_command(suite, 0, 0, 0);
+  EXPECT_TRUE(contains(command, " --plugin " + kTracker + " ")) << command;
+  ASSERT_EQ(command.rfind("lcform ", 0), 0u) << command;
+  // As printed (the program's name aside), from the folder it names its output in.
+  const Result rerun = lcform("--version >/dev/null && cd '" + dir.string() + "' && " + kLcform.string() + " " +
+                                   command.substr(7) + " --no-plots --quiet",
+                               dir);
+  EXPECT_EQ(rerun.exit_code, 0) << command << "\n" << rerun.err;
+  EXPECT_TRUE(fs::exists(dir / "out" / "plugin_rerun-episodes" / "plugin_single_obstacle_0" / "summary.json")) << rerun.out;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "lcform/core/yaml_reader.hpp"
 #include "lcform/experiments/compare_suite.hpp"
 #include "lcform/experiments/output_folder.hpp"
+#include "lcform/experiments/plugins.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/tuning/tuning_problem.hpp"
@@ -33,11 +34,21 @@ LoadOptions scenario_load_options(const std::vector<std::string>& sets, std::opt
   return o;
 }
 
-namespace {
-
 void print_issues(const ScenarioError& e, std::ostream& err) {
-  for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
+  bool unknown_strategy = false;
+  for (const ScenarioIssue& issue : e.issues()) {
+    err << "error: " << issue.message() << "\n";
+    unknown_strategy = unknown_strategy || issue.kind == ErrorKind::unknown_strategy;
+  }
+  if (!unknown_strategy) return;
+  std::string loaded;
+  for (const LoadedPlugin& p : loaded_plugins()) loaded += (loaded.empty() ? "" : ", ") + p.path;
+  err << "hint: a strategy from a plugin needs the plugin loaded: --plugin FILE, or the file's `plugins:` list with "
+         "--allow-plugins (docs/extending.md, \"Load it\"); plugins loaded: "
+      << (loaded.empty() ? "none" : loaded) << "\n";
 }
+
+namespace {
 
 void print_warnings(const std::vector<ScenarioIssue>& warnings, std::ostream& err) {
   for (const ScenarioIssue& w : warnings) err << "warning: " << w.message() << "\n";

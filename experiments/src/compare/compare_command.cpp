@@ -14,6 +14,7 @@
 #include "shards.hpp"
 #include "suite_json.hpp"
 #include "suite_run.hpp"
+#include "lcform/experiments/commands.hpp"
 #include "lcform/experiments/compare.hpp"
 #include "lcform/experiments/run.hpp"
 #include "lcform/experiments/output_folder.hpp"
@@ -135,7 +136,7 @@ int load_compare_suite(const CompareArgs& args, Suite* suite, std::ostream& err)
     options.seeds = static_cast<int>(args.seeds);
     *suite = load_suite_file(args.suite, strategies(), options);
   } catch (const ScenarioError& e) {
-    for (const ScenarioIssue& issue : e.issues()) err << "error: " << issue.message() << "\n";
+    print_issues(e, err);
     err << "nothing was run or written\n";
     return 2;
   }

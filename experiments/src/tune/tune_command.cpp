@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "../cli_hooks.hpp"
+#include "lcform/experiments/commands.hpp"
 #include "lcform/experiments/output_folder.hpp"
 #include "lcform/experiments/strategies.hpp"
 #include "lcform/tuning/tuner.hpp"
@@ -43,7 +44,7 @@ int tune_command(const TuneArgs& args) {
     const std::vector<Override> scenario_overrides = args.params.empty() ? std::vector<Override>{} : load_params_file(args.params);
     problem = build_problem(spec, strategies(), scenario_overrides);
   } catch (const ScenarioError& e) {
-    for (const ScenarioIssue& i : e.issues()) std::cerr << "error: " << i.message() << "\n";
+    print_issues(e, std::cerr);
     std::cerr << "nothing was written\n";
     return 2;
   }

@@ -28,6 +28,12 @@ struct RunArgs {
   bool gif = false;
 };
 
+/// Prints each issue as "error: FILE:LINE:COLUMN: key 'K': kind: reason".
+/// After an unknown strategy name it says which plugins are loaded and how
+/// to load one, since the name may be a plugin's. The one printer of a
+/// refused file for every subcommand.
+void print_issues(const ScenarioError& e, std::ostream& err);
+
 /// "4G", "500M", "64k", "1e10", "123": a size in bytes (k, M, G, T: powers
 /// of 1000; KiB, MiB, GiB, TiB: powers of 1024); nullopt if malformed.
 std::optional<double> parse_size(const std::string& text);
