@@ -13,12 +13,11 @@ function(lcform_test_settings target)
     LCFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     LCFORM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # g++ 12 at -O3 reports false -Wstringop-overflow, -Wstringop-overread and
-  # -Warray-bounds errors
-  # inside std::string's inlined operator+ and insert (known g++ 12 false
-  # positives, of the kind of GCC bug 105329 in the top-level
-  # CMakeLists.txt) in test files compiled with
-  # the precompiled header, which inlines more. The tests' real overflows are the sanitizer build's
-  # to find (clang, AddressSanitizer); other compilers keep both warnings.
+  # -Warray-bounds errors inside std::string's inlined operator+ and insert
+  # (known g++ 12 false positives, of the kind of GCC bug 105329 in the
+  # top-level CMakeLists.txt) in test files compiled with the precompiled
+  # header, which inlines more. Real overflows in the tests are the sanitizer
+  # build's to find (clang, AddressSanitizer); other compilers keep all three.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-stringop-overread -Wno-array-bounds)
   endif()
