@@ -441,6 +441,29 @@ formation:
   EXPECT_NO_THROW(load_scenario_text(text, "uses_d.yaml", experiments::strategies()));
 }
 
+// The l-l change's margin is the follower's law's own det_min (declared with
+// kRoleSingularMargin), not a copy of its default: new set-points l_a = l_b =
+// 0.173 m leave a sine of 0.20 at r3's head with its leaders 0.344 m apart
+// (docs/equations.md 17.4), above the default 0.05 and below a det_min of 0.3.
+TEST(BadInputs, TheLlChangeMarginIsTheFollowersDetMin) {
+  const std::string path = (bad_dir() / "scn_schedule_ll_no_triangle.yaml").string();
+  LoadOptions loose;
+  loose.overrides = {parse_override("formation_schedule[0].setpoints.r3.l_a=0.173"),
+                     parse_override("formation_schedule[0].setpoints.r3.l_b=0.173")};
+  EXPECT_NO_THROW(load_scenario_file(path, experiments::strategies(), loose));
+  LoadOptions strict = loose;
+  strict.overrides.push_back(parse_override("formation.followers[1].law.det_min=0.3"));
+  try {
+    load_scenario_file(path, experiments::strategies(), strict);
+    ADD_FAILURE() << "accepted with det_min 0.3";
+  } catch (const ScenarioError& e) {
+    const ScenarioIssue& first = e.issues().front();
+    EXPECT_EQ(first.key, "formation_schedule[0].setpoints.r3") << e.what();
+    EXPECT_NE(first.reason.find("l_a = 0.173 m and l_b = 0.173 m"), std::string::npos) << first.reason;
+    EXPECT_NE(first.reason.find("is not above 0.3"), std::string::npos) << first.reason;
+  }
+}
+
 // k dt: the bound is on the product, so the same gain is fine at a smaller step.
 TEST(BadInputs, GainBoundFollowsTheTimeStep) {
   const std::string path = (bad_dir() / "scn_gain_kdt_law.yaml").string();

@@ -225,7 +225,7 @@ TEST(ClusterLimitCycle, AUTrapIsOneCycleWithOneDirection) {
     for (std::size_t k = 0; k < run.refs.size(); ++k) {
       const Reference& r = run.refs[k];
       closest = std::min(closest, norm(Vec2{r.pose.x, r.pose.y} - cycle.center));
-      if (r.mode != ReferenceMode::limit_cycle) continue;
+      if (r.mode != ReferenceMode::avoiding) continue;
       directions.insert(run.directions[k]);
       obstacles.insert(r.obstacle);
     }
@@ -238,7 +238,7 @@ TEST(ClusterLimitCycle, AUTrapIsOneCycleWithOneDirection) {
       std::set<int> paper_obstacles;
       double paper_closest = 1e300;
       for (const Reference& r : paper.refs) {
-        if (r.mode == ReferenceMode::limit_cycle) paper_obstacles.insert(r.obstacle);
+        if (r.mode == ReferenceMode::avoiding) paper_obstacles.insert(r.obstacle);
         for (const Obstacle& ob : w.obstacles) paper_closest = std::min(paper_closest, surface_distance(ob, {r.pose.x, r.pose.y}));
       }
       EXPECT_GE(paper_obstacles.size(), 2u);

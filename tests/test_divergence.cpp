@@ -114,7 +114,7 @@ TEST(Divergence, TheEnvelopeGrowsWithTheWorldAndTheDuration) {
   EXPECT_LE(e.lo.y, -0.6);
   const DivergenceEnvelope env = divergence_envelope(sc);
   EXPECT_DOUBLE_EQ(env.max_distance, 1e3 * (0.5 * e.diagonal() + 1.0 + 1.0 * sc.simulation.duration));
-  EXPECT_DOUBLE_EQ(env.max_speed, 1e3);
+  EXPECT_DOUBLE_EQ(env.speed_limit, 1e3);
 }
 
 TEST(Divergence, TheMonitorsNeighbourSearchIsBoundedWhateverTheState) {

@@ -188,8 +188,8 @@ TEST(FormationSchedule, EventsFireAtTheirSteps) {
   double entered = -1.0, left = -1.0;
   ReferenceMode last = ReferenceMode::to_target;
   for (const LeaderRow& row : p.recorder->leader()) {
-    if (row.frame.reference.mode == ReferenceMode::limit_cycle && last != ReferenceMode::limit_cycle && entered < 0) entered = row.t;
-    if (row.frame.reference.mode != ReferenceMode::limit_cycle && last == ReferenceMode::limit_cycle && left < 0 &&
+    if (row.frame.reference.mode == ReferenceMode::avoiding && last != ReferenceMode::avoiding && entered < 0) entered = row.t;
+    if (row.frame.reference.mode != ReferenceMode::avoiding && last == ReferenceMode::avoiding && left < 0 &&
         row.t > p.simulator->formation_changes()[0].time + p.simulator->formation_changes()[0].duration)
       left = row.t;
     last = row.frame.reference.mode;

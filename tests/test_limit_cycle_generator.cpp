@@ -69,8 +69,8 @@ int first_arrived(const Trace& trace) {
 // Index of the first step in to_target mode after a limit_cycle step (the release).
 int release_index(const Trace& trace) {
   for (std::size_t k = 1; k < trace.refs.size(); ++k)
-    if (trace.refs[k - 1].mode == ReferenceMode::limit_cycle &&
-        trace.refs[k].mode != ReferenceMode::limit_cycle)
+    if (trace.refs[k - 1].mode == ReferenceMode::avoiding &&
+        trace.refs[k].mode != ReferenceMode::avoiding)
       return static_cast<int>(k);
   return -1;
 }
@@ -95,7 +95,7 @@ void check_pass(const Trace& r, Vec2 q, Vec2 target, double s) {
   for (const Reference& ref : r.refs) {
     ASSERT_TRUE(finite(ref));
     min_distance = std::min(min_distance, norm(pos(ref) - q));
-    if (ref.mode == ReferenceMode::limit_cycle) {
+    if (ref.mode == ReferenceMode::avoiding) {
       ++limit_cycle_steps;
       EXPECT_EQ(ref.obstacle, 0);
       // Clockwise (s = +1) keeps the obstacle on the right: heading x (Q - P) < 0.
@@ -177,7 +177,7 @@ TEST(LimitCycleGenerator, ObstacleOnTheLineUsesTheTieRuleClockwise) {
   const Trace r = simulate(gen, one_obstacle({3.0, 0.0}, 0.3, {6.0, 0.0}), Pose{0.0, 0.0, 0.0});
   ASSERT_TRUE(r.setup_ok);
   EXPECT_EQ(gen.direction(), kClockwise);
-  EXPECT_EQ(r.refs[0].mode, ReferenceMode::limit_cycle);
+  EXPECT_EQ(r.refs[0].mode, ReferenceMode::avoiding);
   EXPECT_GE(first_arrived(r), 0);
 }
 
@@ -206,7 +206,7 @@ TEST(LimitCycleGenerator, StartInsideTheCycleIsReleasedAndArrives) {
       EXPECT_EQ(first_arrived(r), static_cast<int>(std::ceil(norm(target - start) / (kSpeed * kDt))));
       continue;
     }
-    EXPECT_EQ(r.refs[0].mode, ReferenceMode::limit_cycle) << start.x;
+    EXPECT_EQ(r.refs[0].mode, ReferenceMode::avoiding) << start.x;
     EXPECT_GT(release_index(r), 0) << start.x;
     // Released on the target's side, and the way out never comes closer to Q than the start.
     EXPECT_GT(dot(pos(r.refs[release_index(r)]) - q, target - q), 0.0);
@@ -217,8 +217,8 @@ TEST(LimitCycleGenerator, StartInsideTheCycleIsReleasedAndArrives) {
     // Released obstacles are not re-activated on the way out: one limit-cycle stretch only.
     int stretches = 0;
     for (std::size_t k = 0; k < r.refs.size(); ++k)
-      if (r.refs[k].mode == ReferenceMode::limit_cycle &&
-          (k == 0 || r.refs[k - 1].mode != ReferenceMode::limit_cycle))
+      if (r.refs[k].mode == ReferenceMode::avoiding &&
+          (k == 0 || r.refs[k - 1].mode != ReferenceMode::avoiding))
         ++stretches;
     EXPECT_EQ(stretches, 1) << start.x;
   }
@@ -317,7 +317,7 @@ TEST(LimitCycleGenerator, SensingRangeDelaysActivation) {
   EXPECT_EQ(r.refs[0].mode, ReferenceMode::to_target);
   int k_on = -1;
   for (std::size_t k = 0; k < r.refs.size(); ++k)
-    if (r.refs[k].mode == ReferenceMode::limit_cycle) {
+    if (r.refs[k].mode == ReferenceMode::avoiding) {
       k_on = static_cast<int>(k);
       break;
     }
@@ -352,7 +352,7 @@ TEST(LimitCycleGenerator, SwitchesToAStrictlyNearerDisturbingObstacle) {
   ASSERT_GT(k_switch, 0);
   const Vec2 p = pos(r.refs[k_switch]);
   EXPECT_LT(surface_distance(w.obstacles[1], p), surface_distance(w.obstacles[0], p));
-  EXPECT_EQ(r.refs[k_switch].mode, ReferenceMode::limit_cycle);
+  EXPECT_EQ(r.refs[k_switch].mode, ReferenceMode::avoiding);
   // B is passed counter-clockwise (on the reference's left): heading x (Q_B - P) > 0.
   const Vec2 heading{std::cos(r.refs[k_switch].pose.theta), std::sin(r.refs[k_switch].pose.theta)};
   EXPECT_GT(cross(heading, Vec2{3.0, 1.6} - p), 0.0);

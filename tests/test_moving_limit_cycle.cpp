@@ -137,7 +137,7 @@ TEST(MovingLimitCycle, ZeroVelocityObstacleIsThePapersGeneratorBitForBit) {
     ASSERT_EQ(p.omega, q.omega) << k;
     ASSERT_EQ(p.mode, q.mode) << k;
     ASSERT_EQ(p.obstacle, q.obstacle) << k;
-    on_cycle += p.mode == ReferenceMode::limit_cycle ? 1 : 0;
+    on_cycle += p.mode == ReferenceMode::avoiding ? 1 : 0;
   }
   EXPECT_GT(on_cycle, 500);  // it did go round
 }
@@ -159,7 +159,7 @@ TEST(MovingLimitCycle, InTheObstaclesFrameTheReferenceRunsTheStaticCycle) {
   for (std::size_t k = 0; k + 1 < run.refs.size(); ++k) {
     const Reference& r = run.refs[k];
     const Reference& next = run.refs[k + 1];
-    if (r.mode != ReferenceMode::limit_cycle || next.mode == ReferenceMode::arrived) {
+    if (r.mode != ReferenceMode::avoiding || next.mode == ReferenceMode::arrived) {
       following = false;
       continue;
     }
@@ -224,7 +224,7 @@ TEST(MovingLimitCycle, OtherTeamsRobotsAreMovingDiscsOfOneGroup) {
     gen.observe(t, robots);
     r = gen.reference(t, Pose{});
     for (const MovingObstacle& m : robots) closest = std::min(closest, norm(Vec2{r.pose.x, r.pose.y} - m.position));
-    if (r.mode == ReferenceMode::limit_cycle) {
+    if (r.mode == ReferenceMode::avoiding) {
       EXPECT_EQ(r.obstacle, -1);  // a robot, not an obstacle of the world
       if (direction != 0.0 && gen.direction() != direction) flipped = true;
       direction = gen.direction();

@@ -32,7 +32,7 @@ TEST(Motion, ConstantVelocityIsExact) {
   EXPECT_EQ(s.velocity.y, -0.4);
   EXPECT_NEAR(s.heading, std::atan2(-0.4, 0.3), 1e-15);
   EXPECT_NEAR(motion_path_length(m, 1.0, 3.0), 1.0, 1e-15);  // 2 s at 0.5 m/s
-  EXPECT_NEAR(motion_max_speed(m), 0.5, 1e-15);
+  EXPECT_NEAR(motion_peak_speed(m), 0.5, 1e-15);
 }
 
 TEST(Motion, WaypointsLoopAndStop) {
@@ -85,7 +85,7 @@ TEST(Motion, CircleIsExact) {
   EXPECT_NEAR(s.position.y, 1.0, 1e-12);
   EXPECT_NEAR(s.velocity.x, -1.0, 1e-12);  // w r (-sin, cos)
   EXPECT_NEAR(s.velocity.y, 0.0, 1e-12);
-  EXPECT_NEAR(motion_max_speed(m), 1.0, 1e-15);
+  EXPECT_NEAR(motion_peak_speed(m), 1.0, 1e-15);
 }
 
 Scenario load(const std::string& text, const std::vector<std::string>& sets = {}) {

@@ -49,7 +49,7 @@ int steps_with_obstacle_on_side(const experiments::RunResult& run, double side) 
   const auto& leader = run.recorder->leader();
   const std::size_t nr = run.simulator->scenario().robots.size();
   for (std::size_t k = 0; k < leader.size(); ++k) {
-    if (leader[k].frame.reference.mode != ReferenceMode::limit_cycle) continue;
+    if (leader[k].frame.reference.mode != ReferenceMode::avoiding) continue;
     const Pose& p = robots[k * nr].frame.pose;
     const double cross = std::cos(p.theta) * (c.center.y - p.y) - std::sin(p.theta) * (c.center.x - p.x);
     if (cross * side > 0) ++n;
@@ -59,7 +59,7 @@ int steps_with_obstacle_on_side(const experiments::RunResult& run, double side) 
 
 int limit_cycle_steps(const experiments::RunResult& run) {
   int n = 0;
-  for (const LeaderRow& row : run.recorder->leader()) n += row.frame.reference.mode == ReferenceMode::limit_cycle;
+  for (const LeaderRow& row : run.recorder->leader()) n += row.frame.reference.mode == ReferenceMode::avoiding;
   return n;
 }
 

@@ -212,12 +212,14 @@ bool check_formation_graph(YamlReader& r, const FormationRegistry& laws, const s
   // robots after them and form cycles among themselves; a law that needs its
   // leaders' commands of the same step may be part of no cycle.
   std::vector<char> poses_only(followers.size(), 0);
-  bool any_poses_only = false;
+  const std::string* poses_only_law = nullptr;  // the first such law of the graph, named as the example
   for (std::size_t i = 0; i < followers.size(); ++i)
     if (const auto* entry = laws.find(followers[i].law.type))
-      any_poses_only |= (poses_only[i] = !entry->create(followers[i].law.params)->specs().needs_leader_commands);
+      if ((poses_only[i] = !entry->create(followers[i].law.params)->specs().needs_leader_commands) && !poses_only_law)
+        poses_only_law = &followers[i].law.type;
   const std::string only_poses_note =
-      any_poses_only ? " (only laws that need their neighbours' poses alone, such as `consensus`, may form cycles)" : "";
+      poses_only_law ? " (only laws that need their neighbours' poses alone, such as `" + *poses_only_law + "`, may form cycles)"
+                     : "";
   auto cycle_text = [&](const std::vector<int>& trail) {
     std::string cycle;
     for (std::size_t c = 0; c + 1 < trail.size(); ++c)
@@ -239,7 +241,7 @@ bool check_formation_graph(YamlReader& r, const FormationRegistry& laws, const s
       } else if (++searched <= 20 && path(leader, f.robot, trail)) {
         r.error(key, ErrorKind::infeasible,
                  "the formation graph has a cycle: " + cycle_text(trail) + "; every follower's leaders must come before it in `" + robots_key + "`" +
-                     (any_poses_only ? ": the law of robot " + name(f.robot) + " ('" + f.law.type +
+                     (poses_only_law ? ": the law of robot " + name(f.robot) + " ('" + f.law.type +
                                            "') needs its leaders' commands of the same step" + only_poses_note
                                      : std::string()));
       } else {
@@ -249,7 +251,7 @@ bool check_formation_graph(YamlReader& r, const FormationRegistry& laws, const s
       }
     }
   }
-  if (any_poses_only && r.issues().size() == errors_before) {
+  if (poses_only_law && r.issues().size() == errors_before) {
     // A law that needs commands, whose leaders all come before it, can still
     // be on a cycle through laws that need poses only: one in a strongly
     // connected component of more than one robot (Kosaraju, iterative).

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <variant>
 
 #include "formation_graph.hpp"
 #include "scenario_checks.hpp"
@@ -23,8 +24,6 @@ const std::vector<std::string> kChangeKeys = {"at",          "on",          "rob
                                               "psi_accel_max_deg"};
 const std::vector<std::string> kTriggers = {"dropout", "cycle_enter", "cycle_leave", "narrow", "clear"};
 constexpr std::size_t kMaxChanges = 1000;
-// The smallest sine of the angle at an l-l follower's head that a change may ask for.
-constexpr double kMirrorMargin = 0.05;
 
 std::string num(double v) {
   char buf[32];
@@ -40,6 +39,34 @@ std::vector<const ParamInfo*> setpoint_options(const std::vector<ParamInfo>& par
   for (const ParamInfo& p : params)
     if ((p.roles & (kRoleDistanceSetpoint | kRoleBearingSetpoint | kRoleDisplacementSetpoint)) != 0) out.push_back(&p);
   return out;
+}
+
+/// The law's singular margin (kRoleSingularMargin) as this follower's law
+/// sets it (the user's value or the declared default); 0 if it declares none.
+double singular_margin(const FollowerConfig& f, const StrategyRegistry& registry) {
+  const auto* entry = registry.formations.find(f.law.type);
+  if (entry == nullptr) return 0.0;
+  for (const ParamInfo& p : entry->params) {
+    if ((p.roles & kRoleSingularMargin) == 0) continue;
+    const auto it = f.law.params.find(p.name);
+    if (it != f.law.params.end() && std::holds_alternative<double>(it->second)) return std::get<double>(it->second);
+  }
+  return 0.0;
+}
+
+/// The name of the law's k-th set-point option (setpoint_options), or `fallback`.
+std::string setpoint_name(const FollowerConfig& f, const StrategyRegistry& registry, std::size_t k, const char* fallback) {
+  const auto* entry = registry.formations.find(f.law.type);
+  if (entry == nullptr) return fallback;
+  const std::vector<const ParamInfo*> options = setpoint_options(entry->params);
+  return k < options.size() ? options[k]->name : fallback;
+}
+
+/// " (a law that takes set-points, such as X, can)": X the registry's
+/// dropout fallback, a law with set-points by its declaration; empty if none.
+std::string takes_setpoints_note(const StrategyRegistry& registry) {
+  if (registry.dropout_fallback.empty()) return "";
+  return " (a law that takes set-points, such as " + registry.dropout_fallback + ", can)";
 }
 
 int robot_in_team(const Scenario& sc, const TeamConfig& team, const std::string& name) {
@@ -289,7 +316,7 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
         r.error(lkey, ErrorKind::infeasible,
                 "the formation law '" + f.law.type + "' of robot '" + names[static_cast<std::size_t>(f.robot)] +
                     "' cannot change its set-points during a run, so it cannot start from the geometry it measures when "
-                    "the change fires (a law that takes set-points, such as separation_bearing, can)",
+                    "the change fires" + takes_setpoints_note(registry),
                 c);
       regraphed.insert(f.robot);
     }
@@ -530,17 +557,19 @@ void read_formation_schedule(YamlReader& r, const YAML::Node& node, const std::s
         }
       }
       if (L < 0.0) continue;
-      // The margin: the l-l law's default threshold of its normalised
-      // determinant, sin(gamma_b - gamma_a) (docs/equations.md section 4).
-      const double det_min = kMirrorMargin;
+      // The margin: the threshold of the law's normalised determinant,
+      // sin(gamma_b - gamma_a) (docs/equations.md section 4), as the law
+      // declares it (kRoleSingularMargin) with this follower's value.
+      const double margin = singular_margin(f, registry);
       const double la = to[robot][0], lb = to[robot][1];
       const double cos_head = (la * la + lb * lb - L * L) / (2.0 * la * lb);
       const double sin_head = cos_head >= 1.0 || cos_head <= -1.0 ? 0.0 : std::sqrt(1.0 - cos_head * cos_head);
-      if (!(sin_head > det_min))
+      if (!(sin_head > margin))
         r.error(where, ErrorKind::infeasible,
-                "robot '" + spec.name + "' would lose its side of its leaders: l_a = " + num(la) + " m and l_b = " +
-                    num(lb) + " m with its leaders " + num(L) + " m apart " +
-                    (sin_head > 0.0 ? "leave an angle at its head whose sine " + num(sin_head) + " is not above " + num(det_min)
+                "robot '" + spec.name + "' would lose its side of its leaders: " + setpoint_name(f, registry, 0, "the first set-point") +
+                    " = " + num(la) + " m and " + setpoint_name(f, registry, 1, "the second") + " = " + num(lb) +
+                    " m with its leaders " + num(L) + " m apart " +
+                    (sin_head > 0.0 ? "leave an angle at its head whose sine " + num(sin_head) + " is not above " + num(margin)
                                     : "form no triangle (the two mirror solutions meet or none exists)"),
                 c);
     }

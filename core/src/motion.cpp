@@ -100,7 +100,7 @@ double motion_path_length(const ObstacleMotion& motion, double t0, double t1) {
                     motion);
 }
 
-double motion_max_speed(const ObstacleMotion& motion) {
+double motion_peak_speed(const ObstacleMotion& motion) {
   return std::visit(Overloaded{[](const ConstantVelocityMotion& m) { return norm(m.velocity); },
                                [](const WaypointMotion& m) { return m.speed; },
                                [](const CircularMotion& m) { return m.radius * std::abs(m.angular_speed); }},

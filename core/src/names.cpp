@@ -7,7 +7,7 @@ namespace lcform {
 std::string_view to_string(ReferenceMode mode) {
   switch (mode) {
     case ReferenceMode::to_target: return "to_target";
-    case ReferenceMode::limit_cycle: return "limit_cycle";
+    case ReferenceMode::avoiding: return "avoiding";
     case ReferenceMode::arrived: return "arrived";
     case ReferenceMode::trajectory: return "trajectory";
     case ReferenceMode::stuck: return "stuck";

@@ -414,27 +414,16 @@ void check_reference_setup(YamlReader& r, const Scenario& sc, const CheckContext
               setup.message + " (formation radius r_r = " + num(problem.formation_radius) + " m at the start)");
       continue;
     }
-    // The circle the generator keeps the reference outside of (the limit
-    // cycle's r_v, seed eq. 15) against the obstacle: one that lies within the
-    // obstacle leads the formation into it; one that leaves less room than the
-    // formation's radius beside it is allowed, with a warning.
-    const auto& avoidance = setup.avoidance_radius;
-    for (std::size_t i = 0; i < avoidance.size() && i < world.obstacles.size(); ++i) {
-      const Obstacle& o = world.obstacles[i];
-      const Circle c = bounding_circle(o);
-      const double depth = -surface_distance(o, c.center);  // the circle's radius for a disc; half the short side of a box
-      const double r_v = avoidance[i];
-      if (!(r_v > depth)) {
-        r.error(key, ErrorKind::infeasible,
-                "r_v = " + num(r_v) + " m is not larger than obstacle '" + o.name + "'s radius " + num(depth) +
-                    " m: its cycle lies inside the obstacle (give r_v > " + num(depth) +
-                    " m, or r_v: 0 for r_r + r_o + delta)");
-      } else if (warnings != nullptr && r_v - c.radius < problem.formation_radius) {
-        warnings->push_back(r.issue(key, ErrorKind::infeasible,
-                                    "r_v = " + num(r_v) + " m leaves " + num(r_v - c.radius) + " m between the cycle and obstacle '" +
-                                        o.name + "' (radius " + num(c.radius) + " m), less than the formation's radius r_r = " +
-                                        num(problem.formation_radius) + " m: followers may touch it"));
-      }
+    // The generator's own checks of the start against its set-up (the
+    // limit cycle's: its r_v circles against the obstacles).
+    if (!entry->check_start) continue;
+    const StartCheckContext context{&world, &problem, &setup};
+    for (const StrategyProblem& p : entry->check_start(team.reference.params, context)) {
+      const std::string at = p.key.empty() ? key : child_key(key, p.key);
+      if (!p.warning)
+        r.error(at, ErrorKind::infeasible, p.reason);
+      else if (warnings != nullptr)
+        warnings->push_back(r.issue(at, ErrorKind::infeasible, p.reason));
     }
   }
 }

@@ -22,10 +22,10 @@ struct SplitMix64 {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
-  /// Uniform in [-half_width, half_width].
-  double symmetric(double half_width) {
+  /// Uniform in [-half_range, half_range].
+  double symmetric(double half_range) {
     const double u = static_cast<double>(next() >> 11) * 0x1.0p-53;
-    return half_width * (2.0 * u - 1.0);
+    return half_range * (2.0 * u - 1.0);
   }
 };
 

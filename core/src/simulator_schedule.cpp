@@ -65,10 +65,11 @@ bool BasicSimulator<T>::change_fires(std::size_t k, const FormationChange& c, do
     case ScheduleTrigger::dropout:
       return dropped(static_cast<std::size_t>(c.robot));
     case ScheduleTrigger::cycle_enter:
-      return ref.mode == ReferenceMode::limit_cycle &&
-             (st.last_mode != ReferenceMode::limit_cycle || st.last_obstacle != ref.obstacle);
+      // The reference starts going round an obstacle, or turns to another one.
+      return ref.mode == ReferenceMode::avoiding &&
+             (st.last_mode != ReferenceMode::avoiding || st.last_obstacle != ref.obstacle);
     case ScheduleTrigger::cycle_leave:
-      return st.last_mode == ReferenceMode::limit_cycle && ref.mode != ReferenceMode::limit_cycle;
+      return st.last_mode == ReferenceMode::avoiding && ref.mode != ReferenceMode::avoiding;
     case ScheduleTrigger::narrow:
     case ScheduleTrigger::clear: {
       // Sample the straight line along the reference's heading: narrow from the

@@ -116,7 +116,7 @@ void write_leader_csv(const std::filesystem::path& path, const RunResult& run) {
     f.number(e.e1);
     f.number(e.e2);
     f.number(e.e3);
-    f.field(std::string(to_string(ref.mode)));
+    f.field(std::string(run.simulator->mode_name(static_cast<std::size_t>(row.team), ref.mode)));
     f.integer(ref.obstacle);
     f.field(sc.teams[static_cast<std::size_t>(row.team)].name, true);
   }

@@ -98,7 +98,7 @@ std::string summary_json(const RunResult& run) {
     }
     if (o.motion) {
       // A moving obstacle: its shape is given where it is at t = 0; obstacles.csv has where it went.
-      entry["motion"] = {{"type", motion_name(*o.motion)}, {"max_speed", motion_max_speed(*o.motion)}};
+      entry["motion"] = {{"type", motion_name(*o.motion)}, {"max_speed", motion_peak_speed(*o.motion)}};
     } else {
       entry["motion"] = nullptr;
     }
@@ -125,7 +125,7 @@ std::string summary_json(const RunResult& run) {
     world["avoidance_circles"].push_back({{"obstacle", sc.world.obstacles.at(static_cast<std::size_t>(c.obstacle)).name},
                                           {"center", point(c.center)},
                                           {"radius", c.radius},
-                                          {"r_v", c.r_v}});
+                                          {"r_v", c.path_radius}});
   j["world"] = world;
 
   j["robots"] = nlohmann::json::array();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 
@@ -48,6 +49,44 @@ const ParamTable<LimitCycleGenerator::Options>& LimitCycleGenerator::param_table
 }
 
 LimitCycleGenerator::LimitCycleGenerator(Options options) : options_(options) {}
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+}  // namespace
+
+void LimitCycleGenerator::check_start(const Options& /*options*/, const StartCheckContext& context,
+                                      std::vector<StrategyProblem>* problems) {
+  if (context.world == nullptr || context.problem == nullptr || context.setup == nullptr) return;
+  const std::vector<Obstacle>& obstacles = context.world->obstacles;
+  const std::vector<double>& avoidance = context.setup->avoidance_radius;
+  const double r_r = context.problem->formation_radius;
+  for (std::size_t i = 0; i < avoidance.size() && i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    const Circle c = bounding_circle(o);
+    const double depth = -surface_distance(o, c.center);  // the circle's radius for a disc; half the short side of a box
+    const double r_v = avoidance[i];
+    if (!(r_v > depth)) {
+      problems->push_back({"",
+                           "r_v = " + num(r_v) + " m is not larger than obstacle '" + o.name + "'s radius " + num(depth) +
+                               " m: its cycle lies inside the obstacle (give r_v > " + num(depth) +
+                               " m, or r_v: 0 for r_r + r_o + delta)"});
+    } else if (r_v - c.radius < r_r) {
+      problems->push_back({"",
+                           "r_v = " + num(r_v) + " m leaves " + num(r_v - c.radius) + " m between the cycle and obstacle '" +
+                               o.name + "' (radius " + num(c.radius) + " m), less than the formation's radius r_r = " +
+                               num(r_r) + " m: followers may touch it",
+                           true});
+    }
+  }
+}
+
+std::string_view LimitCycleGenerator::mode_name(ReferenceMode mode) const {
+  return mode == ReferenceMode::avoiding ? std::string_view("limit_cycle") : to_string(mode);
+}
 
 GeneratorSpecs LimitCycleGenerator::specs() const {
   GeneratorSpecs s;
@@ -588,7 +627,7 @@ void LimitCycleGenerator::update_reference() {
   } else if (active_ >= 0) {
     const AvoidanceCircle& c = circles_[static_cast<std::size_t>(active_)];
     const Vec2 along = unit_field_direction(point_, c.center, direction_, c.r_v, radial_hint(active_));
-    r.mode = ReferenceMode::limit_cycle;
+    r.mode = ReferenceMode::avoiding;
     r.obstacle = c.obstacle;
     const double kappa = limit_cycle_curvature(point_.x - c.center.x, point_.y - c.center.y, direction_, c.r_v);
     const Vec2 w = velocity_of(active_);

@@ -37,11 +37,11 @@ fcl::Transform3d planar_transform(Vec2 position, double angle) {
 
 // A convex polygon (counter-clockwise, about its vertex centroid) as a closed
 // prism: bottom face, top face, one quad per edge, all facing outwards.
-std::shared_ptr<fcl::Convexd> polygon_prism(const std::vector<Vec2>& v, Vec2 centre, double half_height) {
+std::shared_ptr<fcl::Convexd> polygon_prism(const std::vector<Vec2>& v, Vec2 centre, double half_depth) {
   const int n = static_cast<int>(v.size());
   auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
   for (int k = 0; k < 2; ++k) {
-    for (const Vec2& p : v) vertices->emplace_back(p.x - centre.x, p.y - centre.y, k == 0 ? -half_height : half_height);
+    for (const Vec2& p : v) vertices->emplace_back(p.x - centre.x, p.y - centre.y, k == 0 ? -half_depth : half_depth);
   }
   auto faces = std::make_shared<std::vector<int>>();
   faces->push_back(n);  // bottom, seen from below: clockwise in the plane
@@ -233,7 +233,7 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
     const Circle c = bounding_circle(o);
     extent = std::max(extent, std::abs(c.center.x) + std::abs(c.center.y) + c.radius);
   }
-  const double half_height = 4.0 * extent;
+  const double half_depth = 4.0 * extent;
 
   im.objects_of.resize(world.obstacles.size());
   auto add_object = [&](std::unique_ptr<fcl::CollisionObjectd> object, Impl::ObjectInfo info) {
@@ -246,12 +246,12 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
     const Obstacle& o = world.obstacles[i];
     const int index = static_cast<int>(i);
     if (const auto* c = std::get_if<Circle>(&o.shape)) {
-      add_object(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Cylinderd>(c->radius, 2.0 * half_height),
+      add_object(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Cylinderd>(c->radius, 2.0 * half_depth),
                                                          planar_transform(c->center, 0.0)),
                  {index, -1, -1});
     } else if (const auto* b = std::get_if<Box>(&o.shape)) {
       add_object(std::make_unique<fcl::CollisionObjectd>(
-                     std::make_shared<fcl::Boxd>(b->size.x, b->size.y, 2.0 * half_height), planar_transform(b->center, b->angle)),
+                     std::make_shared<fcl::Boxd>(b->size.x, b->size.y, 2.0 * half_depth), planar_transform(b->center, b->angle)),
                  {index, -1, -1});
     } else {
       const Polygon& p = std::get<Polygon>(o.shape);
@@ -272,7 +272,7 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
         const int side_index = static_cast<int>(im.piece_sides.size());
         im.piece_sides.push_back(std::move(sides));
         const Vec2 centre = bounding_circle(Obstacle{"", Polygon{piece}}).center;
-        add_object(std::make_unique<fcl::CollisionObjectd>(polygon_prism(piece, centre, half_height),
+        add_object(std::make_unique<fcl::CollisionObjectd>(polygon_prism(piece, centre, half_depth),
                                                            planar_transform(centre, 0.0)),
                    {index, side_index, boundary});
       }

@@ -122,7 +122,7 @@ class Run:
     @functools.cached_property
     def leader(self):
         columns = self._handle.leader()
-        _named(columns, "mode", _lcform.mode_names())
+        columns["mode"] = np.asarray(columns["mode"], dtype=str)  # as each team's generator names it
         _named(columns, "team", self.team_names)
         return columns
 

@@ -92,8 +92,9 @@ class ReferenceGenerator(Strategy):
     and angle [rad], or points, and bounding_circle (x, y, r)),
     formation_radius [m], dt [s] and seed; return None (or True) when ready,
     or a message (str) why not. ``reference(t, leader)`` each step returns (x, y, theta, v, omega[,
-    mode[, obstacle]]), mode one of to_target, limit_cycle, arrived,
-    trajectory (the default), stuck. ``advance(t, dt)`` moves the generator's
+    mode[, obstacle]]), mode one of to_target, avoiding (going round
+    obstacle ``obstacle``; ``limit_cycle`` is taken for it too, and leader.csv
+    then writes that name), arrived, trajectory (the default), stuck. ``advance(t, dt)`` moves the generator's
     own state to t + dt after every robot's command of the step.
     """
 

@@ -170,7 +170,11 @@ py::dict leader(const RunHandle& h) {
   d["e1"] = column<double>(rows, [](const LeaderRow& r) { return r.frame.error.e1; });
   d["e2"] = column<double>(rows, [](const LeaderRow& r) { return r.frame.error.e2; });
   d["e3"] = column<double>(rows, [](const LeaderRow& r) { return r.frame.error.e3; });
-  d["mode"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return static_cast<int>(r.frame.reference.mode); });
+  // The mode as its team's generator names it (leader.csv's text): a list of str.
+  py::list mode;
+  for (const LeaderRow& r : rows)
+    mode.append(std::string(h.run->simulator->mode_name(static_cast<std::size_t>(r.team), r.frame.reference.mode)));
+  d["mode"] = mode;
   d["obstacle"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return r.frame.reference.obstacle; });
   d["team"] = column<std::int32_t>(rows, [](const LeaderRow& r) { return r.team; });
   return d;
@@ -203,16 +207,6 @@ py::list team_names(const RunHandle& h) {
 py::list robot_names(const RunHandle& h) {
   py::list out;
   for (const RobotSpec& r : h.run->simulator->scenario().robots) out.append(r.name);
-  return out;
-}
-
-py::list mode_names() {
-  py::list out;
-  for (ReferenceMode m : {ReferenceMode::to_target, ReferenceMode::limit_cycle, ReferenceMode::arrived,
-                          ReferenceMode::trajectory, ReferenceMode::stuck}) {
-    if (static_cast<int>(m) != static_cast<int>(py::len(out))) throw std::logic_error("ReferenceMode values are not 0..4");
-    out.append(std::string(to_string(m)));
-  }
   return out;
 }
 
@@ -276,7 +270,6 @@ void bind_run(py::module_& m) {
         py::arg("params"), py::arg("seed"), py::arg("max_output_bytes"));
   m.def("simulate", &simulate, py::arg("scenario"));
   m.def("time_cpp_run", &time_cpp_run, py::arg("path"), py::arg("repeats"));
-  m.def("mode_names", &mode_names);
   m.def("kind_names", &kind_names);
   m.def("validate_file", [](const std::string& file, const std::vector<std::string>& sets, const std::string& params) {
     std::vector<ScenarioIssue> warnings;

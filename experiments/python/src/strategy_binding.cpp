@@ -77,11 +77,17 @@ class PythonObject {
 
 // ---- the shells --------------------------------------------------------------
 
+// A Python generator's name for ReferenceMode::avoiding that the module has
+// always taken (the paper's generator calls that state so in leader.csv), beside
+// the generic "avoiding"; leader.csv then writes the name the generator used.
+constexpr const char* kAvoidingAlias = "limit_cycle";
+
 ReferenceMode mode_of(const std::string& name) {
-  for (ReferenceMode m : {ReferenceMode::to_target, ReferenceMode::limit_cycle, ReferenceMode::arrived,
-                          ReferenceMode::trajectory, ReferenceMode::stuck})
+  for (ReferenceMode m : kReferenceModes)
     if (to_string(m) == name) return m;
-  throw py::value_error("reference mode '" + name + "': expected to_target, limit_cycle, arrived, trajectory or stuck");
+  if (name == kAvoidingAlias) return ReferenceMode::avoiding;
+  throw py::value_error("reference mode '" + name + "': expected to_target, avoiding (or " + kAvoidingAlias +
+                        "), arrived, trajectory or stuck");
 }
 
 /// An obstacle as a reference generator written in Python sees it: name,
@@ -161,7 +167,13 @@ class PythonReference final : public ReferenceGenerator {
       r.pose = Pose{out[0].cast<double>(), out[1].cast<double>(), out[2].cast<double>()};
       r.v = out[3].cast<double>();
       r.omega = out[4].cast<double>();
-      r.mode = out.size() > 5 ? mode_of(out[5].cast<std::string>()) : ReferenceMode::trajectory;
+      if (out.size() > 5) {
+        const std::string mode = out[5].cast<std::string>();
+        r.mode = mode_of(mode);
+        if (r.mode == ReferenceMode::avoiding) avoiding_name_ = mode == kAvoidingAlias ? kAvoidingAlias : "avoiding";
+      } else {
+        r.mode = ReferenceMode::trajectory;
+      }
       r.obstacle = out.size() > 6 ? out[6].cast<int>() : -1;
     });
     return r;
@@ -172,10 +184,14 @@ class PythonReference final : public ReferenceGenerator {
   void clear() override {
     guarded([&] { self_.get().attr("clear")(); });
   }
+  std::string_view mode_name(ReferenceMode mode) const override {
+    return mode == ReferenceMode::avoiding ? std::string_view(avoiding_name_) : to_string(mode);
+  }
 
  private:
   PythonObject self_;
   GeneratorSpecs specs_;
+  const char* avoiding_name_ = "avoiding";  // what the generator called ReferenceMode::avoiding (static)
   std::unique_ptr<PythonObject> reference_, advance_;
 };
 

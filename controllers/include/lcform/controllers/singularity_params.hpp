@@ -23,7 +23,7 @@ void declare_singularity_params(ParamTable<Options>& table) {
             Range::positive())
       .real("det_min", &Options::det_min, "",
             "normalised determinant (no unit, independent of d and l) below which a step is singular",
-            unit_interval_open_below)
+            unit_interval_open_below, kRoleSingularMargin)
       .real("damping", &Options::damping, "",
             "lambda of the damped least squares x = A^T (A A^T + lambda^2 I)^-1 c of a singular step",
             Range::positive())

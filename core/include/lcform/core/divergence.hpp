@@ -70,7 +70,7 @@ inline WorldExtent world_extent(const Scenario& sc) {
 struct DivergenceEnvelope {
   Vec2 center{0.0, 0.0};
   double max_distance = HUGE_VAL;   // [m] from center
-  double max_speed = kDivergenceSpeed;  // [m/s]
+  double speed_limit = kDivergenceSpeed;  // [m/s]
 };
 
 inline DivergenceEnvelope divergence_envelope(const Scenario& sc) {
@@ -118,13 +118,13 @@ Divergence first_divergence(const Frames& robots, const DivergenceEnvelope& env,
       d.kind = DivergenceKind::non_finite_command;
       return d;
     }
-    if (std::abs(v) > env.max_speed) {
+    if (std::abs(v) > env.speed_limit) {
       d.kind = DivergenceKind::speed;
       d.value = v;
       return d;
     }
     const double wheel = std::max(std::abs(left), std::abs(right));
-    if (wheel > env.max_speed) {
+    if (wheel > env.speed_limit) {
       d.kind = DivergenceKind::wheel_speed;
       d.value = wheel;
       return d;
@@ -153,10 +153,10 @@ inline std::string format_divergence(const Divergence& d, const Scenario& sc, co
     case DivergenceKind::non_finite_pose: std::snprintf(what, sizeof what, "its pose became non-finite"); break;
     case DivergenceKind::non_finite_command: std::snprintf(what, sizeof what, "its command became non-finite"); break;
     case DivergenceKind::speed:
-      std::snprintf(what, sizeof what, "speed %.3g m/s beyond the envelope's %.3g m/s", d.value, env.max_speed);
+      std::snprintf(what, sizeof what, "speed %.3g m/s beyond the envelope's %.3g m/s", d.value, env.speed_limit);
       break;
     case DivergenceKind::wheel_speed:
-      std::snprintf(what, sizeof what, "wheel speed %.3g m/s beyond the envelope's %.3g m/s", d.value, env.max_speed);
+      std::snprintf(what, sizeof what, "wheel speed %.3g m/s beyond the envelope's %.3g m/s", d.value, env.speed_limit);
       break;
     case DivergenceKind::position:
       std::snprintf(what, sizeof what, "%.3g m from the world's centre, beyond the envelope's %.3g m", d.value,

@@ -34,8 +34,8 @@ struct World;
 enum class ScheduleTrigger : std::uint8_t {
   time,         // `at: t` [s]: the first step at or after t
   dropout,      // `on: dropout, robot: NAME`: the robot has dropped out (faults.dropouts)
-  cycle_enter,  // `on: cycle_enter`: the leader's reference starts following an obstacle's cycle
-  cycle_leave,  // `on: cycle_leave`: the leader's reference stops following a cycle
+  cycle_enter,  // `on: cycle_enter`: the leader's reference starts going round an obstacle (ReferenceMode::avoiding), or turns to another
+  cycle_leave,  // `on: cycle_leave`: the leader's reference stops going round one (leaves ReferenceMode::avoiding)
   narrow,       // `on: narrow`: the free width across the reference's path ahead < width + margin
   clear,        // `on: clear`: the free width from the formation's rear to the look-ahead >= width + margin, after it was not
 };

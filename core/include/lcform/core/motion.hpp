@@ -70,7 +70,7 @@ MotionState motion_state(const ObstacleMotion& motion, Vec2 start, double t);
 double motion_path_length(const ObstacleMotion& motion, double t0, double t1);
 
 /// The largest speed of the motion [m/s].
-double motion_max_speed(const ObstacleMotion& motion);
+double motion_peak_speed(const ObstacleMotion& motion);
 
 /// Why `motion` cannot carry a reference point that starts at `start` (empty
 /// if it can): a waypoint path that does not start there, a circle it does

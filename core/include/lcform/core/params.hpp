@@ -68,6 +68,11 @@ enum ParamRole : unsigned {
   // A point list [[dx, dy], ...] [m] whose points are the set-points of the
   // law's displacement constraints, two per point (x then y: kinds dx, dy).
   kRoleDisplacementSetpoint = 1u << 5,
+  // The smallest normalised determinant [-] of the law's geometry below which
+  // its step is singular (for two distance constraints: the sine of the angle
+  // at the follower's head between its leaders, docs/equations.md section 4).
+  // A formation change must leave the geometry above it (section 17).
+  kRoleSingularMargin = 1u << 6,
 };
 
 /// An allowed range of a real or integer parameter, in the file's units.

@@ -25,15 +25,24 @@
 
 namespace lcform {
 
-/// What the reference is doing; written to leader.csv as text.
+/// What the reference is doing; written to leader.csv as text (the
+/// generator's ReferenceGenerator::mode_name). The states are generic: any
+/// generator may set any of them; the formation schedule's triggers `on:
+/// cycle_enter` / `on: cycle_leave` watch `avoiding` (docs/equations.md 17).
 enum class ReferenceMode : std::uint8_t {
   to_target,    // heading straight for the target
-  limit_cycle,  // following the limit-cycle field of an active obstacle
+  avoiding,     // going round an obstacle to avoid it (Reference::obstacle: which one)
   arrived,      // reference at the target, holding still
   trajectory,   // an analytic curve or a planned path
   stuck,        // the generator knows it cannot make progress
 };
 
+/// Every mode, in enum order.
+inline constexpr ReferenceMode kReferenceModes[] = {ReferenceMode::to_target, ReferenceMode::avoiding,
+                                                    ReferenceMode::arrived, ReferenceMode::trajectory,
+                                                    ReferenceMode::stuck};
+
+/// The generic name of a mode (what a generator that does not name its own writes).
 std::string_view to_string(ReferenceMode mode);
 
 /// The leader's reference at one time. Generators compute it on double
@@ -121,13 +130,13 @@ struct ReplanProblem {
   int index = 1;            // k: the k-th replan of the run (1, 2, ...), for the seed of its sampling
 };
 
-/// A circle the generator keeps the reference outside of: the limit cycle's
-/// cycle about one covering disc of an obstacle.
+/// A circle the generator keeps the reference outside of (the limit cycle's
+/// cycle about one covering disc of an obstacle, radius r_v).
 struct AvoidanceCircle {
-  Vec2 center;          // [m]
-  double radius = 0.0;  // the covering disc's own radius [m]
-  double r_v = 0.0;     // the cycle radius the reference keeps to [m]
-  int obstacle = -1;    // index into World::obstacles
+  Vec2 center;               // [m]
+  double radius = 0.0;       // the covering disc's own radius [m]
+  double path_radius = 0.0;  // the radius of the circle the reference keeps to [m]
+  int obstacle = -1;         // index into World::obstacles
 };
 
 struct SetupResult {
@@ -170,6 +179,10 @@ class ReferenceGenerator {
   /// the one before without a jump; a failed replan keeps the reference as it was.
   virtual void replan(const ReplanProblem& /*problem*/) {}
   virtual void clear() = 0;
+  /// The text leader.csv (and the Python module) writes for `mode`: a
+  /// generator may call its own states by its own names (a static string);
+  /// by default the generic ones of to_string.
+  virtual std::string_view mode_name(ReferenceMode mode) const { return to_string(mode); }
 };
 
 }  // namespace lcform

@@ -11,7 +11,12 @@
 // written on the scalar (`add_templated<Impl>`: Impl<double> and Impl<Jet>,
 // each as above); the second gives the tuner exact derivatives through it.
 // Either may declare `static void check(const Options&, const StrategyCheckContext&,
-// std::vector<StrategyProblem>*)` for checks that need the scenario (dt, robot names).
+// std::vector<StrategyProblem>*)` for checks that need the scenario (dt, robot names),
+// and a reference generator `static void check_start(const Options&,
+// const StartCheckContext&, std::vector<StrategyProblem>*)` for checks of the
+// geometry at the start against its own set-up (docs/extending.md, "Checks").
+// Every message about a strategy's own options is the strategy's: core
+// names no strategy and no option of one.
 #pragma once
 
 #include <functional>
@@ -38,11 +43,23 @@ struct StrategyCheckContext {
   std::vector<std::string> robot_names;  // in robot order; robots[0] leads
 };
 
+/// What a reference generator's start check sees: the team's world at t = 0,
+/// the planning problem its set-up was given, and the set-up it made of it
+/// (successful). All three live for the call only.
+struct StartCheckContext {
+  const World* world = nullptr;
+  const PlanningProblem* problem = nullptr;
+  const SetupResult* setup = nullptr;
+};
+
 /// A problem a strategy's check found: the option it concerns (a name, or a
-/// path below it such as `dropouts[1].time`) and why.
+/// path below it such as `dropouts[1].time`; empty: the strategy's own key)
+/// and why. A warning lets the scenario load (the loader's warnings; only
+/// start checks give them), else the scenario is refused.
 struct StrategyProblem {
   std::string key;
   std::string reason;
+  bool warning = false;
 };
 
 template <class Interface, class JetInterface = Interface>
@@ -58,6 +75,10 @@ class Registry {
     std::function<std::unique_ptr<JetInterface>(const ParamValues&, const JetSeeds&)> create_jet;
     /// The strategy's own checks (empty: none).
     std::function<std::vector<StrategyProblem>(const ParamValues&, const StrategyCheckContext&)> check;
+    /// A reference generator's checks of the start geometry against its set-up
+    /// (empty: none); run by the loader after a successful set-up of a
+    /// generator whose set-up is a property of the geometry (reactive, can fail).
+    std::function<std::vector<StrategyProblem>(const ParamValues&, const StartCheckContext&)> check_start;
 
     bool templated() const { return static_cast<bool>(create_jet); }
   };
@@ -117,6 +138,14 @@ class Registry {
       e.check = [](const ParamValues& values, const StrategyCheckContext& context) {
         std::vector<StrategyProblem> problems;
         Impl::check(Impl::param_table().build(values), context, &problems);
+        return problems;
+      };
+    }
+    if constexpr (requires(const typename Impl::Options& o, const StartCheckContext& c,
+                           std::vector<StrategyProblem>* p) { Impl::check_start(o, c, p); }) {
+      e.check_start = [](const ParamValues& values, const StartCheckContext& context) {
+        std::vector<StrategyProblem> problems;
+        Impl::check_start(Impl::param_table().build(values), context, &problems);
         return problems;
       };
     }

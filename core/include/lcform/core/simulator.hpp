@@ -294,6 +294,8 @@ class BasicSimulator {
   const StrategyRegistry& registry() const { return registry_; }
   /// The set-up of team `team`'s reference generator.
   const SetupResult& setup_result(std::size_t team = 0) const { return teams_[team].setup; }
+  /// What team `team`'s generator calls `mode` (ReferenceGenerator::mode_name): the text of leader.csv's `mode`.
+  std::string_view mode_name(std::size_t team, ReferenceMode mode) const { return teams_[team].reference->mode_name(mode); }
   /// Every constraint a law of the run can hold: the followers' laws at the
   /// start (their constraints first, in follower order), then the laws a
   /// formation schedule's change brings in. frame().constraints has one

@@ -70,6 +70,7 @@
 
 #include "lcform/core/params.hpp"
 #include "lcform/core/reference_generator.hpp"
+#include "lcform/core/registry.hpp"
 #include "lcform/planners/covering_discs.hpp"
 #include "lcform/planners/limit_cycle_field.hpp"
 
@@ -98,6 +99,13 @@ class LimitCycleGenerator final : public ReferenceGenerator {
 
   explicit LimitCycleGenerator(Options options);
 
+  /// Start check (registry.hpp: check_start), seed eq. 15: each obstacle's
+  /// r_v circle (SetupResult::avoidance_radius) against the obstacle: one that
+  /// lies within it leads the formation into it (refused); one that leaves
+  /// less room than the formation's radius r_r beside it is a warning.
+  static void check_start(const Options& options, const StartCheckContext& context,
+                          std::vector<StrategyProblem>* problems);
+
   GeneratorSpecs specs() const override;
   SetupResult setup(const PlanningProblem& problem) override;
   void observe(double t, std::span<const MovingObstacle> moving) override;
@@ -106,6 +114,8 @@ class LimitCycleGenerator final : public ReferenceGenerator {
   /// The reference point moves to the new leader's position and follows the field from there.
   bool hand_over(double t, const Pose& from) override;
   void clear() override;
+  /// leader.csv calls ReferenceMode::avoiding `limit_cycle` (following an obstacle's cycle).
+  std::string_view mode_name(ReferenceMode mode) const override;
 
   /// The reference point P [m] and the frozen direction s of the active obstacle (for tests).
   Vec2 point() const { return point_; }
