@@ -81,6 +81,8 @@ const std::vector<BadInput> kCatalogue = {
     // The start and the target.
     {"scn_robot_in_obstacle.yaml", S, "robots[0].pose", K::infeasible},
     {"scn_robots_overlap.yaml", S, "robots[1].pose", K::infeasible},
+    // Footprints that touch (clearance 1.4e-17 m, at most kTouchingClearance) are refused like overlaps.
+    {"scn_robots_touch.yaml", S, "robots[1].pose", K::infeasible, nullptr, "robot 'r2' starts overlapping robot 'r1': clearance 1.388e-17 m"},
     {"scn_target_in_obstacle.yaml", S, "world.target", K::infeasible},
     {"scn_target_in_rv.yaml", S, "leader.reference", K::infeasible},
     {"scn_target_in_rv_auto.yaml", S, "leader.reference", K::infeasible},
@@ -109,6 +111,8 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_ll_placement_impossible.yaml", S, "robots[2].pose", K::infeasible},
     {"scn_footprints_always_overlap.yaml", S, "formation.followers[0].law", K::infeasible},
     {"scn_footprints_overlap_placed.yaml", S, "formation.followers[1].law", K::infeasible},
+    {"scn_footprints_touch_placed.yaml", S, "formation.followers[1].law", K::infeasible, nullptr,
+     "robot 'r3's footprint on robot 'r1's: placed on them, its centre is 0.1 m from 'r1's, against the sum of their radii 0.1 m: clearance 1.388e-17 m"},
     // Gains: sign, and k dt of the sampled loop.
     {"scn_gain_negative.yaml", S, "leader.tracking.k2", K::out_of_range},
     {"scn_gain_zero.yaml", S, "formation.followers[0].law.k_psi", K::out_of_range},

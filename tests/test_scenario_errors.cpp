@@ -2,7 +2,9 @@
 // file, the key and the kind of error (the wording is free to change).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "lcform/core/scenario_io.hpp"
 #include "lcform/experiments/strategies.hpp"
@@ -147,6 +149,66 @@ TEST(ScenarioErrors, SetOverridesGetTheSameChecksAndSaySo) {
   LoadOptions past_end;
   past_end.overrides.push_back(parse_override("robots[5].pose=[0,0,0]"));
   EXPECT_THROW(load_scenario_text(kValid, "bad.yaml", experiments::strategies(), past_end), ScenarioError);
+}
+
+// Start poses and set-points whose footprints touch are refused like overlaps
+// (a clearance of at most kTouchingClearance = 1e-9 m); a clearance below the
+// safety margin kSafetyMargin = 0.05 m loads with a warning naming both
+// robots and the clearance (docs/equations.md 4.8).
+std::string with_r2_at(const std::string& x) {
+  return replaced(replaced(kValid, "{name: r2, pose: setpoints}", "{name: r2, pose: [" + x + ", 0, 0]}"), "psi_deg: 180",
+                  "psi_deg: 0");
+}
+
+TEST(ScenarioErrors, FootprintsThatTouchAreRefusedLikeOverlaps) {
+  // r2's centre one rounding step beyond r1's footprint plus its own: a
+  // clearance of 1.4e-17 m, which a check of "centres strictly within the sum
+  // of the radii" lets through and whose run collides at once.
+  const double x = 0.10000000000000002;
+  ASSERT_GT(std::hypot(x, 0.0) - (0.05 + 0.05), 0.0);
+  ASSERT_LT(std::hypot(x, 0.0) - (0.05 + 0.05), 1e-16);
+  const ScenarioIssue touching = first_issue(with_r2_at("0.10000000000000002"));
+  expect_issue(touching, "robots[1].pose", ErrorKind::infeasible);
+  EXPECT_NE(touching.reason.find("'r2'"), std::string::npos) << touching.reason;
+  EXPECT_NE(touching.reason.find("'r1'"), std::string::npos) << touching.reason;
+  EXPECT_NE(touching.reason.find("clearance 1.388e-17 m"), std::string::npos) << touching.reason;
+  // Exactly at the sum, and at the tolerance's edge: refused too.
+  expect_issue(first_issue(with_r2_at("0.1")), "robots[1].pose", ErrorKind::infeasible);
+  expect_issue(first_issue(with_r2_at("0.1000000009")), "robots[1].pose", ErrorKind::infeasible);
+  // A footprint placed on its set-points against its leader's: the set-point is named.
+  const ScenarioIssue placed = first_issue(replaced(kValid, "l: 0.2, psi_deg: 180", "l: 0.05, psi_deg: 180"));
+  expect_issue(placed, "formation.followers[0].law", ErrorKind::infeasible);
+}
+
+TEST(ScenarioErrors, AStartCloserThanTheSafetyMarginIsWarned) {
+  std::vector<ScenarioIssue> warnings;
+  LoadOptions o;
+  o.warnings = &warnings;
+  // Just clear of touching (2e-9 m), and 0.03 m: both load, each with one warning.
+  for (const char* x : {"0.100000002", "0.13"}) {
+    warnings.clear();
+    EXPECT_NO_THROW(load_scenario_text(with_r2_at(x), "close.yaml", experiments::strategies(), o)) << x;
+    ASSERT_EQ(warnings.size(), 1u) << x;
+    const ScenarioIssue& w = warnings[0];
+    EXPECT_EQ(w.key, "robots[1].pose") << w.message();
+    EXPECT_NE(w.reason.find("robots 'r2' and 'r1'"), std::string::npos) << w.reason;
+    EXPECT_NE(w.reason.find("safety margin 0.05 m"), std::string::npos) << w.reason;
+  }
+  EXPECT_NE(warnings[0].reason.find("start 0.03 m apart"), std::string::npos) << warnings[0].reason;
+  // Placed on set-points 0.02 m clear of its leader (head 0.07 m behind r1's
+  // centre, its own centre 0.05 m further): the set-point's key.
+  warnings.clear();
+  EXPECT_NO_THROW(load_scenario_text(replaced(kValid, "l: 0.2, psi_deg: 180", "l: 0.07, psi_deg: 180"), "close.yaml",
+                                     experiments::strategies(), o));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].key, "formation.followers[0].law") << warnings[0].message();
+  EXPECT_NE(warnings[0].reason.find("start 0.02 m apart"), std::string::npos) << warnings[0].reason;
+  // Clear by more than the safety margin: no warning.
+  for (const char* x : {"0.16", "0.5"}) {
+    warnings.clear();
+    load_scenario_text(with_r2_at(x), "clear.yaml", experiments::strategies(), o);
+    EXPECT_TRUE(warnings.empty()) << x << ": " << warnings.front().message();
+  }
 }
 
 TEST(ScenarioErrors, EveryIssueIsReportedAtOnce) {

@@ -282,7 +282,7 @@ void check_displacement_consistency(YamlReader& r, const Scenario& sc, const Che
   }
 }
 
-void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
+void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx, std::vector<ScenarioIssue>* warnings) {
   const int n = static_cast<int>(sc.robots.size());
   // Spatial indexes of the obstacles' covering circles and of the robots'
   // footprints: each robot is checked against what is near it only.
@@ -291,32 +291,50 @@ void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx) {
   for (const Obstacle& o : sc.world.obstacles) obstacle_circles.push_back(bounding_circle(o));
   for (const RobotSpec& a : sc.robots) footprints.push_back({{a.initial_pose.x, a.initial_pose.y}, a.radius});
   const DiscIndex obstacles(obstacle_circles), robots(footprints);
+  const std::string touching = " (footprints whose clearance is at most " + num(kTouchingClearance) + " m touch)";
   for (int i = 0; i < n; ++i) {
     const RobotSpec& a = sc.robots[static_cast<std::size_t>(i)];
     const Vec2 pa{a.initial_pose.x, a.initial_pose.y};
-    for (int k : obstacles.near(pa, a.radius)) {
+    for (int k : obstacles.near(pa, a.radius + kTouchingClearance)) {
       const Obstacle& o = sc.world.obstacles[static_cast<std::size_t>(k)];
-      if (surface_distance(o, pa) <= a.radius)
+      if (surface_distance(o, pa) <= a.radius + kTouchingClearance)
         r.error(robot_key(ctx, i), ErrorKind::infeasible,
                 "robot '" + a.name + "' starts overlapping obstacle '" + o.name + "'" +
                     (o.motion ? " (where it is at t = 0)" : "") +
                     (ctx.on_setpoints[static_cast<std::size_t>(i)] ? " (placed on its set-points)" : ""));
     }
-    for (int j : robots.near(pa, a.radius)) {
+    // Footprints that overlap or touch are refused; closer than the safety
+    // distance is a warning. Index j < i: each pair once, named by the later robot.
+    for (int j : robots.near(pa, a.radius + kSafetyMargin)) {
       if (j >= i) break;
       const RobotSpec& b = sc.robots[static_cast<std::size_t>(j)];
       const double gap = norm(pa - Vec2{b.initial_pose.x, b.initial_pose.y});
-      if (gap > a.radius + b.radius) continue;
+      const double clearance = gap - (a.radius + b.radius);  // footprint to footprint [m]
       const FollowerConfig* f = sc.follower_of(i);
-      if (ctx.on_setpoints[static_cast<std::size_t>(i)] && f != nullptr && sc.team_of(i) == sc.team_of(j)) {
-        // Placed by its set-points: they are what to change.
+      // Placed by its set-points: they are what to change.
+      const bool placed = ctx.on_setpoints[static_cast<std::size_t>(i)] && f != nullptr && sc.team_of(i) == sc.team_of(j);
+      std::string key = robot_key(ctx, i);
+      if (placed) {
         const std::vector<int>& leaders = f->leaders;
-        const int towards = std::find(leaders.begin(), leaders.end(), j) != leaders.end() ? j : leaders.front();
-        r.error(setpoint_key(sc, ctx, i, towards), ErrorKind::infeasible,
+        key = setpoint_key(sc, ctx, i, std::find(leaders.begin(), leaders.end(), j) != leaders.end() ? j : leaders.front());
+      }
+      if (clearance > kTouchingClearance) {
+        if (warnings != nullptr && clearance < kSafetyMargin)
+          warnings->push_back(r.issue(key, ErrorKind::infeasible,
+                                      "robots '" + a.name + "' and '" + b.name + "' start " + num(clearance) +
+                                          " m apart, footprint to footprint" + (placed ? " (placed on the set-points)" : "") +
+                                          ", closer than the safety margin " + num(kSafetyMargin) +
+                                          " m: they may touch as soon as they move"));
+        continue;
+      }
+      if (placed) {
+        r.error(key, ErrorKind::infeasible,
                 "the set-points put robot '" + a.name + "'s footprint on robot '" + b.name + "'s: placed on them, its centre is " +
-                    num(gap) + " m from '" + b.name + "'s, within the sum of their radii " + num(a.radius + b.radius) + " m");
+                    num(gap) + " m from '" + b.name + "'s, against the sum of their radii " + num(a.radius + b.radius) +
+                    " m: clearance " + num(clearance) + " m" + touching);
       } else {
-        r.error(robot_key(ctx, i), ErrorKind::infeasible, "robot '" + a.name + "' starts overlapping robot '" + b.name + "'");
+        r.error(key, ErrorKind::infeasible,
+                "robot '" + a.name + "' starts overlapping robot '" + b.name + "': clearance " + num(clearance) + " m" + touching);
       }
     }
   }

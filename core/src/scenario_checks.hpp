@@ -61,9 +61,11 @@ void check_setpoint_geometry(YamlReader& r, const Scenario& sc, const CheckConte
 void check_displacement_consistency(YamlReader& r, const Scenario& sc, const CheckContext& ctx,
                                     std::vector<ScenarioIssue>* warnings);
 
-/// The start, after placement: robots overlapping obstacles or each other,
-/// the target inside an obstacle.
-void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx);
+/// The start, after placement: robots overlapping or touching obstacles or
+/// each other (a clearance of at most kTouchingClearance), the target inside
+/// an obstacle. Two robots closer than kSafetyMargin, footprint to
+/// footprint, go to `warnings` (if given), naming both and the clearance.
+void check_start(YamlReader& r, const Scenario& sc, const CheckContext& ctx, std::vector<ScenarioIssue>* warnings);
 
 /// Gains against the time step: every decay rate k [1/s] (declared with the
 /// role kRoleDecayRate: the formation laws' k_l, k_psi, k_a, k_b, a preset's

@@ -124,7 +124,7 @@ class Loader {
   void read_preset(std::size_t team, const YAML::Node& node, const std::string& key);
   std::optional<int> robot_index(std::size_t team, const YAML::Node& node, const std::string& key);
   bool check_graph(std::size_t team, const std::vector<std::string>& names, std::vector<int>* entry_of);
-  void place_and_check();
+  void place_and_check(std::vector<ScenarioIssue>* warnings);
   void run_strategy_checks(const YAML::Node& root);
   void check_arrival();
   void check_size(const LoadOptions& options);
@@ -703,7 +703,7 @@ bool Loader::check_graph(std::size_t k, const std::vector<std::string>& names, s
                                        team.first_robot + team.num_robots, names, keys, entry_of);
 }
 
-void Loader::place_and_check() {
+void Loader::place_and_check(std::vector<ScenarioIssue>* warnings) {
   checks_.registry = &registry_;
   checks_.law_key.assign(drafts_.size(), std::string());
   bool graphs_ok = true;
@@ -772,7 +772,7 @@ void Loader::place_and_check() {
     }
   }
   if (!r_.ok()) return;
-  detail::check_start(r_, sc_, checks_);
+  detail::check_start(r_, sc_, checks_, warnings);
 }
 
 /// A target a team's leader starts at, or an arrival radius the size of the
@@ -946,7 +946,7 @@ Scenario Loader::load(const YAML::Node& root, const LoadOptions& options) {
   if (!r_.ok()) return sc_;
   run_strategy_checks(root);
   if (!r_.ok()) return sc_;
-  place_and_check();
+  place_and_check(options.warnings);
   // Formation schedules: per team with `teams:`, at the top level for a single formation.
   if (teams && root["formation_schedule"])
     r_.error("formation_schedule", ErrorKind::infeasible, "with `teams:` each team gives its own (teams[k].formation_schedule)", root);

@@ -10,6 +10,18 @@
 
 namespace lcform {
 
+/// The safety margin [m]: a clearance between two robots' footprints below
+/// which they are in danger of touching. Two robots that start closer than
+/// this load with a warning (the start checks), and the compare suites'
+/// danger zone (`safety_distance`, danger_time_share) defaults to it.
+inline constexpr double kSafetyMargin = 0.05;
+
+/// Footprints whose clearance is at most this [m] touch: the start checks
+/// refuse them as overlapping. It absorbs the rounding of a placement on
+/// set-points (a footprint exactly against another comes out some 1e-17 m
+/// clear or in), far below any clearance a robot could keep.
+inline constexpr double kTouchingClearance = 1e-9;
+
 struct RobotSpec {
   std::string name;
   Pose initial_pose;               // [m, m, rad]

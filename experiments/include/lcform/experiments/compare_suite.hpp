@@ -65,7 +65,7 @@ struct Suite {
   std::vector<FamilySpec> families;
   /// Danger zone: a frame counts towards danger_time_share when any robot's
   /// footprint is closer than this to an obstacle or another robot [m].
-  double safety_distance = 0.05;
+  double safety_distance = kSafetyMargin;
   /// World validity: the formation's disc (formation radius at the start)
   /// inflated by this must be able to go from start to target [m].
   double world_clearance = 0.05;
