@@ -242,6 +242,35 @@ def test_python_reference_and_tracking_give_the_built_in_runs(paper):
     assert list(python.leader["mode"][:2]) == ["trajectory", "trajectory"]
 
 
+class PythonLineAvoiding(PythonLine):
+    """The line, reporting the generic state `avoiding` (obstacle 0) after 0.5 s under the name `mode_name`."""
+
+    mode_name = "avoiding"
+
+    def reference(self, t, leader):
+        r = super().reference(t, leader)
+        return r[:5] + ((self.mode_name, 0) if t >= 0.5 else ("trajectory", -1))
+
+
+class PythonLineLimitCycleName(PythonLineAvoiding):
+    mode_name = "limit_cycle"
+
+
+def test_a_python_generator_names_the_avoiding_state_either_way(paper):
+    # leader.csv's `mode` is the generator's name for the state: the generic
+    # `avoiding`, or `limit_cycle` (the paper's generator's name, also taken).
+    common = {"world.target": None, "simulation.duration": 3}
+    for name, cls in (("py_line_avoiding", PythonLineAvoiding), ("py_line_lc_name", PythonLineLimitCycleName)):
+        if name not in lcform.strategies()["reference"]:
+            lcform.register(name, cls)
+        run = lcform.run(paper, set={**common, "leader.reference": {"type": name, "speed": 0.15}})
+        modes = list(run.leader["mode"])
+        assert modes[0] == "trajectory" and modes[-1] == cls.mode_name, (name, modes[0], modes[-1])
+        assert set(modes) == {"trajectory", cls.mode_name}
+    # The paper's generator writes `limit_cycle` for it, as leader.csv always has.
+    assert "limit_cycle" in set(lcform.run(paper).leader["mode"])
+
+
 class FailingPlacement(PythonSeparationBearing):
     def place_on_setpoints(self, leaders, theta, mirror):
         raise KeyError("no placement")
