@@ -81,6 +81,8 @@ const std::vector<BadInput> kCatalogue = {
     // The start and the target.
     {"scn_robot_in_obstacle.yaml", S, "robots[0].pose", K::infeasible},
     {"scn_robots_overlap.yaml", S, "robots[1].pose", K::infeasible},
+    // Footprints that touch (clearance 1.4e-17 m, at most kTouchingClearance) are refused like overlaps.
+    {"scn_robots_touch.yaml", S, "robots[1].pose", K::infeasible, nullptr, "robot 'r2' starts overlapping robot 'r1': clearance 1.388e-17 m"},
     {"scn_target_in_obstacle.yaml", S, "world.target", K::infeasible},
     {"scn_target_in_rv.yaml", S, "leader.reference", K::infeasible},
     {"scn_target_in_rv_auto.yaml", S, "leader.reference", K::infeasible},
@@ -109,6 +111,8 @@ const std::vector<BadInput> kCatalogue = {
     {"scn_ll_placement_impossible.yaml", S, "robots[2].pose", K::infeasible},
     {"scn_footprints_always_overlap.yaml", S, "formation.followers[0].law", K::infeasible},
     {"scn_footprints_overlap_placed.yaml", S, "formation.followers[1].law", K::infeasible},
+    {"scn_footprints_touch_placed.yaml", S, "formation.followers[1].law", K::infeasible, nullptr,
+     "robot 'r3's footprint on robot 'r1's: placed on them, its centre is 0.1 m from 'r1's, against the sum of their radii 0.1 m: clearance 1.388e-17 m"},
     // Gains: sign, and k dt of the sampled loop.
     {"scn_gain_negative.yaml", S, "leader.tracking.k2", K::out_of_range},
     {"scn_gain_zero.yaml", S, "formation.followers[0].law.k_psi", K::out_of_range},
@@ -439,6 +443,29 @@ formation:
     - {robot: r3, leaders: [r1, r2], law: {type: separation_separation, l_a: 0.1, l_b: 0.1}}
 )";
   EXPECT_NO_THROW(load_scenario_text(text, "uses_d.yaml", experiments::strategies()));
+}
+
+// The l-l change's margin is the follower's law's own det_min (declared with
+// kRoleSingularMargin), not a copy of its default: new set-points l_a = l_b =
+// 0.173 m leave a sine of 0.20 at r3's head with its leaders 0.344 m apart
+// (docs/equations.md 17.4), above the default 0.05 and below a det_min of 0.3.
+TEST(BadInputs, TheLlChangeMarginIsTheFollowersDetMin) {
+  const std::string path = (bad_dir() / "scn_schedule_ll_no_triangle.yaml").string();
+  LoadOptions loose;
+  loose.overrides = {parse_override("formation_schedule[0].setpoints.r3.l_a=0.173"),
+                     parse_override("formation_schedule[0].setpoints.r3.l_b=0.173")};
+  EXPECT_NO_THROW(load_scenario_file(path, experiments::strategies(), loose));
+  LoadOptions strict = loose;
+  strict.overrides.push_back(parse_override("formation.followers[1].law.det_min=0.3"));
+  try {
+    load_scenario_file(path, experiments::strategies(), strict);
+    ADD_FAILURE() << "accepted with det_min 0.3";
+  } catch (const ScenarioError& e) {
+    const ScenarioIssue& first = e.issues().front();
+    EXPECT_EQ(first.key, "formation_schedule[0].setpoints.r3") << e.what();
+    EXPECT_NE(first.reason.find("l_a = 0.173 m and l_b = 0.173 m"), std::string::npos) << first.reason;
+    EXPECT_NE(first.reason.find("is not above 0.3"), std::string::npos) << first.reason;
+  }
 }
 
 // k dt: the bound is on the product, so the same gain is fine at a smaller step.
