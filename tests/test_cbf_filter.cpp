@@ -1,17 +1,25 @@
 // The CBF safety filter (docs/equations.md section 14): the two-variable QP
 // against brute force, the filter's untouched commands where nothing binds,
 // the barrier kept non-negative on a head-on approach, the drive limits, the
-// infeasible fallback, and its exact derivative on Jets.
+// infeasible fallback, and its exact derivative on Jets; a robot with every
+// drive limit fills the lines to their capacity exactly (issue 23), directly
+// and through the simulator with more neighbours than the filter keeps.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "lcform/controllers/cbf_filter.hpp"
 #include "lcform/controllers/half_plane_qp.hpp"
+#include "lcform/core/scenario_io.hpp"
+#include "lcform/core/simulator.hpp"
 #include "lcform/core/unicycle.hpp"
+#include "lcform/experiments/strategies.hpp"
 
 namespace lcform::controllers {
 namespace {
@@ -224,6 +232,159 @@ TEST(CbfFilter, RespectsTheDriveLimitsWhenItActs) {
     EXPECT_LE(std::abs(out.command.v) + 0.05 * std::abs(out.command.omega), 0.35 + tol);
   }
   EXPECT_GT(acted, 500);
+}
+
+/// Every drive limit (docs/equations.md section 8), each finite: the filter
+/// writes all its hard lines.
+SafetyFilterSetup every_limit_setup() {
+  SafetyFilterSetup s = robot_setup();
+  s.limits.v_max = 0.3;               // [m/s]
+  s.limits.omega_max = 2.0;           // [rad/s]
+  s.limits.accel_max = 1.0;           // [m/s^2]: 0.01 m/s a step
+  s.limits.angular_accel_max = 20.0;  // [rad/s^2]: 0.2 rad/s a step
+  s.limits.wheel_speed_max = 0.35;    // [m/s]
+  return s;
+}
+
+/// The filtered command `u` meets each of the five limits about `previous`
+/// (the lines are in z = (v, d omega): 1e-9 m/s there).
+void expect_within_every_limit(const Twist& u, const Twist& previous, const DriveLimits& l, double dt, double r,
+                               double d) {
+  const double tol = 1e-9, omega_tol = tol / d;
+  EXPECT_LE(std::abs(u.v), l.v_max + tol);
+  EXPECT_LE(std::abs(u.omega), l.omega_max + omega_tol);
+  EXPECT_LE(std::abs(u.v - previous.v), l.accel_max * dt + tol);
+  EXPECT_LE(std::abs(u.omega - previous.omega), l.angular_accel_max * dt + omega_tol);
+  EXPECT_LE(std::abs(u.v) + r * std::abs(u.omega), l.wheel_speed_max + tol);
+}
+
+TEST(CbfFilter, LineCapacityCountsEveryDriveLimitAndEveryNeighbour) {
+  // Hard lines: |v| 2, |omega| 2, acceleration 2, angular acceleration 2,
+  // wheels 4 (|v +- r omega|, both signs) = 12; then one per neighbour.
+  for (std::size_t n = 0; n < 5; ++n) EXPECT_EQ(cbf_line_capacity(n), 12u + n) << n;
+}
+
+TEST(CbfFilter, EveryDriveLimitFillsTheLinesToTheirCapacityExactly) {
+  // Every limit finite and every neighbour a line (none degenerate): the law
+  // writes exactly cbf_line_capacity(n) lines, into a vector of exactly that
+  // size (an off-by-one writes past it: AddressSanitizer's heap-buffer-overflow).
+  const SafetyFilterSetup s = every_limit_setup();
+  const CbfParams_<double> params{0.05, 3.0, 1.0};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Line unwritten{{nan, nan}, {nan, nan}};
+  for (const double far : {0.0, 1.0}) {  // the discs binding, and far away (the law's command untouched)
+    const FilterNeighbour_<double> nbs[] = {disc(0.3 + far, 0.0, -0.2, 0.0, 0.05), disc(0.0, 0.3 + far, 0.0, 0.0, 0.05),
+                                            disc(-0.3 - far, 0.1, 0.2, 0.0, 0.05)};
+    SafetyFilterInput_<double> in;
+    in.pose = {0.0, 0.0, 0.0};
+    in.previous = {0.2, 0.5};
+    in.nominal = {0.2, 0.5};
+    in.neighbours = nbs;
+    std::vector<Line> lines(cbf_line_capacity(in.neighbours.size()), unwritten);
+    std::vector<Line> scratch(cbf_line_capacity(in.neighbours.size()));
+    const auto out = cbf_filter_command<double>(params, s, in, lines, scratch);
+    std::size_t written = 0;
+    for (const Line& l : lines) written += std::isnan(l.point.x) ? 0 : 1;
+    EXPECT_EQ(written, lines.size()) << "far " << far;
+    EXPECT_EQ(out.flags != kFilterNone, far == 0.0) << "far " << far;
+    expect_within_every_limit(out.command, in.previous, s.limits, s.dt, s.half_wheel_separation, s.head_offset);
+  }
+}
+
+TEST(CbfFilter, DirectCallWithEveryDriveLimitRespectsEachOfThem) {
+  // Random binding neighbours, 0 to 4 of them, each call with lines and
+  // scratch of exactly cbf_line_capacity(n): where the filter acts, its
+  // command meets every one of the five limits (the QP keeps the hard lines).
+  const SafetyFilterSetup s = every_limit_setup();
+  const CbfParams_<double> params{0.05, 3.0, 1.0};
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int acted = 0, infeasible = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<FilterNeighbour_<double>> nbs;
+    for (int k = 0; k < trial % 5; ++k) {
+      const double draws[4] = {0.4 * u(rng), 0.4 * u(rng), 0.3 * u(rng), 0.3 * u(rng)};  // in order, for every compiler
+      nbs.push_back(disc(draws[0], draws[1], draws[2], draws[3], 0.05));
+    }
+    SafetyFilterInput_<double> in;
+    const double theta = kPi * u(rng);
+    in.pose = {0.0, 0.0, theta};
+    const double pv = 0.2 * u(rng);
+    const double pw = 2.0 * u(rng);
+    in.previous = {pv, pw};  // within every limit: |v| + r |omega| <= 0.3
+    const double nv = 0.01 * u(rng);
+    const double nw = 0.2 * u(rng);
+    in.nominal = {pv + nv, pw + nw};
+    in.neighbours = nbs;
+    std::vector<Line> lines(cbf_line_capacity(nbs.size()));
+    std::vector<Line> scratch(cbf_line_capacity(nbs.size()));
+    const auto out = cbf_filter_command<double>(params, s, in, lines, scratch);
+    ASSERT_TRUE(std::isfinite(out.command.v) && std::isfinite(out.command.omega)) << "trial " << trial;
+    if (!(out.flags & kFilterActed)) continue;
+    ++acted;
+    infeasible += (out.flags & kFilterInfeasible) ? 1 : 0;
+    SCOPED_TRACE(trial);
+    expect_within_every_limit(out.command, in.previous, s.limits, s.dt, s.half_wheel_separation, s.head_offset);
+  }
+  EXPECT_GT(acted, 500);
+  EXPECT_GT(infeasible, 10);  // the least-violating point keeps the limits too
+}
+
+/// Checks every frame of a run (called once a step): where a robot's filter acted, its filtered
+/// command meets each of the robot's five limits about the command it sent
+/// the step before (zero at the first).
+class EveryLimitObserver final : public StepObserver {
+ public:
+  void on_step(const Simulator& sim, const StepFrame& frame) override {
+    const Scenario& sc = sim.scenario();
+    previous_.resize(frame.robots.size());
+    for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+      const RobotFrame& rf = frame.robots[i];
+      const RobotSpec& spec = sc.robots[i];
+      // Every robot sees the other team's three robots (more than max_neighbours).
+      if (std::isfinite(rf.filter_margin)) ++sensed;
+      if (rf.filter_flags & kFilterActed) {
+        ++acted;
+        SCOPED_TRACE("step " + std::to_string(frame.step) + " robot " + std::to_string(i));
+        expect_within_every_limit(rf.filtered, previous_[i], spec.limits, sc.simulation.dt,
+                                  spec.half_wheel_separation(), spec.head_offset);
+      }
+      previous_[i] = rf.limited;
+    }
+    ++steps;
+  }
+  long steps = 0, sensed = 0, acted = 0;
+
+ private:
+  std::vector<Twist> previous_;
+};
+
+TEST(CbfFilter, FullRunWithEveryDriveLimitAndMoreNeighboursThanItKeeps) {
+  // two_formations.yaml (two 3-robot teams head on) with all five limits on
+  // every robot and a filter that keeps only the nearest neighbour of the
+  // three it senses (sensing_range 10 m: the other team, all run long).
+  LoadOptions options;
+  for (const char* set : {"robot_defaults.limits={v_max: 0.5, omega_max: 4.0, accel_max: 1.0, angular_accel_max: 20.0, "
+                          "wheel_speed_max: 0.6}",
+                          "robot_defaults.safety_filter={type: cbf, safety_distance: 0.05, gain: 3.0, sensing_range: "
+                          "10.0, max_neighbours: 1}",
+                          "simulation.duration=30"})
+    options.overrides.push_back(parse_override(set));
+  const Scenario sc = load_scenario_file(std::string(LCFORM_SOURCE_DIR) + "/experiments/scenarios/two_formations.yaml",
+                                         experiments::strategies(), options);
+  ASSERT_EQ(sc.robots.size(), 6u);
+  for (const RobotSpec& r : sc.robots) {
+    ASSERT_EQ(r.limits.angular_accel_max, 20.0);
+    ASSERT_EQ(r.limits.wheel_speed_max, 0.6);
+  }
+  Simulator sim(sc, experiments::strategies());
+  EveryLimitObserver check;
+  StepObserver* observers[] = {&check};
+  sim.run(observers);
+  EXPECT_NE(sim.status(), RunStatus::invalid) << sim.end_reason();
+  EXPECT_GT(check.steps, 2000);
+  EXPECT_EQ(check.sensed, 6 * check.steps);  // a neighbour at every step of every robot
+  EXPECT_GT(check.acted, 100);
 }
 
 TEST(CbfFilter, InfeasibleSqueezeFallsBackFlaggedAndFinite) {

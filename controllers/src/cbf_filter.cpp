@@ -32,9 +32,10 @@ const ParamTable<typename CbfFilter_<T>::Options>& CbfFilter_<T>::param_table() 
 template <class T>
 void CbfFilter_<T>::setup(const SafetyFilterSetup& setup) {
   robot_ = setup;
+  // filter() passes at most max_neighbours neighbours: the law's capacity for that many.
   const std::size_t capacity = cbf_line_capacity(static_cast<std::size_t>(o_.max_neighbours));
   lines_.assign(capacity, QpLine<T>{});
-  scratch_.assign(capacity, QpLine<T>{});
+  scratch_.assign(least_violating_scratch_capacity(capacity), QpLine<T>{});
 }
 
 template <class T>

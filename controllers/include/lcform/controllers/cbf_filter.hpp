@@ -39,7 +39,8 @@ class CbfFilter_ final : public SafetyFilter_<T> {
  private:
   Options o_;
   SafetyFilterSetup robot_;
-  std::vector<QpLine<T>> lines_, scratch_;  // sized in setup
+  // Sized in setup: cbf_line_capacity(max_neighbours) and least_violating_scratch_capacity of it.
+  std::vector<QpLine<T>> lines_, scratch_;
 };
 using CbfFilter = CbfFilter_<double>;
 

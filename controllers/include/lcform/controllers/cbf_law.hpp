@@ -31,11 +31,13 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <span>
 
 #include "lcform/controllers/half_plane_qp.hpp"
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/safety_filter.hpp"
 
 namespace lcform::controllers {
@@ -47,11 +49,25 @@ struct CbfParams_ {
   double max_speed = 1.0;       // bound on |z| [m/s] where the drive limits give none
 };
 
-/// The number of constraint lines the filter may need with `neighbours` neighbours.
-inline std::size_t cbf_line_capacity(std::size_t neighbours) { return neighbours + 10; }
+/// The most hard lines (the drive limits written in z) cbf_filter_command
+/// writes, one term per limit in the order it writes them: |v| <= v_max (2),
+/// |omega| <= omega_max (2), the acceleration about the previous command (2),
+/// the angular acceleration (2), |v +- r omega| <= wheel_speed_max (4).
+/// The writer checks each of its blocks against its term.
+inline constexpr std::size_t kCbfSpeedLines = 2, kCbfTurnRateLines = 2, kCbfAccelLines = 2,
+                             kCbfAngularAccelLines = 2, kCbfWheelLines = 4;
+inline constexpr std::size_t kCbfHardLines =
+    kCbfSpeedLines + kCbfTurnRateLines + kCbfAccelLines + kCbfAngularAccelLines + kCbfWheelLines;
+
+/// The number of constraint lines the filter may need with `neighbours`
+/// neighbours: every hard line, then one barrier line per neighbour
+/// (docs/equations.md section 14.3). least_violating's scratch needs
+/// least_violating_scratch_capacity of it, no more.
+inline constexpr std::size_t cbf_line_capacity(std::size_t neighbours) { return kCbfHardLines + neighbours; }
 
 /// Filters `in.nominal`. `lines` and `scratch` hold at least
-/// cbf_line_capacity(in.neighbours.size()) lines (sized before the run).
+/// cbf_line_capacity(in.neighbours.size()) lines (sized before the run;
+/// every write is checked where assertions are on, fixed_buffer.hpp).
 template <class T>
 SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const SafetyFilterSetup& robot,
                                           const SafetyFilterInput_<T>& in, std::span<QpLine<T>> lines,
@@ -59,6 +75,10 @@ SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const Saf
   using std::cos;
   using std::sin;
   using std::sqrt;
+  // The caller's storage, checked against the capacity whatever limits the robot has.
+  assert(lines.size() >= cbf_line_capacity(in.neighbours.size()) && "cbf_filter_command: lines < cbf_line_capacity");
+  assert(scratch.size() >= least_violating_scratch_capacity(cbf_line_capacity(in.neighbours.size())) &&
+         "cbf_filter_command: scratch < least_violating_scratch_capacity");
   SafetyFilterOutput_<T> out;
   out.command = in.nominal;
   out.min_margin = std::numeric_limits<double>::infinity();
@@ -74,7 +94,14 @@ SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const Saf
     const double length = std::hypot(gx, gy);
     const double nx = -gx / length, ny = -gy / length;
     const T beta = -limit / length;
+    LCFORM_ASSERT_FITS(count, lines);
     lines[count++] = QpLine<T>{{beta * nx, beta * ny}, {T(ny), T(-nx)}};
+  };
+  // Each limit's block writes exactly its term of kCbfHardLines.
+  [[maybe_unused]] std::size_t block = 0;
+  auto end_block = [&]([[maybe_unused]] std::size_t term) {
+    assert(count - block == term && "a drive limit wrote other than its kCbf*Lines");
+    block = count;
   };
   const DriveLimits& lim = robot.limits;
   const double inf = std::numeric_limits<double>::infinity();
@@ -82,18 +109,22 @@ SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const Saf
   if (lim.v_max < inf) {
     hard(1.0, 0.0, T(lim.v_max));
     hard(-1.0, 0.0, T(lim.v_max));
+    end_block(kCbfSpeedLines);
   }
   if (lim.omega_max < inf) {
     hard(0.0, 1.0, T(d * lim.omega_max));
     hard(0.0, -1.0, T(d * lim.omega_max));
+    end_block(kCbfTurnRateLines);
   }
   if (lim.accel_max < inf) {
     hard(1.0, 0.0, in.previous.v + lim.accel_max * robot.dt);
     hard(-1.0, 0.0, -(in.previous.v - lim.accel_max * robot.dt));
+    end_block(kCbfAccelLines);
   }
   if (lim.angular_accel_max < inf) {
     hard(0.0, 1.0, d * (in.previous.omega + lim.angular_accel_max * robot.dt));
     hard(0.0, -1.0, -(d * (in.previous.omega - lim.angular_accel_max * robot.dt)));
+    end_block(kCbfAngularAccelLines);
   }
   if (lim.wheel_speed_max < inf) {
     // v +- r omega = z1 +- (r / d) z2.
@@ -101,8 +132,10 @@ SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const Saf
     hard(-1.0, -r / d, T(lim.wheel_speed_max));
     hard(1.0, -r / d, T(lim.wheel_speed_max));
     hard(-1.0, r / d, T(lim.wheel_speed_max));
+    end_block(kCbfWheelLines);
   }
   const std::size_t num_hard = count;
+  assert(num_hard <= kCbfHardLines);
 
   bool violated = false;
   bool degenerate = false;
@@ -126,6 +159,7 @@ SafetyFilterOutput_<T> cbf_filter_command(const CbfParams_<T>& params, const Saf
     const T length = sqrt(ax * ax + ay * ay);
     const T nx = ax / length, ny = ay / length, beta = b / length;
     if (value_of(nx * z0.x + ny * z0.y) < value_of(beta)) violated = true;
+    LCFORM_ASSERT_FITS(count, lines);
     lines[count++] = QpLine<T>{{beta * nx, beta * ny}, {ny, -nx}};
   }
   if (!violated && !degenerate) return out;  // no barrier binds: the law's command, untouched

@@ -31,6 +31,7 @@
 #include <cmath>
 #include <span>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/scalar.hpp"
 
 namespace lcform::controllers {
@@ -145,11 +146,17 @@ std::size_t solve_half_plane_qp(std::span<const QpLine<T>> lines, const T& radiu
   return lines.size();
 }
 
+/// The scratch least_violating needs for a program of `lines` lines: for
+/// soft line i it writes the `hard` lines and one bisector per soft line
+/// before i, at most lines - 1 in all (and never fewer than one slot).
+inline constexpr std::size_t least_violating_scratch_capacity(std::size_t lines) { return lines > 1 ? lines - 1 : 1; }
+
 /// The least-violating point (RVO2 linearProgram3): lines [0, hard) are kept
 /// exactly, the largest violation of lines [hard, m) is minimised, starting
 /// from `result` as solve_half_plane_qp left it after failing at `first_failed`.
-/// `scratch` holds at least lines.size() lines. Returns the largest
-/// violation of a soft line at the result [in the units of z].
+/// `scratch` holds at least least_violating_scratch_capacity(lines.size())
+/// lines (every write is checked where assertions are on). Returns the
+/// largest violation of a soft line at the result [in the units of z].
 template <class T>
 T least_violating(std::span<const QpLine<T>> lines, std::size_t hard, std::size_t first_failed, const T& radius,
                   std::span<QpLine<T>> scratch, QpVec<T>& result) {
@@ -162,7 +169,10 @@ T least_violating(std::span<const QpLine<T>> lines, std::size_t hard, std::size_
     if (value_of(det(lines[i].direction, sub(lines[i].point, result))) <= value_of(distance)) continue;
     // Constraints of the 1-D search: the hard lines, and the bisectors of line i with each earlier soft line.
     std::size_t count = 0;
-    for (std::size_t h = 0; h < hard; ++h) scratch[count++] = lines[h];
+    for (std::size_t h = 0; h < hard; ++h) {
+      LCFORM_ASSERT_FITS(count, scratch);
+      scratch[count++] = lines[h];
+    }
     for (std::size_t j = hard; j < i; ++j) {
       QpLine<T> line;
       const T determinant = det(lines[i].direction, lines[j].direction);
@@ -176,6 +186,7 @@ T least_violating(std::span<const QpLine<T>> lines, std::size_t hard, std::size_
       const QpVec<T> d = sub(lines[j].direction, lines[i].direction);
       const T length = sqrt(d.x * d.x + d.y * d.y);
       line.direction = {d.x / length, d.y / length};
+      LCFORM_ASSERT_FITS(count, scratch);
       scratch[count++] = line;
     }
     const QpVec<T> before = result;
