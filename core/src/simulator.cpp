@@ -2,6 +2,7 @@
 // faults' stages around it (fault_model.hpp), instantiated for double and Jet.
 #include "lcform/core/simulator.hpp"
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/moving_world.hpp"
 
 #include <algorithm>
@@ -282,7 +283,6 @@ BasicSimulator<T>::BasicSimulator(const Scenario& scenario, const StrategyRegist
   // Faults in the loop, in the file's order.
   availability_.assign(n, Availability::active);
   active_fallback_.assign(n, -1);
-  fallback_samples_.assign(2 * n, ConstraintSample_<T>{});
   if (!scenario_.faults.empty()) {
     std::vector<std::string> names;
     for (const RobotSpec& r : scenario_.robots) names.push_back(r.name);
@@ -377,6 +377,7 @@ void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
   const ParamInfo* fb_kl = with_role(fb->params, kRoleDistanceGain);
   const ParamInfo* fb_kpsi = with_role(fb->params, kRoleBearingGain);
   // Per follower, with the gains of its law at the start (a change's new law keeps these fallbacks).
+  std::size_t most_samples = 0;
   for (std::size_t k = 0; k < num_followers_; ++k) {
     const FollowerConfig& f = *followers_[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
@@ -420,11 +421,15 @@ void BasicSimulator<T>::make_fallback_laws(const ScalarSeeds& seeds) {
         law = fb->create_jet(at, fb_seeds);
       }
       law->setup(FollowerGeometry{spec.head_offset});
+      most_samples = std::max(most_samples, static_cast<std::size_t>(law->num_constraints()));
       fallback_law_[j * n + x] = std::move(law);
       fallback_l_[j * n + x] = l;
       fallback_psi_[j * n + x] = psi;
     }
   }
+  // The fallback laws' samples: a row per robot, as wide as the widest law's
+  // num_constraints() and never narrower than the (l, psi) the run summary reads.
+  fallback_samples_.assign(n * std::max<std::size_t>(most_samples, 2), ConstraintSample_<T>{});
 }
 
 template <class T>
@@ -459,7 +464,7 @@ void BasicSimulator<T>::update_availability(double t) {
       if (a == Availability::active) continue;
       availability_[i] = a;
       any_left_ = any_left_ || a == Availability::left;
-      dropout_events_.push_back(DropoutEvent{static_cast<int>(i), t, a});
+      push_reserved(dropout_events_, DropoutEvent{static_cast<int>(i), t, a});  // reserved n: each robot leaves once
       new_dropout = true;
       break;
     }
@@ -483,7 +488,8 @@ void BasicSimulator<T>::hand_over_leaders(double t) {
     int next = -1;
     for (int i = tc.first_robot; i < tc.first_robot + tc.num_robots && next < 0; ++i)
       if (!dropped(static_cast<std::size_t>(i))) next = i;
-    if (next < 0 || handover_events_.size() == handover_events_.capacity()) continue;  // nobody left to lead
+    // Reserved n: each hand-over retires a leader that dropped out, each robot drops out once.
+    if (next < 0 || !has_reserved_room(handover_events_)) continue;  // nobody left to lead
     const Pose from = value_pose(poses_[static_cast<std::size_t>(next)]);
     const Reference before = team.last_reference;
     HandoverEvent e{static_cast<int>(k), team.leader, next, t, false, 0.0};
@@ -545,7 +551,7 @@ void BasicSimulator<T>::update_fallbacks(double t) {
       if (dropped(static_cast<std::size_t>(leader)) || static_cast<std::size_t>(leader) >= j) continue;  // none before it
     }
     const std::size_t link = j * n + static_cast<std::size_t>(leader);
-    if (fallback_events_.size() == fallback_events_.capacity()) continue;  // never: sized for every case
+    if (!has_reserved_room(fallback_events_)) continue;  // never: sized for every case
     fallback_events_.push_back(FallbackEvent{f.robot, lost, leader, t, fallback_l_[link], fallback_psi_[link]});
     active_fallback_[j] = static_cast<int>(fallback_events_.size()) - 1;
   }
@@ -573,8 +579,12 @@ FormationOutput_<T> BasicSimulator<T>::follower_command(std::size_t j, const For
   const std::size_t leader = static_cast<std::size_t>(e.leader);
   FormationController_<T>& law = *fallback_law_[j * scenario_.robots.size() + leader];
   const LeaderState_<T> state = leader_state(j, leader);
+  // Robot j's row of fallback_samples_ (make_fallback_laws: as wide as the widest fallback law).
+  const std::size_t row = fallback_samples_.size() / scenario_.robots.size();
+  const auto num_samples = static_cast<std::size_t>(law.num_constraints());
+  assert(num_samples <= row);
   return law.command(sensed_[j], std::span<const LeaderState_<T>>(&state, 1),
-                     std::span<ConstraintSample_<T>>(fallback_samples_.data() + 2 * j, 2));
+                     std::span<ConstraintSample_<T>>(fallback_samples_.data() + row * j, num_samples));
 }
 
 template <class T>
@@ -661,21 +671,30 @@ void BasicSimulator<T>::compute_controls() {
     const FollowerConfig& f = *followers_[k];
     const std::size_t j = static_cast<std::size_t>(f.robot);
     const FormationSpecs& specs = law_specs_[k];
+    // leader_buffer_: the most leaders of any law, + the team leader (sized in the constructor).
     if (specs.needs_leader_commands) {
-      for (std::size_t s = 0; s < f.leaders.size(); ++s)
+      for (std::size_t s = 0; s < f.leaders.size(); ++s) {
+        LCFORM_ASSERT_FITS(s, leader_buffer_);
         leader_buffer_[s] = leader_state(j, static_cast<std::size_t>(f.leaders[s]));
+      }
     } else {
       // Poses of the step's snapshot only (as the law sees them): no command
       // of this step is read, so neighbours may come after it, cycles allowed.
-      for (std::size_t s = 0; s < f.leaders.size(); ++s)
+      for (std::size_t s = 0; s < f.leaders.size(); ++s) {
+        LCFORM_ASSERT_FITS(s, leader_buffer_);
         leader_buffer_[s] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(f.leaders[s])), Twist_<T>{}};
+      }
     }
     std::size_t given = f.leaders.size();
-    if (specs.reads_team_leader)  // the leader's command is computed first: always of this step
+    if (specs.reads_team_leader) {  // the leader's command is computed first: always of this step
+      LCFORM_ASSERT_FITS(given, leader_buffer_);
       leader_buffer_[given++] = leader_state(j, static_cast<std::size_t>(teams_[static_cast<std::size_t>(team_of_[j])].leader));
+    }
     const std::span<const LeaderState_<T>> leaders(leader_buffer_.data(), given);
-    const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[k],
-                                                  static_cast<std::size_t>(laws_[k]->num_constraints()));
+    // The law's samples: its num_constraints() slots of frame_.constraints (labels_, from the same count).
+    const auto num_samples = static_cast<std::size_t>(laws_[k]->num_constraints());
+    assert(static_cast<std::size_t>(constraint_offset_[k]) + num_samples <= frame_.constraints.size());
+    const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[k], num_samples);
     const Pose_<T>& self_seen = faulty ? sensed_[j] : poses_[j];
     FormationOutput_<T> out = laws_[k]->command(self_seen, leaders, samples);
     if (faulty && leads_[j]) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/simulator.hpp"
 
 namespace lcform {
@@ -126,7 +127,7 @@ void BasicSimulator<T>::update_schedule(std::size_t k, double t) {
     st.moving = true;
     st.t0 = t;
     st.duration = duration;
-    if (change_events_.size() < change_events_.capacity())  // always: reserved for every change
+    if (has_reserved_room(change_events_))  // always: reserved for every change (make_schedule), each fires once
       change_events_.push_back(FormationChangeEvent{static_cast<int>(k), static_cast<int>(st.next), t, duration});
   }
   if (st.moving) {
@@ -182,12 +183,17 @@ void BasicSimulator<T>::change_graph(std::size_t k, std::size_t change, double t
     // A law that reads its team leader (a consensus law's leader frame) is
     // given its pose as sensed, as in the step (the samples read no command:
     // none is heard here, so no communication fault is drawn twice).
-    for (std::size_t s = 0; s < f.leaders.size(); ++s)
+    for (std::size_t s = 0; s < f.leaders.size(); ++s) {
+      LCFORM_ASSERT_FITS(s, leader_buffer_);
       leader_buffer_[s] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(f.leaders[s])), Twist_<T>{}};
+    }
     std::size_t given = f.leaders.size();
-    if (law_specs_[a].reads_team_leader)
+    if (law_specs_[a].reads_team_leader) {
+      LCFORM_ASSERT_FITS(given, leader_buffer_);
       leader_buffer_[given++] = LeaderState_<T>{seen_pose(static_cast<std::size_t>(teams_[k].leader)), Twist_<T>{}};
+    }
     const int nc = laws_[a]->num_constraints();
+    assert(constraint_offset_[a] + nc <= static_cast<int>(frame_.constraints.size()));
     const std::span<ConstraintSample_<T>> samples(frame_.constraints.data() + constraint_offset_[a], static_cast<std::size_t>(nc));
     laws_[a]->command(seen_pose(j), std::span<const LeaderState_<T>>(leader_buffer_.data(), given), samples);
     for (int q = 0; q < nc; ++q) {
@@ -200,7 +206,7 @@ void BasicSimulator<T>::change_graph(std::size_t k, std::size_t change, double t
     active_law_[static_cast<std::size_t>(follower_of_robot_[j])] = a;
     law_of_robot_[j] = static_cast<int>(a);
     active_fallback_[j] = -1;  // its new law replaces a fallback
-    if (graph_events_.size() < graph_events_.capacity())  // always: reserved for every entry
+    if (has_reserved_room(graph_events_))  // always: reserved for every entry of every change (the constructor)
       graph_events_.push_back(GraphChangeEvent{static_cast<int>(k), static_cast<int>(change), f.robot, from, f.leaders.front(), t});
   }
   if (!faults_.empty()) update_fallbacks(t);  // a new leader that has dropped out

@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/moving_world.hpp"
 #include "lcform/core/simulator.hpp"
 
@@ -36,17 +37,19 @@ void BasicSimulator<T>::update_obstacles(double t) {
 template <class T>
 void BasicSimulator<T>::perceive(std::size_t k) {
   Team& team = teams_[k];
-  team.perceived.clear();  // keeps its capacity (sized in the constructor)
+  // Keeps its capacity, reserved in the constructor for PlanningProblem::max_moving
+  // (planning_problem: every moving obstacle and every other team's robot, what this fills).
+  team.perceived.clear();
   for (std::size_t m = 0; m < moving_.size(); ++m) {
     const std::size_t o = static_cast<std::size_t>(moving_[m]);
-    team.perceived.push_back(
+    push_reserved(team.perceived,
         MovingObstacle{moving_seen_[m].position, moving_seen_[m].velocity, obstacle_circle_[o].radius, moving_[m], -1, -1});
   }
   for (std::size_t j = 0; j < poses_.size(); ++j) {
     if (team_of_[j] == static_cast<int>(k) || left(j)) continue;
     const Pose_<T>& p = seen_pose(j);
     const double v = value_of(previous_applied_[j].v), theta = value_of(p.theta);
-    team.perceived.push_back(MovingObstacle{Vec2{value_of(p.x), value_of(p.y)},
+    push_reserved(team.perceived, MovingObstacle{Vec2{value_of(p.x), value_of(p.y)},
                                             Vec2{v * std::cos(theta), v * std::sin(theta)},
                                             scenario_.robots[j].radius, -1, static_cast<int>(j), team_of_[j]});
   }
@@ -58,6 +61,7 @@ std::size_t BasicSimulator<T>::gather_neighbours(std::size_t i, const SafetyFilt
   using std::cos;
   using std::sin;
   const double range = filter.sensing_range();
+  // neighbours_ holds the most max_neighbours() of any filter (make_filters); this one keeps its own.
   const std::size_t capacity =
       std::min(neighbours_.size(), static_cast<std::size_t>(std::max(filter.max_neighbours(), 1)));
   std::size_t count = 0;
@@ -65,6 +69,8 @@ std::size_t BasicSimulator<T>::gather_neighbours(std::size_t i, const SafetyFilt
   auto insert = [&](double distance, const FilterNeighbour_<T>& nb) {
     if (count == capacity && !(distance < neighbour_distance_[count - 1])) return;
     std::size_t at = count < capacity ? count++ : count - 1;
+    LCFORM_ASSERT_FITS(at, neighbours_);
+    LCFORM_ASSERT_FITS(at, neighbour_distance_);
     while (at > 0 && distance < neighbour_distance_[at - 1]) {
       neighbours_[at] = neighbours_[at - 1];
       neighbour_distance_[at] = neighbour_distance_[at - 1];

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/moving_world.hpp"
 #include "lcform/core/polygon.hpp"
 #include "lcform/planners/cluster_cycles.hpp"
@@ -253,18 +254,21 @@ int LimitCycleGenerator::add_robot_circle(const MovingObstacle& m) {
     if (team == m.team) group = g;
   if (group < 0) {
     group = static_cast<int>(group_centres_.size());
-    group_centres_.push_back(m.position);  // not used: a robot's rule centre is its own
+    push_reserved(group_centres_, m.position);  // not used: a robot's rule centre is its own
+    has_reserved_room(group_members_);
     group_members_.emplace_back();         // no obstacle of the world
+    has_reserved_room(team_groups_);
     team_groups_.emplace_back(m.team, group);
   }
   const double r_v = options_.r_v > 0.0 ? options_.r_v : formation_radius_ + m.radius + options_.delta;
+  // One of each per robot disc, within the robot_capacity_ more that setup reserved (the guard above).
   const int slot = static_cast<int>(motions_.size());
-  motions_.push_back(Motion{m.position, m.velocity, true});
+  push_reserved(motions_, Motion{m.position, m.velocity, true});
   const int index = static_cast<int>(circles_.size());
-  circles_.push_back({m.position, m.radius, r_v, -1, group, slot, m.robot, m.position});
-  released_.push_back(0);
-  moving_circles_.push_back(index);
-  robot_circles_.push_back(index);
+  push_reserved(circles_, AvoidanceCircle{m.position, m.radius, r_v, -1, group, slot, m.robot, m.position});
+  push_reserved(released_, char{0});
+  push_reserved(moving_circles_, index);
+  push_reserved(robot_circles_, index);
   return index;
 }
 
@@ -471,6 +475,7 @@ int LimitCycleGenerator::nearest_disturbing_in_grid() const {
         const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(ix);
         for (int k2 = g.first[c]; k2 < g.first[c + 1]; ++k2) {
           const int i = g.items[static_cast<std::size_t>(k2)];
+          LCFORM_ASSERT_FITS(i, seen_);  // a disc of the grid: sized with it (build_grid)
           std::uint32_t& stamp = seen_[static_cast<std::size_t>(i)];
           if (stamp == search_) continue;
           stamp = search_;
@@ -569,7 +574,7 @@ void LimitCycleGenerator::update_mode() {
   }
   if (active_ >= 0 && release_due(active_)) {
     released_[static_cast<std::size_t>(active_)] = 1;
-    released_list_.push_back(active_);  // within the capacity reserved in setup
+    push_reserved(released_list_, active_);  // each disc at most once: within the capacity reserved in setup
     active_ = -1;
   }
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/moving_world.hpp"
 #include "lcform/core/occupancy_map.hpp"
 
@@ -178,7 +179,7 @@ void PotentialFieldGenerator::observe(double /*t*/, std::span<const MovingObstac
       const auto i = static_cast<std::size_t>(m.obstacle);
       offset_[i] = m.position - start_point_[i];
       moved_[i] = 1;
-    } else if (m.robot >= 0 && others_.size() < others_.capacity()) {
+    } else if (m.robot >= 0 && has_reserved_room(others_)) {  // reserved for max_moving in setup: always
       others_.push_back(Circle{m.position, m.radius});
     }
   }

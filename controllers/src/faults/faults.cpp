@@ -3,6 +3,7 @@
 #include "lcform/controllers/faults.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -19,6 +20,21 @@ constexpr std::uint64_t kObstacleSensingStream = 3;
 std::int64_t steps_of(double seconds, double dt) { return seconds > 0.0 ? std::llround(seconds / dt) : 0; }
 
 std::size_t slot(std::int64_t step, std::int64_t size) { return static_cast<std::size_t>(step % size); }
+
+/// The frames a ring holds for each of its owners (robots, obstacles) with a
+/// delay of `delay` steps: the one taken now and every one still in flight.
+/// setup sizes each ring owners * ring_length(delay); the hooks index it by ring_line.
+std::int64_t ring_length(std::int64_t delay) { return delay + 1; }
+std::size_t ring_size(std::size_t owners, std::int64_t delay) { return owners * static_cast<std::size_t>(ring_length(delay)); }
+
+/// Owner `owner`'s ring_length(delay) frames of `ring`, checked (with
+/// assertions on) to lie within it; every slot() of it is then inside.
+template <class Ring>
+auto* ring_line(Ring& ring, std::size_t owner, std::int64_t delay) {
+  const auto length = static_cast<std::size_t>(ring_length(delay));
+  assert((owner + 1) * length <= ring.size() && "a fault's ring is smaller than what fills it");
+  return ring.data() + owner * length;
+}
 
 std::string num(double v) {
   char buf[32];
@@ -83,9 +99,8 @@ void SensingFault<T>::setup(const FaultContext& context) {
   latency_ = steps_of(o_.latency, context.dt);
   rng_.clear();
   for (std::size_t i = 0; i < n; ++i) rng_.emplace_back(fault_stream_seed(context.seed, kSensingStream, i));
-  const std::size_t frames = static_cast<std::size_t>(latency_ + 1);
-  ring_.assign(n * frames, Pose_<T>{});
-  ring_step_.assign(n * frames, -1);
+  ring_.assign(ring_size(n, latency_), Pose_<T>{});
+  ring_step_.assign(ring_size(n, latency_), -1);
   held_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Pose& p = context.robots[i].initial_pose;
@@ -95,17 +110,17 @@ void SensingFault<T>::setup(const FaultContext& context) {
   const std::size_t m = context.moving_obstacles.size();
   obstacle_rng_.clear();
   for (std::size_t k = 0; k < m; ++k) obstacle_rng_.emplace_back(fault_stream_seed(context.seed, kObstacleSensingStream, k));
-  obstacle_ring_.assign(m * frames, ObstacleObservation{});
-  obstacle_ring_step_.assign(m * frames, -1);
+  obstacle_ring_.assign(ring_size(m, latency_), ObstacleObservation{});
+  obstacle_ring_step_.assign(ring_size(m, latency_), -1);
   obstacle_held_.assign(context.moving_obstacles.begin(), context.moving_obstacles.end());
 }
 
 template <class T>
 void SensingFault<T>::sense_obstacle(std::size_t k, std::int64_t step, ObstacleObservation& seen, SenseResult& result) {
   if (!active() || k >= obstacle_held_.size()) return;
-  const std::int64_t ring = latency_ + 1;
-  ObstacleObservation* frames = obstacle_ring_.data() + k * static_cast<std::size_t>(ring);
-  std::int64_t* frame_steps = obstacle_ring_step_.data() + k * static_cast<std::size_t>(ring);
+  const std::int64_t ring = ring_length(latency_);
+  ObstacleObservation* frames = ring_line(obstacle_ring_, k, latency_);
+  std::int64_t* frame_steps = ring_line(obstacle_ring_step_, k, latency_);
   const std::size_t in = slot(step, ring);
   frame_steps[in] = -1;
   if (step % period_ == 0) {
@@ -139,9 +154,9 @@ template <class T>
 void SensingFault<T>::sense(std::size_t i, std::int64_t step, const Pose_<T>& /*truth*/, Pose_<T>& seen,
                             SenseResult& result) {
   if (!active()) return;
-  const std::int64_t ring = latency_ + 1;
-  Pose_<T>* frames = ring_.data() + i * static_cast<std::size_t>(ring);
-  std::int64_t* frame_steps = ring_step_.data() + i * static_cast<std::size_t>(ring);
+  const std::int64_t ring = ring_length(latency_);
+  Pose_<T>* frames = ring_line(ring_, i, latency_);
+  std::int64_t* frame_steps = ring_line(ring_step_, i, latency_);
   const std::size_t in = slot(step, ring);
   frame_steps[in] = -1;
   if (step % period_ == 0) {
@@ -214,21 +229,22 @@ void CommunicationFault<T>::setup(const FaultContext& context) {
   latency_ = steps_of(o_.latency, context.dt);
   rng_.clear();
   for (std::size_t i = 0; i < n_; ++i) rng_.emplace_back(fault_stream_seed(context.seed, kCommunicationStream, i));
-  ring_.assign(n_ * static_cast<std::size_t>(latency_ + 1), Twist_<T>{});
+  ring_.assign(ring_size(n_, latency_), Twist_<T>{});
   last_.assign(n_ * n_, Twist_<T>{});
 }
 
 template <class T>
 void CommunicationFault<T>::sent(std::size_t robot, std::int64_t step, const Twist_<T>& command) {
-  ring_[robot * static_cast<std::size_t>(latency_ + 1) + slot(step, latency_ + 1)] = command;
+  ring_line(ring_, robot, latency_)[slot(step, ring_length(latency_))] = command;
 }
 
 template <class T>
 unsigned CommunicationFault<T>::hear(std::size_t follower, std::size_t leader, std::int64_t step,
                                      const SensedHistory_<T>& sensed, Twist_<T>& heard) {
   if (!active_) return kFaultNone;
-  const std::int64_t ring = latency_ + 1;
-  const Twist_<T>* sent = ring_.data() + leader * static_cast<std::size_t>(ring);
+  const std::int64_t ring = ring_length(latency_);
+  const Twist_<T>* sent = ring_line(ring_, leader, latency_);
+  assert(follower * n_ + leader < last_.size());
   Twist_<T>& last = last_[follower * n_ + leader];
   // One uniform per link and step, drawn from the follower's stream.
   const bool lost = rng_[follower].uniform() < o_.drop_probability;
@@ -289,14 +305,14 @@ template <class T>
 void ActuationFault<T>::setup(const FaultContext& context) {
   active_ = o_.wheel_speed_max > 0.0 || o_.dead_band > 0.0 || o_.delay > 0.0;
   delay_ = steps_of(o_.delay, context.dt);
-  ring_.assign(context.robots.size() * static_cast<std::size_t>(delay_ + 1), WheelSpeeds_<T>{});
+  ring_.assign(ring_size(context.robots.size(), delay_), WheelSpeeds_<T>{});
 }
 
 template <class T>
 unsigned ActuationFault<T>::actuate(std::size_t robot, std::int64_t step, WheelSpeeds_<T>& wheels) {
   if (!active_) return kFaultNone;
-  const std::int64_t ring = delay_ + 1;
-  WheelSpeeds_<T>* line = ring_.data() + robot * static_cast<std::size_t>(ring);
+  const std::int64_t ring = ring_length(delay_);
+  WheelSpeeds_<T>* line = ring_line(ring_, robot, delay_);
   line[slot(step, ring)] = wheels;
   const std::int64_t due = step - delay_;
   wheels = due >= 0 ? line[slot(due, ring)] : WheelSpeeds_<T>{};  // still before the first command

@@ -6,12 +6,22 @@
 #include <cstdint>
 #include <limits>
 
+#include "lcform/core/fixed_buffer.hpp"
 #include "lcform/core/moving_world.hpp"
 
 namespace lcform::collision {
 
 namespace {
 
+/// The buckets the grid of n robots' cells is hashed into: the smallest
+/// power of two of at least 2n (2n..4n), so a long thin or diagonal
+/// formation costs no more than a compact one. The grid's storage is
+/// reserved for this many in the constructor and filled to it each frame.
+std::size_t grid_buckets(std::size_t n) {
+  std::size_t buckets = 1;
+  while (buckets < 2 * n) buckets *= 2;
+  return buckets;
+}
 
 /// Smallest |a + s (b - a)| over s in [0, 1] [m].
 double closest_approach(Vec2 a, Vec2 b) {
@@ -42,8 +52,8 @@ SafetyMonitor::SafetyMonitor(const CollisionWorld& world, const Scenario& scenar
   moving_offset_.assign(moving_.size(), Vec2{});
   previous_moving_offset_.assign(moving_.size(), Vec2{});
   if (n >= kGridMinRobots) {
-    cell_first_.reserve(4 * n + 2);
-    cell_fill_.reserve(4 * n + 2);
+    cell_first_.reserve(grid_buckets(n) + 1);
+    cell_fill_.reserve(grid_buckets(n));
     cell_items_.reserve(n);
   }
 }
@@ -60,8 +70,7 @@ void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) 
   }
   // Cells twice as wide as the robots' mean spacing at the previous frame (at
   // the first, the bounding box's area per robot), never below a footprint.
-  // Cells are hashed into 2n..4n buckets, so a long thin or diagonal
-  // formation costs no more than a compact one.
+  // Cells are hashed into grid_buckets(n) buckets.
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
   // A frame spread over more than 1e15 m (or not finite) is no geometry a
   // grid can hold: measure_robot scans it plainly (the simulator ends such
@@ -72,9 +81,10 @@ void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) 
   const double spacing = mean_spacing_ > 0.0 ? mean_spacing_ : std::sqrt(area / static_cast<double>(n));
   grid_cell_ = std::max({2.0 * spacing, 2.0 * max_radius_, extent * 1e-7, 1e-6});
   grid_origin_ = lo;
-  std::size_t buckets = 1;
-  while (buckets < 2 * n) buckets *= 2;
+  const std::size_t buckets = grid_buckets(n);
   bucket_mask_ = buckets - 1;
+  // Within the capacity reserved in the constructor (same n): no allocation.
+  assert(buckets + 1 <= cell_first_.capacity() && buckets <= cell_fill_.capacity() && n <= cell_items_.capacity());
   // The spacing guessed at the first frame (the box's area per robot) is far
   // too coarse for a formation along a line: thousands of robots a cell, and
   // a search of O(N^1.5). Cells holding more than a few dozen robots are
@@ -84,7 +94,7 @@ void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) 
   for (int split = 0;; ++split) {
     grid_nx_ = static_cast<int>(std::min((hi.x - lo.x) / grid_cell_, 1e9)) + 1;
     grid_ny_ = static_cast<int>(std::min((hi.y - lo.y) / grid_cell_, 1e9)) + 1;
-    cell_first_.assign(buckets + 1, 0);  // within the reserved capacity (4 n + 2): no allocation
+    cell_first_.assign(buckets + 1, 0);
     for (const RobotFrame& rf : frame.robots) ++cell_first_[bucket_of(rf.pose) + 1];
     const int crowded = *std::max_element(cell_first_.begin(), cell_first_.end());
     if (crowded <= 32 || split == 6 || grid_cell_ <= finest) break;
@@ -93,8 +103,11 @@ void SafetyMonitor::build_robot_grid(const StepFrame& frame, bool has_previous) 
   for (std::size_t c = 1; c <= buckets; ++c) cell_first_[c] += cell_first_[c - 1];
   cell_fill_.assign(cell_first_.begin(), cell_first_.end() - 1);
   cell_items_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    cell_items_[static_cast<std::size_t>(cell_fill_[bucket_of(frame.robots[i].pose)]++)] = static_cast<int>(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto slot = static_cast<std::size_t>(cell_fill_[bucket_of(frame.robots[i].pose)]++);
+    LCFORM_ASSERT_FITS(slot, cell_items_);
+    cell_items_[slot] = static_cast<int>(i);
+  }
 }
 
 std::size_t SafetyMonitor::bucket(int ix, int iy) const {

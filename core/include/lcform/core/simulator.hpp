@@ -358,8 +358,10 @@ class BasicSimulator {
   const std::vector<FallbackEvent>& fallback_events() const { return fallback_events_; }
   /// The follower's current fallback (index into fallback_events()), -1 if none.
   int active_fallback(std::size_t robot) const { return active_fallback_[robot]; }
-  /// The fallback law's samples (l, psi) of robot `robot` this step.
-  const ConstraintSample_<T>* fallback_samples(std::size_t robot) const { return &fallback_samples_[2 * robot]; }
+  /// The fallback law's samples (l, psi, ...) of robot `robot` this step (its row: make_fallback_laws).
+  const ConstraintSample_<T>* fallback_samples(std::size_t robot) const {
+    return fallback_samples_.data() + fallback_samples_.size() / availability_.size() * robot;
+  }
   /// The upper bound on fallback events of a run (for observers that size their storage).
   std::size_t max_fallback_events() const { return fallback_events_.capacity(); }
 
@@ -510,7 +512,7 @@ class BasicSimulator {
   std::vector<FallbackEvent> fallback_events_;
   std::vector<int> active_fallback_;                                  // per robot
   std::vector<std::unique_ptr<FormationController_<T>>> fallback_law_;  // [follower * n + leader]
-  std::vector<ConstraintSample_<T>> fallback_samples_;                // 2 per robot
+  std::vector<ConstraintSample_<T>> fallback_samples_;                // a row per robot (make_fallback_laws)
   std::vector<double> fallback_l_, fallback_psi_;                     // set-points per (follower, leader)
 
   // Leader hand-overs (with dropouts only).

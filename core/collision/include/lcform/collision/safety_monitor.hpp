@@ -89,9 +89,10 @@ class SafetyMonitor : public SafetyProbe {
   bool grid_usable_ = true;         // false: the frame is too spread out for a grid (measure_robot scans)
   double mean_spacing_ = 0.0;      // mean centre distance to the nearest robot at the previous frame [m]
   std::size_t bucket_mask_ = 0;    // buckets - 1 (a power of two, 2n..4n buckets)
-  std::vector<int> cell_first_;    // per bucket, into cell_items_ (capacity reserved for 4n + 1)
-  std::vector<int> cell_items_;    // robot indices, ascending within a cell
-  std::vector<int> cell_fill_;
+  // Reserved in the constructor from grid_buckets(n), the count build_robot_grid hashes into.
+  std::vector<int> cell_first_;    // per bucket + 1, into cell_items_
+  std::vector<int> cell_items_;    // robot indices, ascending within a cell (n)
+  std::vector<int> cell_fill_;     // per bucket
 };
 
 }  // namespace lcform::collision
