@@ -326,8 +326,9 @@ TEST(CbfFilter, DirectCallWithEveryDriveLimitRespectsEachOfThem) {
     SCOPED_TRACE(trial);
     expect_within_every_limit(out.command, in.previous, s.limits, s.dt, s.half_wheel_separation, s.head_offset);
   }
-  EXPECT_GT(acted, 500);
-  EXPECT_GT(infeasible, 10);  // the least-violating point keeps the limits too
+  // Both ways the filter acts (seed 29: 779 acted, 753 of them infeasible):
+  EXPECT_GT(acted - infeasible, 10);  // the QP's optimum keeps the limits
+  EXPECT_GT(infeasible, 300);         // and so does the least-violating point
 }
 
 /// Checks every frame of a run (called once a step): where a robot's filter acted, its filtered
@@ -384,7 +385,7 @@ TEST(CbfFilter, FullRunWithEveryDriveLimitAndMoreNeighboursThanItKeeps) {
   EXPECT_NE(sim.status(), RunStatus::invalid) << sim.end_reason();
   EXPECT_GT(check.steps, 2000);
   EXPECT_EQ(check.sensed, 6 * check.steps);  // a neighbour at every step of every robot
-  EXPECT_GT(check.acted, 100);
+  EXPECT_GT(check.acted, 1000);  // 1704 robot-steps (the run reaches at t = 24.76 s)
 }
 
 TEST(CbfFilter, InfeasibleSqueezeFallsBackFlaggedAndFinite) {
