@@ -331,6 +331,20 @@ TEST(CbfFilter, DirectCallWithEveryDriveLimitRespectsEachOfThem) {
   EXPECT_GT(infeasible, 300);         // and so does the least-violating point
 }
 
+#ifndef NDEBUG
+TEST(CbfFilterDeathTest, UndersizedLinesFailLoudlyWhereAssertionsAreOn) {
+  // With assertions on (the sanitizer tree, CMAKE_BUILD_TYPE=None): one line
+  // fewer than the capacity aborts, naming it, before anything is written.
+  const SafetyFilterSetup s = every_limit_setup();
+  const FilterNeighbour_<double> nb = disc(0.3, 0.0, 0.0, 0.0, 0.05);
+  SafetyFilterInput_<double> in;
+  in.neighbours = std::span(&nb, 1);
+  std::vector<Line> lines(cbf_line_capacity(1) - 1);
+  std::vector<Line> scratch(cbf_line_capacity(1));
+  EXPECT_DEATH(cbf_filter_command<double>(CbfParams_<double>{}, s, in, lines, scratch), "cbf_line_capacity");
+}
+#endif
+
 /// Checks every frame of a run (called once a step): where a robot's filter acted, its filtered
 /// command meets each of the robot's five limits about the command it sent
 /// the step before (zero at the first).
