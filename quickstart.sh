@@ -4,8 +4,8 @@
 #   ./quickstart.sh test    installs what is missing, builds, runs the whole test suite (build/, g++, Release);
 #                           then one clang tree (build-asan) with AddressSanitizer + UndefinedBehaviorSanitizer
 #                           runs the suite (less the tests labelled `figures` and `install`, see
-#                           sanitized_tests) and fuzzes the loaders and writers for a bounded time (60 s in
-#                           all, split across the targets)
+#                           sanitized_tests) and fuzzes the loaders, the writers and the step for a bounded
+#                           time (60 s in all, split across the targets)
 #   ./quickstart.sh fuzz [SECONDS]   a longer fuzzing run of every target (default 600 s in all, build-asan)
 # All are idempotent; .ci/run calls `./quickstart.sh test` (what it takes: README.md, "Quick start").
 # Knobs: LCFORM_BUILD_DIR, LCFORM_JOBS, LCFORM_ASAN_DIR, LCFORM_FUZZ_SECONDS (the bounded run
@@ -86,21 +86,27 @@ sanitized_tests() {
   configure_sanitized
   cmake --build "$ASAN_DIR" -j "$JOBS"
   echo "== running the test suite under the sanitizers"
-  # OMPL 1.5.2 (Debian 12) leaks states in LazyPRM::solve (ompl/ompl#833,
-  # CVE-2021-41490, fixed upstream by ompl/ompl#909): not lcform's. libompl
-  # has no frame pointers, so the leak's stack ends inside it: suppress by module.
-  printf 'leak:libompl.so\n' >"$ASAN_DIR/lsan.supp"
-  LSAN_OPTIONS=suppressions="$PWD/$ASAN_DIR/lsan.supp" ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" \
+  LSAN_OPTIONS=$(lsan_options) ctest --test-dir "$ASAN_DIR" --output-on-failure -j "$JOBS" \
     --label-exclude '^(install|figures)$'
 }
 
-# libFuzzer on the loaders and writers for $1 seconds in all, split evenly
-# across the targets (tests/fuzz/README.md): the scenario, suite and tuning
-# loaders, the --set grammar and the CSV/JSON writers with arbitrary names.
+# OMPL 1.5.2 (Debian 12) leaks states in LazyPRM::solve (ompl/ompl#833,
+# CVE-2021-41490, fixed upstream by ompl/ompl#909): not lcform's. libompl
+# has no frame pointers, so the leak's stack ends inside it: suppress by module
+# (for the sanitized suite and for fuzz_step, whose scenarios plan with OMPL).
+lsan_options() {
+  printf 'leak:libompl.so\n' >"$ASAN_DIR/lsan.supp"
+  echo "suppressions=$PWD/$ASAN_DIR/lsan.supp"
+}
+
+# libFuzzer on the loaders, the writers and the step for $1 seconds in all,
+# split evenly across the targets (tests/fuzz/README.md): the scenario, suite
+# and tuning loaders, the --set grammar, the CSV/JSON writers with arbitrary
+# names, and the simulation step on random valid scenarios (fuzz_step).
 # Seed corpora: the shipped files, the bad-input catalogue, tests/fuzz/corpus_*.
 # Crashes are written to $ASAN_DIR/crashes/ (make each a tests/bad_inputs/fuzz_*
-# regression case).
-FUZZ_TARGETS=(fuzz_scenario_loader fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers)
+# regression case, or for fuzz_step a file of tests/fuzz/corpus_step/).
+FUZZ_TARGETS=(fuzz_scenario_loader fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers fuzz_step)
 fuzz() {
   local seconds=$1
   local each=$(( seconds / ${#FUZZ_TARGETS[@]} ))
@@ -119,9 +125,10 @@ fuzz() {
       fuzz_tuning_loader)   cp experiments/tuning/*.yaml tests/bad_inputs/tune_*.yaml "$corpus/"; dict=tests/fuzz/tuning.dict ;;
       fuzz_overrides)       cp tests/fuzz/corpus_overrides/* "$corpus/"; dict=tests/fuzz/scenario.dict ;;
       fuzz_writers)         cp tests/fuzz/corpus_writers/* "$corpus/" ;;
+      fuzz_step)            cp tests/fuzz/corpus_step/* "$corpus/" ;;  # bytes as choices: no dictionary
     esac
     echo "== fuzzing $target for $each s"
-    "$ASAN_DIR/tests/fuzz/$target" "$corpus" -max_total_time="$each" -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
+    LSAN_OPTIONS=$(lsan_options) "$ASAN_DIR/tests/fuzz/$target" "$corpus" -max_total_time="$each" -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
       ${dict:+-dict=$dict} -artifact_prefix="$ASAN_DIR/crashes/$target-" -print_final_stats=1
   done
 }
