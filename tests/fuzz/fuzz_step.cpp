@@ -180,6 +180,16 @@ std::string step(const lcform::Scenario& sc) {
   return hash.hex();
 }
 
+/// Whether two runs of the scenario must agree bit for bit: not with a
+/// planner documented as irreproducible even in its reproducible mode
+/// (prm_star checks for solutions on a second thread with timed sub-budgets:
+/// ompl_path_generator.hpp).
+bool reproducible(const lcform::Scenario& sc) {
+  for (const lcform::TeamConfig& team : sc.teams)
+    if (team.reference.type == "ompl_prm_star") return false;
+  return true;
+}
+
 /// A folder of this process for the scenario's map files.
 const std::filesystem::path& work_dir() {
   static const std::filesystem::path dir = [] {
@@ -213,7 +223,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (std::getenv("LCFORM_FUZZ_STEP_PRINT")) std::fprintf(stderr, "%s\n", built.yaml.c_str());
   try {
     const std::string first = step(sc), second = step(sc);
-    if (first != second)
+    if (first != second && reproducible(sc))
       lcform::fuzz::bug(kTarget, "the same scenario and seed gave two trajectories", first + " != " + second + "\n" + built.yaml);
   } catch (const std::exception& e) {
     lcform::fuzz::bug(kTarget, "exception", std::string(e.what()) + "\n" + built.yaml);
