@@ -214,13 +214,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     write_file(work_dir() / lcform::fuzz::kMapFile, built.map->yaml);
     write_file(work_dir() / lcform::fuzz::kMapImage, built.map->pgm);
   }
+  if (std::getenv("LCFORM_FUZZ_STEP_PRINT")) std::fprintf(stderr, "%s\n", built.yaml.c_str());
   lcform::Scenario sc;
   try {
     sc = lcform::load_scenario_text(built.yaml, (work_dir() / "step.yaml").string(), lcform::fuzz::registry());
   } catch (const lcform::ScenarioError&) {
     return 0;  // not a valid scenario: nothing to step
   }
-  if (std::getenv("LCFORM_FUZZ_STEP_PRINT")) std::fprintf(stderr, "%s\n", built.yaml.c_str());
   try {
     const std::string first = step(sc), second = step(sc);
     if (first != second && reproducible(sc))

@@ -34,16 +34,20 @@ class ByteReader {
  public:
   ByteReader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
   std::uint8_t byte() { return pos_ < size_ ? data_[pos_++] : 0; }
+  /// Two bytes, the first the high one (read in turn: the operands of `|` are unsequenced).
+  std::size_t word() {
+    const std::size_t high = byte();
+    return high << 8 | byte();
+  }
   /// A whole number in [0, n), n >= 1 (one byte, two above 256 choices).
   std::size_t below(std::size_t n) {
     if (n <= 1) return 0;
-    const std::size_t raw = n <= 256 ? byte() : (std::size_t{byte()} << 8 | byte());
-    return raw % n;
+    return (n <= 256 ? byte() : word()) % n;
   }
   /// True with probability in256 / 256 (false for a 0 byte).
   bool chance(int in256) { return byte() >= 256 - in256; }
   /// In [0, 1], 16 bits of resolution.
-  double unit() { return static_cast<double>(std::size_t{byte()} << 8 | byte()) / 65535.0; }
+  double unit() { return static_cast<double>(word()) / 65535.0; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * unit(); }
   /// Every byte read: lists end here (else their items past the end would
   /// all be alike, which no mutation asked for).
@@ -84,7 +88,7 @@ class StepScenarioBuilder {
   BuiltScenario build() {
     BuiltScenario out;
     std::string& s = out.yaml;
-    s += "name: fuzz_step\nseed: " + std::to_string(std::size_t{in_.byte()} << 8 | in_.byte()) + "\n";
+    s += "name: fuzz_step\nseed: " + std::to_string(in_.word()) + "\n";
     s += simulation();
     // Teams (README "Moving obstacles, teams and safety filters"): one mostly, else 2 or 3 via `teams:`.
     const std::size_t num_teams = in_.chance(64) ? 2 + in_.below(2) : 1;
@@ -378,8 +382,10 @@ class StepScenarioBuilder {
       case 0:
         return "{type: constant_velocity, velocity: " + yaml_point({in_.uniform(-0.6, 0.6), in_.uniform(-0.6, 0.6)}) + "}";
       case 1: {
-        std::string s = "{type: waypoints, speed: " + yaml_number(in_.uniform(0.01, 0.8)) + ", loop: " +
-                        (in_.chance(128) ? "true" : "false") + ", points: [" + yaml_point(start);
+        const double speed = in_.uniform(0.01, 0.8);
+        const bool loop = in_.chance(128);
+        std::string s = "{type: waypoints, speed: " + yaml_number(speed) + ", loop: " + (loop ? "true" : "false") +
+                        ", points: [" + yaml_point(start);
         for (std::size_t i = 0, n = 1 + in_.below(3); i < n; ++i)
           s += ", " + yaml_point(start + Vec2{in_.uniform(-2.0, 2.0), in_.uniform(-2.0, 2.0)});
         return s + "]}";
@@ -408,11 +414,19 @@ class StepScenarioBuilder {
     return files;
   }
 
-  /// Any subset of the five drive limits (drive.hpp) [m/s, rad/s, m/s^2, rad/s^2, m/s].
+  /// Any subset of the five drive limits (drive.hpp) [m/s, rad/s, m/s^2,
+  /// rad/s^2, m/s], its size uniform in 0..5 (so none and all five are as
+  /// likely as any other size; a uniform mask would give all five 1 in 32).
   std::string limits() {
     static const char* kNames[] = {"v_max", "omega_max", "accel_max", "angular_accel_max", "wheel_speed_max"};
     static const double kTypical[] = {0.5, 4.0, 2.0, 20.0, 0.6};
-    const std::uint8_t mask = in_.byte();
+    std::vector<int> left = {0, 1, 2, 3, 4};
+    unsigned mask = 0;
+    for (std::size_t k = 0, size = in_.below(6); k < size; ++k) {
+      const std::size_t pick = in_.below(left.size());
+      mask |= 1u << left[pick];
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(pick));
+    }
     std::string s;
     for (int i = 0; i < 5; ++i)
       if (mask & (1u << i))
@@ -454,8 +468,10 @@ class StepScenarioBuilder {
   }
 
   std::string leader_map() {
-    return "{reference: " + strategy(registry_.references.entries()) +
-           ", tracking: " + strategy(registry_.trackers.entries()) + "}";
+    // One choice after the other (the operands of `+` are unsequenced).
+    const std::string reference = strategy(registry_.references.entries());
+    const std::string tracking = strategy(registry_.trackers.entries());
+    return "{reference: " + reference + ", tracking: " + tracking + "}";
   }
 
   /// A registered law for follower `i` with drawn options, one that can
