@@ -7,10 +7,26 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <limits>
 #include <random>
 
 #include "lcform/collision/collision_world.hpp"
+
+// Every allocation of this test program is counted (QueriesDoNotAllocate).
+namespace {
+std::size_t g_allocations = 0;
+}  // namespace
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// Not inlined: g++ 12 would see free() of what operator new returned and warn
+// (-Wmismatched-new-delete) about the replacement pair itself.
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace lcform {
 namespace {
@@ -186,6 +202,89 @@ TEST(CollisionWorld, SweptDiscAgainstDiscsAndPolygonsAtAnAngle) {
   EXPECT_TRUE(world.swept_disc_collides(a, b, 0.101));
   EXPECT_TRUE(world.swept_disc_collides({2.5, 0.05}, {3.5, 0.05}, 0.01));
   EXPECT_FALSE(world.swept_disc_collides({2.5, 0.2}, {3.5, 0.2}, 0.05));
+}
+
+// Obstacles that share a centre (duplicates, concentric discs) build a tree
+// (FCL 0.7's mean split recursed on them until the stack overflowed) and
+// answer as brute force does.
+TEST(CollisionWorld, ObstaclesWithOneCentreBuildATree) {
+  World w;
+  for (int i = 0; i < 40; ++i) w.obstacles.push_back({"same" + std::to_string(i), Circle{{1.0, 2.0}, 0.3}});
+  for (int i = 0; i < 5; ++i) w.obstacles.push_back({"ring" + std::to_string(i), Circle{{-1.0, 0.5}, 0.1 + 0.1 * i}});
+  const CollisionWorld world(w);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 p{pos(rng), pos(rng)};
+    EXPECT_NEAR(world.disc_distance(p, 0.05).distance, brute_force(w, p, 0.05).distance, 1e-12) << p.x << ", " << p.y;
+  }
+}
+
+// The swept disc's closed form against a sampled sweep: where the sampled
+// path clears every obstacle by a margin it is clear, where a sample
+// overlaps one it is a hit (boxes, convex and concave polygons, discs).
+TEST(CollisionWorld, SweptDiscAgreesWithASampledSweep) {
+  World w;
+  w.obstacles.push_back({"disc", Circle{{0.0, 0.0}, 0.4}});
+  w.obstacles.push_back({"box", Box{{2.0, 1.0}, {1.0, 0.3}, 0.7}});
+  w.obstacles.push_back({"tri", ConvexPolygon{{{-2.0, 1.0}, {-1.0, 1.2}, {-1.6, 2.0}}}});
+  w.obstacles.push_back({"ell", Polygon{{{0.5, -2.0}, {2.0, -2.0}, {2.0, -1.6}, {0.9, -1.6}, {0.9, -0.8}, {0.5, -0.8}}}});
+  const CollisionWorld world(w);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), rad(0.01, 0.3);
+  int hits = 0, clear = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 a{pos(rng), pos(rng)}, b{pos(rng), pos(rng)};
+    const double r = rad(rng);
+    double sampled = kInf;
+    for (int i = 0; i <= 2000; ++i) {
+      const double t = i / 2000.0;
+      sampled = std::min(sampled, brute_force(w, a + t * (b - a), r).distance);
+    }
+    // The samples are at most |b - a| / 2000 apart: between them the path comes
+    // at most half that closer than the nearer sample.
+    const double slack = 0.5 * norm(b - a) / 2000.0 + 1e-9;
+    if (sampled < 0.0) {
+      EXPECT_TRUE(world.swept_disc_collides(a, b, r)) << a.x << "," << a.y << " -> " << b.x << "," << b.y << " r " << r;
+      ++hits;
+    } else if (sampled > slack) {
+      EXPECT_FALSE(world.swept_disc_collides(a, b, r)) << a.x << "," << a.y << " -> " << b.x << "," << b.y << " r " << r;
+      ++clear;
+    }
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(clear, 200);
+}
+
+// The queries of the step allocate nothing, against every shape: FCL's
+// libccd (which its GJK for a sphere against a convex prism and for a
+// capsule would call) allocates at every call, so those pairs are lcform's
+// closed forms (fuzz_step found the allocations inside the step).
+TEST(CollisionWorld, QueriesDoNotAllocate) {
+  World w;
+  w.obstacles.push_back({"disc", Circle{{0.0, 0.0}, 0.4}});
+  w.obstacles.push_back({"box", Box{{2.0, 1.0}, {1.0, 0.3}, 0.7}});
+  w.obstacles.push_back({"tri", ConvexPolygon{{{-2.0, 1.0}, {-1.0, 1.2}, {-1.6, 2.0}}}});
+  w.obstacles.push_back({"ell", Polygon{{{0.5, -2.0}, {2.0, -2.0}, {2.0, -1.6}, {0.9, -1.6}, {0.9, -0.8}, {0.5, -0.8}}}});
+  const CollisionWorld world(w);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0);
+  std::vector<Vec2> points(400);
+  for (Vec2& p : points) p = {pos(rng), pos(rng)};
+  double sum = 0.0;
+  int hits = 0;
+  const std::size_t before = g_allocations;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    sum += world.disc_distance(points[k], 0.1).distance;
+    hits += world.disc_collides(points[k], 0.1) + world.swept_disc_collides(points[k], points[k + 1], 0.1);
+    for (std::size_t o = 0; o < w.obstacles.size(); ++o) {
+      sum += world.obstacle_distance(o, points[k], 0.1);
+      hits += world.obstacle_swept_collides(o, points[k], points[k + 1], 0.1);
+    }
+  }
+  EXPECT_EQ(g_allocations - before, 0u);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_GT(hits, 0);
 }
 
 }  // namespace

@@ -158,5 +158,16 @@ TEST(CoveringDiscs, LimitCycleGoesRoundAWallSeenAsAChain) {
               measured_clearance(run), run.simulator->setup_result().message.c_str());
 }
 
+// A slice length far below the width (an aspect of 5e-324, within the
+// option's range) asks for more slices than an int holds: the cover takes at
+// most max_discs (the count was cast to int as infinity before: fuzz_step).
+TEST(CoveringDiscs, TinyAspectTakesAtMostTheMostDiscs) {
+  const Obstacle wall{"wall", Box{{0.0, 0.0}, {3.0, 0.2}, 0.0}};
+  const auto discs = covering_discs(wall, CoveringRule{4.9406564584124654e-324, 65});
+  ASSERT_GE(discs.size(), 1u);
+  EXPECT_LE(discs.size(), 65u);
+  for (const Circle& c : discs) EXPECT_TRUE(std::isfinite(c.radius) && c.radius > 0.0);
+}
+
 }  // namespace
 }  // namespace lcform::planners

@@ -130,8 +130,10 @@ std::vector<Circle> convex_covering_discs(const std::vector<Vec2>& v, const Cove
   }
   const double width = std::max(hi_w - lo_w, 1e-12);
   const double aspect = rule.aspect > 0.0 ? rule.aspect : 1.0;
-  const int n_rule = std::clamp(static_cast<int>(std::ceil((hi - lo) / (aspect * width) - 1e-9)), 1,
-                                std::max(1, rule.max_discs));
+  // Clamped as a double before the cast: a tiny aspect makes the count
+  // overflow int (infinite for an aspect of 5e-324, which fuzz_step drew).
+  const double slices = std::ceil((hi - lo) / (aspect * width) - 1e-9);
+  const int n_rule = static_cast<int>(std::clamp(slices, 1.0, static_cast<double>(std::max(1, rule.max_discs))));
   std::vector<Circle> discs = slice_discs(v, axis, lo, hi, n_rule);
   // Fewer discs when they are hardly larger (round shapes such as a hexagon:
   // two discs of the same radius as one would only give up more space).

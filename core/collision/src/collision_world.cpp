@@ -1,6 +1,10 @@
 // The collision world with FCL: one prism per obstacle in a dynamic AABB
 // tree, a sphere for the robot's disc and a capsule for its swept disc (shape
-// choices and accuracy: collision_world.hpp).
+// choices and accuracy: collision_world.hpp). The tree finds the candidates;
+// the narrow phase is FCL's closed forms where it has them (a sphere against
+// a cylinder or a box) and lcform's own in the plane where FCL would call
+// libccd, which allocates (a sphere against a polygon piece, the swept disc
+// against anything): no query allocates.
 #include "lcform/collision/collision_world.hpp"
 
 #include "lcform/core/polygon.hpp"
@@ -57,6 +61,29 @@ std::shared_ptr<fcl::Convexd> polygon_prism(const std::vector<Vec2>& v, Vec2 cen
 
 }  // namespace
 
+namespace {
+
+/// Distance from c to the segment a-b [m].
+double segment_point_distance(Vec2 a, Vec2 b, Vec2 c) {
+  const Vec2 e = b - a, r = c - a;
+  const double length2 = e.x * e.x + e.y * e.y;
+  const double u = length2 > 0.0 ? std::clamp((r.x * e.x + r.y * e.y) / length2, 0.0, 1.0) : 0.0;
+  return norm(r - u * e);
+}
+
+/// Distance between the segments a-b and c-d [m]: 0 where they cross or touch.
+double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  auto cross = [](Vec2 u, Vec2 v) { return u.x * v.y - u.y * v.x; };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0)))
+    return 0.0;  // a proper crossing
+  return std::min({segment_point_distance(a, b, c), segment_point_distance(a, b, d), segment_point_distance(c, d, a),
+                   segment_point_distance(c, d, b)});
+}
+
+}  // namespace
+
 struct CollisionWorld::Impl {
   // One FCL object per disc and box, one per convex piece of a polygon
   // (polygon.hpp's decomposition): the distance to a union of pieces is the
@@ -66,6 +93,7 @@ struct CollisionWorld::Impl {
     int obstacle = -1;  // index into World::obstacles
     int sides = -1;     // polygon pieces: index into piece_sides
     int boundary = -1;  // pieces of a concave polygon: index into polygon_boundaries
+    int outline = -1;   // boxes and polygon pieces: index into outlines
   };
   std::vector<ObjectInfo> infos;  // userData of each object points here
   std::vector<std::vector<int>> objects_of;  // per obstacle: its objects
@@ -74,11 +102,18 @@ struct CollisionWorld::Impl {
   std::vector<std::vector<fcl::Halfspaced>> piece_sides;
   // Per concave polygon: its vertices, counter-clockwise (world frame).
   std::vector<std::vector<Vec2>> polygon_boundaries;
+  // Per box and polygon piece: its corners (world frame), for the closed-form
+  // queries that replace libccd's GJK, which allocates at every call (a
+  // sphere against a convex prism, a capsule against anything): the step
+  // allocates nothing.
+  std::vector<std::vector<Vec2>> outlines;
+  // The swept disc of the current swept query: the segment its centre moves along, its radius [m].
+  Vec2 swept_from, swept_to;
+  double swept_radius = 0.0;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   fcl::detail::GJKSolver_libccd<double> solver;
   // Scratch query shapes: resized per query instead of made anew.
   std::shared_ptr<fcl::Sphered> disc = std::make_shared<fcl::Sphered>(1.0);
-  fcl::Sphered centre_point{0.0};  // the disc's centre alone, for GJK against polygons
   std::shared_ptr<fcl::Capsuled> capsule = std::make_shared<fcl::Capsuled>(1.0, 1.0);
   fcl::CollisionObjectd disc_object{disc};
   fcl::CollisionObjectd capsule_object{capsule};
@@ -105,22 +140,20 @@ struct CollisionWorld::Impl {
       case fcl::GEOM_BOX:
         return signed_distance(*static_cast<const fcl::Boxd*>(geometry), tf, disc_tf);
       case fcl::GEOM_CONVEX:
-        return polygon_signed_distance(*static_cast<const fcl::Convexd*>(geometry), tf, disc_tf,
-                                       *static_cast<const ObjectInfo*>(obstacle.getUserData()));
+        return polygon_signed_distance(disc_tf, *static_cast<const ObjectInfo*>(obstacle.getUserData()));
       default:
         return -kInf;  // cannot happen: the constructor builds only the three shapes above
     }
   }
 
-  // Polygon pieces: libccd's GJK gives the centre's distance to the prism
-  // when the centre is outside (to ~1e-9 m); its MPR penetration depth is
-  // only directional (up to 0.6 m off in a test), so with the centre inside
-  // the depth is exact: for a convex polygon (one piece) the nearest side's,
+  // Polygon pieces, in closed form (libccd's GJK allocates at every call and
+  // is good to ~1e-9 m; its MPR penetration depth is only directional, up to
+  // 0.6 m off in a test): outside, the centre's distance to the piece's
+  // boundary; inside, the depth: for a convex polygon (one piece) the nearest side's,
   // from FCL's half-space distances; for a piece of a concave polygon the
   // distance to the polygon's boundary (its edges as segments: a diagonal
   // between pieces is no surface).
-  double polygon_signed_distance(const fcl::Convexd& prism, const fcl::Transform3d& tf,
-                                 const fcl::Transform3d& disc_tf, const ObjectInfo& info) const {
+  double polygon_signed_distance(const fcl::Transform3d& disc_tf, const ObjectInfo& info) const {
     const fcl::Vector3d centre = disc_tf.translation();
     double deepest_side = -kInf;  // max over sides of n.x - d: < 0 for every side iff inside
     for (const fcl::Halfspaced& side : piece_sides[static_cast<std::size_t>(info.sides)])
@@ -130,10 +163,8 @@ struct CollisionWorld::Impl {
       return polygon_distance(polygon_boundaries[static_cast<std::size_t>(info.boundary)], centre.x(), centre.y()) -
              disc->radius;
     }
-    double distance = -1.0;
-    if (solver.shapeDistance(centre_point, disc_tf, prism, tf, &distance, nullptr, nullptr) && distance >= 0.0)
-      return distance - disc->radius;
-    return -disc->radius;  // on the boundary within GJK's tolerance
+    // Outside: the distance to the piece's boundary (exact, allocation-free).
+    return polygon_distance(outlines[static_cast<std::size_t>(info.outline)], centre.x(), centre.y()) - disc->radius;
   }
 
   // FCL's shapeDistance returns false with distance -1 in penetration (and
@@ -151,9 +182,21 @@ struct CollisionWorld::Impl {
     return -depth;
   }
 
-  template <class Shape>
-  bool capsule_hits(const Shape& shape, const fcl::Transform3d& tf) const {
-    return solver.shapeIntersect(*capsule, capsule_object.getTransform(), shape, tf, nullptr);
+  // The swept disc (a capsule about the segment swept_from -> swept_to) and
+  // one obstacle object, in closed form in the plane: a disc of radius R at c
+  // is hit where the segment comes within swept_radius + R of c; a box or a
+  // convex piece where an end of the segment lies inside it or the segment
+  // comes within swept_radius of one of its edges. Touching counts as a hit.
+  bool capsule_hits_disc(const fcl::Cylinderd& cylinder, const fcl::Transform3d& tf) const {
+    const Vec2 c{tf.translation().x(), tf.translation().y()};
+    return segment_point_distance(swept_from, swept_to, c) <= swept_radius + cylinder.radius;
+  }
+  bool capsule_hits_outline(const ObjectInfo& info) const {
+    const std::vector<Vec2>& v = outlines[static_cast<std::size_t>(info.outline)];
+    if (polygon_distance(v, swept_from.x, swept_from.y) <= swept_radius) return true;
+    for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+      if (segment_segment_distance(swept_from, swept_to, v[j], v[i]) <= swept_radius) return true;
+    return false;
   }
 
   struct DistanceQuery {
@@ -198,15 +241,14 @@ struct CollisionWorld::Impl {
     const fcl::CollisionObjectd* obstacle = a == &query->world->capsule_object ? b : a;
     const fcl::Transform3d& tf = obstacle->getTransform();
     const auto* geometry = obstacle->collisionGeometry().get();
+    const auto& info = *static_cast<const ObjectInfo*>(obstacle->getUserData());
     switch (geometry->getNodeType()) {
       case fcl::GEOM_CYLINDER:
-        query->hit = query->world->capsule_hits(*static_cast<const fcl::Cylinderd*>(geometry), tf);
+        query->hit = query->world->capsule_hits_disc(*static_cast<const fcl::Cylinderd*>(geometry), tf);
         break;
       case fcl::GEOM_BOX:
-        query->hit = query->world->capsule_hits(*static_cast<const fcl::Boxd*>(geometry), tf);
-        break;
       case fcl::GEOM_CONVEX:
-        query->hit = query->world->capsule_hits(*static_cast<const fcl::Convexd*>(geometry), tf);
+        query->hit = query->world->capsule_hits_outline(info);
         break;
       default:
         query->hit = true;  // cannot happen; an unknown shape counts as a contact, never as clear
@@ -250,9 +292,10 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
                                                          planar_transform(c->center, 0.0)),
                  {index, -1, -1});
     } else if (const auto* b = std::get_if<Box>(&o.shape)) {
+      im.outlines.push_back(box_corners(*b));
       add_object(std::make_unique<fcl::CollisionObjectd>(
                      std::make_shared<fcl::Boxd>(b->size.x, b->size.y, 2.0 * half_depth), planar_transform(b->center, b->angle)),
-                 {index, -1, -1});
+                 {index, -1, -1, static_cast<int>(im.outlines.size()) - 1});
     } else {
       const Polygon& p = std::get<Polygon>(o.shape);
       const std::vector<std::vector<Vec2>> pieces = convex_decomposition(p.vertices);
@@ -272,9 +315,10 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
         const int side_index = static_cast<int>(im.piece_sides.size());
         im.piece_sides.push_back(std::move(sides));
         const Vec2 centre = bounding_circle(Obstacle{"", Polygon{piece}}).center;
+        im.outlines.push_back(piece);
         add_object(std::make_unique<fcl::CollisionObjectd>(polygon_prism(piece, centre, half_depth),
                                                            planar_transform(centre, 0.0)),
-                   {index, side_index, boundary});
+                   {index, side_index, boundary, static_cast<int>(im.outlines.size()) - 1});
       }
     }
   }
@@ -285,13 +329,17 @@ CollisionWorld::CollisionWorld(const World& world) : impl_(std::make_unique<Impl
   std::vector<fcl::CollisionObjectd*> objects;
   for (std::size_t k = 0; k < im.objects.size(); ++k)
     if (!world.obstacles[static_cast<std::size_t>(im.infos[k].obstacle)].motion) objects.push_back(im.objects[k].get());
-  // Build the tree by the split that balances the boxes' centres (FCL's
-  // topdown_1). The default (topdown_0) splits along the longest extent of
+  // Build the tree on the boxes' centres' Morton codes (init level 1): the
+  // default (topdown_0 over all of them) splits along the longest extent of
   // the boxes, which for these tall prisms is z, where every centre is 0: the
   // tree's halves would then be arbitrary, and a query visits nearly every
   // obstacle (measured: 40 us per disc at 10000 obstacles, 1.5 us after).
+  // Boxes that share a Morton code are split by topdown_0, the median split,
+  // which always halves them: FCL 0.7's topdown_1 (the mean split) puts
+  // boxes with one centre (concentric discs, duplicates) all on one side
+  // and recurses until the stack overflows (fuzz_step found it).
   im.manager.tree_init_level = 1;
-  im.manager.tree_topdown_level = 1;
+  im.manager.tree_topdown_level = 0;
   im.manager.registerObjects(objects);
   im.manager.setup();
 }
@@ -343,6 +391,9 @@ bool CollisionWorld::obstacle_swept_collides(std::size_t obstacle, Vec2 from, Ve
   if (obstacle >= im.objects_of.size()) throw std::out_of_range("CollisionWorld::obstacle_swept_collides: no such obstacle");
   if (!(norm(to - from) > 0.0)) return obstacle_distance(obstacle, to, radius) <= 0.0;
   place_capsule(*im.capsule, im.capsule_object, from, to, radius);
+  im.swept_from = from;
+  im.swept_to = to;
+  im.swept_radius = radius;
   Impl::SweptQuery query{&im};
   for (int k : im.objects_of[obstacle]) {  // a polygon's pieces: any of them
     Impl::on_swept_candidate(&im.capsule_object, im.objects[static_cast<std::size_t>(k)].get(), &query);
@@ -355,6 +406,9 @@ bool CollisionWorld::swept_disc_collides(Vec2 from, Vec2 to, double radius) cons
   Impl& im = *impl_;
   if (!(norm(to - from) > 0.0)) return disc_collides(to, radius);
   place_capsule(*im.capsule, im.capsule_object, from, to, radius);
+  im.swept_from = from;
+  im.swept_to = to;
+  im.swept_radius = radius;
   Impl::SweptQuery query{&im};
   im.manager.collide(&im.capsule_object, &query, Impl::on_swept_candidate);
   return query.hit;

@@ -11,19 +11,20 @@
 // ear clipping, then Hertel-Mehlhorn; a convex polygon is one piece). The
 // sphere's section in the plane is the disc, so sphere-prism distance =
 // disc-polygon distance. FCL has closed forms for sphere-cylinder and
-// sphere-box (exact to ~1e-15 m, also in penetration). For a polygon, the
-// centre's distance to each piece's prism comes from libccd's GJK with
-// tightened tolerances (~1e-9 m, see the tests), minus the radius, and the
-// least over the pieces is the polygon's; with the centre inside a piece,
-// the depth is exact: the piece's sides as FCL half-spaces for a convex
-// polygon, the distance to the polygon's own edges for a concave one (a
-// diagonal between pieces is no surface), because libccd's MPR penetration
-// depth is only directional (0.6 m off).
-// Cylinder-cylinder GJK (1.8e-4 m off) is never used: robot-robot distance is
-// analytic, |p_i - p_j| - r_i - r_j, in the safety monitor.
+// sphere-box (exact to ~1e-15 m, also in penetration). For a polygon,
+// lcform's closed form in the plane (libccd's GJK, which FCL would call,
+// allocates at every query and is good to ~1e-9 m): outside a piece, the
+// centre's distance to the piece's edges, minus the radius, and the least
+// over the pieces is the polygon's; with the centre inside a piece, the
+// depth: the piece's sides as FCL half-spaces for a convex polygon, the
+// distance to the polygon's own edges for a concave one (a diagonal between
+// pieces is no surface; libccd's MPR penetration depth is only directional,
+// 0.6 m off). Cylinder-cylinder GJK (1.8e-4 m off) is never used:
+// robot-robot distance is analytic, |p_i - p_j| - r_i - r_j, in the safety
+// monitor.
 //
-// Queries do not allocate on lcform's side (scratch objects are made once);
-// FCL's GJK/MPR for convex polygons may allocate inside libccd. Queries reuse
+// Queries do not allocate (scratch objects are made once; no query reaches
+// libccd). Queries reuse
 // that scratch, so one CollisionWorld must not be queried from two threads.
 #pragma once
 
@@ -61,8 +62,10 @@ class CollisionWorld {
   bool disc_collides(Vec2 centre, double radius) const;
   /// True if a disc moving in a straight line from `from` to `to` touches an
   /// obstacle anywhere on the way (continuous check: no tunnelling). The swept
-  /// disc is exactly a capsule (fcl::Capsuled lying in the plane); the test is
-  /// libccd's boolean GJK, decided to within its tolerance (~1e-9 m here).
+  /// disc is exactly a capsule (fcl::Capsuled lying in the plane, for the
+  /// tree's candidates); the test is closed-form in the plane: the segment's
+  /// distance to a disc's centre, or to a box's or polygon piece's edges with
+  /// either end inside it a hit. Touching counts.
   bool swept_disc_collides(Vec2 from, Vec2 to, double radius) const;
 
   /// Signed distance from the disc to one obstacle, without the broadphase

@@ -1,0 +1,36 @@
+// What fuzz_step found, kept as scenarios (tests/fuzz/regressions/, the YAML
+// each input built): each loads and runs to an outcome. Under the sanitizers
+// (the build-asan suite) a return of the bug is a report: the FCL tree's
+// endless recursion on obstacles with one centre, the covering discs' cast of
+// an infinite count, the safety monitor's allocation inside the step (its
+// queries' own test: CollisionWorld.QueriesDoNotAllocate).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "lcform/core/scenario_io.hpp"
+#include "lcform/experiments/run.hpp"
+#include "lcform/experiments/strategies.hpp"
+
+namespace lcform {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(FuzzRegressions, EveryFoundScenarioRunsToAnOutcome) {
+  int runs = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(LCFORM_SOURCE_DIR) / "tests" / "fuzz" / "regressions")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario scenario = load_scenario_file(entry.path().string(), experiments::strategies());
+    const experiments::RunResult result = experiments::simulate(scenario, experiments::strategies());
+    EXPECT_NE(result.summary.status, RunStatus::running);
+    EXPECT_EQ(result.trajectory_hash.size(), 16u);
+    ++runs;
+  }
+  EXPECT_EQ(runs, 3);
+}
+
+}  // namespace
+}  // namespace lcform
