@@ -9,6 +9,12 @@
 #   include/lcform/...                      every library's public headers and lcform/core/version.hpp
 #   share/lcform/{plot,scenarios,suites,tuning,maps}   found by an installed lcform from where its
 #                                           library is (experiments/src/data_files.cpp)
+#   share/lcform/examples/external_strategy/   the plugin example project (docs/extending.md), which
+#                                           the install test builds from there
+#   share/lcform/docs/                      the user documentation (docs/*.md and its figures),
+#                                           which the conformance kit's messages name
+#   share/lcform/testing/                   the conformance kit's sources, the files its failures
+#                                           name (tests/kit/CMakeLists.txt)
 #   lib/cmake/lcform/                       lcformConfig.cmake, its version file, the exported targets
 include(CMakePackageConfigHelpers)
 
@@ -55,6 +61,13 @@ install(DIRECTORY experiments/plot/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform/
 install(DIRECTORY experiments/scenarios experiments/suites experiments/tuning experiments/maps
         DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md" PATTERN "*.pgm" PATTERN "*.png" PATTERN "*.py")
+
+# The example plugin project, as a user copies it (without a build folder
+# or run outputs that a build in the source tree may have left).
+install(DIRECTORY examples/external_strategy DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform/examples
+        PATTERN "build" EXCLUDE PATTERN "out" EXCLUDE)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lcform/docs
+        FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.svg" PATTERN "*.gif")
 
 install(EXPORT lcformTargets NAMESPACE lcform:: DESTINATION ${LCFORM_CMAKE_DIR})
 configure_package_config_file(cmake/lcformConfig.cmake.in ${CMAKE_BINARY_DIR}/lcformConfig.cmake

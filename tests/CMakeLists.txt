@@ -63,6 +63,9 @@ foreach(source ${LCFORM_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS "${labels}")
 endforeach()
 
+# Where the kit's failures say they come from (tests/kit/CMakeLists.txt).
+target_compile_definitions(test_conformance_kit PRIVATE LCFORM_KIT_INSTALLED_SOURCES="${LCFORM_KIT_INSTALLED_SOURCES}")
+
 add_subdirectory(plugins)   # the plugins test_plugins loads
 add_subdirectory(install)   # installs lcform and builds a plugin against the installed package
 
@@ -74,6 +77,10 @@ endif()
 # No tracked file names a path outside the repository.
 add_test(NAME Repository.NamesNoPathOutsideIt COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/repo/names_no_outside_path.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(Repository.NamesNoPathOutsideIt PROPERTIES SKIP_RETURN_CODE 77)
+
+# Every listing of a file in docs/ is the file (docs/extending.md shows the example in full).
+add_test(NAME Repository.DocsListingsMatchTheirFiles
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/repo/docs_listings_match.py ${CMAKE_SOURCE_DIR})
 
 # Every shipped scenario gives the trajectory hash recorded in
 # tests/repo/results_recorded.json (a change that moves one on purpose records

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "lcform/core/params.hpp"
+#include "lcform/core/reference_generator.hpp"
 #include "lcform/core/registry.hpp"
 #include "lcform/testing/conformance.hpp"
 
@@ -69,6 +71,8 @@ const testing::ConformanceOptions kFew{50, 7};
 struct Failures {
   int total = 0;
   int matching = 0;
+  std::vector<std::string> files;     // file_name() of each failure (null: "")
+  std::vector<std::string> messages;  // message() of each failure
 };
 Failures failures_of(const std::function<void()>& check, const std::string& part) {
   ::testing::TestPartResultArray results;
@@ -81,7 +85,10 @@ Failures failures_of(const std::function<void()>& check, const std::string& part
   for (int i = 0; i < results.size(); ++i) {
     if (!results.GetTestPartResult(i).failed()) continue;
     ++f.total;
-    if (std::string(results.GetTestPartResult(i).message()).find(part) != std::string::npos) ++f.matching;
+    const char* file = results.GetTestPartResult(i).file_name();
+    f.files.push_back(file == nullptr ? "" : file);
+    f.messages.push_back(results.GetTestPartResult(i).message());
+    if (f.messages.back().find(part) != std::string::npos) ++f.matching;
   }
   return f;
 }
@@ -111,6 +118,113 @@ TEST(ConformanceKit, FailsAnOptionWithoutADescription) {
                                    "flawed.k has no description");
   EXPECT_EQ(all.matching, 1);
   EXPECT_EQ(checked, 2);
+}
+
+// A generator that heads straight for the target at 0.2 m/s, through
+// whatever stands in the way. kDeclaresAvoiding: it says it is reactive (it
+// decides from the world), which the kit holds it to among obstacles; else it
+// declares neither reactive nor plans_ahead, as an analytic curve, and is not.
+template <bool kDeclaresAvoiding>
+class StraightToTarget final : public ReferenceGenerator {
+ public:
+  struct Options {
+    double speed = 0.2;  // [m/s]
+  };
+  static const ParamTable<Options>& param_table() {
+    static const ParamTable<Options> table = [] {
+      ParamTable<Options> t;
+      t.real("speed", &Options::speed, "m/s", "reference speed", Range::positive());
+      return t;
+    }();
+    return table;
+  }
+  explicit StraightToTarget(Options o) : speed_(o.speed) {}
+  GeneratorSpecs specs() const override {
+    GeneratorSpecs s;
+    s.reactive = kDeclaresAvoiding;
+    s.needs_target = true;
+    s.uses_leader_pose = false;
+    return s;
+  }
+  SetupResult setup(const PlanningProblem& problem) override {
+    SetupResult r;
+    if (problem.world == nullptr || !problem.world->target) {
+      r.ok = false;
+      r.message = "needs a target";
+      return r;
+    }
+    target_ = *problem.world->target;
+    point_ = {problem.leader_start.x, problem.leader_start.y};
+    heading_ = std::atan2(target_.y - point_.y, target_.x - point_.x);
+    return r;
+  }
+  Reference reference(double /*t*/, const Pose& /*leader*/) override {
+    Reference r;
+    r.pose = {point_.x, point_.y, heading_};
+    r.v = norm(target_ - point_) > 0.0 ? speed_ : 0.0;
+    return r;
+  }
+  void advance(double /*t*/, double dt) override {
+    const double left = norm(target_ - point_);
+    if (left <= speed_ * dt) {
+      point_ = target_;
+      return;
+    }
+    point_ = point_ + (speed_ * dt / left) * (target_ - point_);
+  }
+  void clear() override { point_ = target_ = {}; }
+
+ private:
+  double speed_;
+  Vec2 target_, point_;
+  double heading_ = 0.0;
+};
+
+StrategyRegistry straight_registry() {
+  StrategyRegistry r;
+  r.references.add<StraightToTarget<true>>("claims_avoiding", "straight to the target, declared reactive");
+  r.references.add<StraightToTarget<false>>("curve_like", "straight to the target, declared neither");
+  return r;
+}
+
+TEST(ConformanceKit, FailsAGeneratorThatDeclaresAvoidanceAndRunsIntoAnObstacle) {
+  const StrategyRegistry r = straight_registry();
+  const Failures f = failures_of([&] { testing::expect_reference_conforms(r, "claims_avoiding", kFew); },
+                                 "the reference entered an obstacle it declares it avoids (specs: reactive)");
+  EXPECT_EQ(f.matching, 1);
+  EXPECT_EQ(f.total, 1);
+  // The message says which obstacle, and where the check is explained.
+  ASSERT_EQ(f.messages.size(), 1u);
+  EXPECT_NE(f.messages[0].find("inside 'across_1'"), std::string::npos) << f.messages[0];
+  EXPECT_NE(f.messages[0].find("docs/extending.md#kit-reference-generators-among-obstacles"), std::string::npos)
+      << f.messages[0];
+}
+
+TEST(ConformanceKit, DoesNotHoldAGeneratorThatDeclaresNoAvoidanceToIt) {
+  const StrategyRegistry r = straight_registry();
+  EXPECT_EQ(failures_of([&] { testing::expect_reference_conforms(r, "curve_like", kFew); }, "").total, 0);
+}
+
+// A plugin author's failure names files that exist in the install (the
+// kit's sources, installed as LCFORM_KIT_INSTALLED_SOURCES under the
+// prefix), never lcform's source tree, which their machine does not have.
+TEST(ConformanceKit, FailureMessagesNameNoPathOfTheSourceTree) {
+  const StrategyRegistry trackers = registry_with(true, true);
+  const StrategyRegistry generators = straight_registry();
+  Failures f = failures_of([&] { testing::expect_tracker_conforms(trackers, "flawed", kFew); }, "");
+  const Failures g = failures_of([&] { testing::expect_reference_conforms(generators, "claims_avoiding", kFew); }, "");
+  f.files.insert(f.files.end(), g.files.begin(), g.files.end());
+  f.messages.insert(f.messages.end(), g.messages.begin(), g.messages.end());
+  ASSERT_GT(f.files.size(), 1u);
+  const std::string installed = std::string(LCFORM_KIT_INSTALLED_SOURCES) + "/conformance.cpp";
+  for (std::size_t i = 0; i < f.files.size(); ++i) {
+    EXPECT_EQ(f.files[i], installed);
+    for (const std::string& text : {f.files[i], f.messages[i]}) {
+      EXPECT_EQ(text.find(LCFORM_SOURCE_DIR), std::string::npos) << text;
+      EXPECT_EQ(text.find("tests/kit"), std::string::npos) << text;
+    }
+    EXPECT_NE(f.messages[i].find("docs/extending.md#kit-"), std::string::npos) << f.messages[i];
+  }
 }
 
 }  // namespace

@@ -1,7 +1,11 @@
 // Conformance of every registered reference generator, through the
 // conformance kit (tests/kit, lcform::testing): declared defaults lie in
 // their ranges, setup succeeds on a simple world, a long run stays finite,
-// clear() starts over, and the need for a target matches the specs.
+// clear() starts over, the need for a target matches the specs, and among
+// obstacles every generator that declares it decides from the world
+// (reactive: limit_cycle, potential_field; plans ahead: the ompl_* planners)
+// keeps its reference out of them, while the analytic curves are only run
+// (docs/extending.md, "Kit: reference generators among obstacles").
 #include <gtest/gtest.h>
 
 #include <string>

@@ -1,9 +1,10 @@
 # The installed package, tested from outside: install this build tree into a
 # temporary prefix, build tests/install/external_plugin/ against it (only
 # find_package(lcform)), load its plugin into the installed `lcform` and run
-# a scenario with its strategy; then build examples/external_strategy against
-# it and run its kit tests, its scenario, suite and tuning file through the
-# installed `lcform` (install_test.cmake). Label `install`: it builds two
+# a scenario with its strategy; then build the example project as installed
+# (share/lcform/examples/external_strategy, checked against the source
+# tree's examples/external_strategy) against it and run its kit tests, its
+# scenario, suite and tuning file through the installed `lcform` (install_test.cmake). Label `install`: it builds two
 # small projects of its own; skip it with `ctest -LE install`.
 add_test(NAME PackageInstall.ExternalPluginRuns
          COMMAND ${CMAKE_COMMAND}

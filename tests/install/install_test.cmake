@@ -10,8 +10,10 @@
 # k3 from zeta = 1) reaches the target, draws its figures with the installed
 # scripts, and equals the run of the installed paper.yaml bit for bit
 # (trajectory hash); the file's `plugins:` is refused without permission.
-# Then the example project EXAMPLE_DIR (examples/external_strategy, a copy
-# again): it builds against the installed package, its own tests pass (the
+# Then the example project as installed (share/lcform/examples/external_strategy,
+# which must hold every file of the source tree's EXAMPLE_DIR, identical),
+# copied out of the prefix as a user would: it builds against the installed
+# package, its own tests pass (the
 # plugin file through the installed conformance kit lcform::testing, and the
 # tuner's exact gradient through its law against central differences); the
 # installed `lcform` lists its strategies, runs its scenario to the target,
@@ -155,8 +157,24 @@ if(NOT plugin_path STREQUAL plugin OR NOT plugin_version STREQUAL "2.0.0")
 endif()
 message(STATUS "plugin run = built-in run (trajectory hash ${paper_hash})")
 
-# The example project, against the installed package only.
-file(COPY "${EXAMPLE_DIR}/" DESTINATION "${example}" PATTERN "build" EXCLUDE PATTERN "out" EXCLUDE)
+# The example project as installed, against the installed package only.
+set(installed_example "${prefix}/share/lcform/examples/external_strategy")
+file(GLOB source_files RELATIVE "${EXAMPLE_DIR}" "${EXAMPLE_DIR}/*")
+list(REMOVE_ITEM source_files build out)
+foreach(f ${source_files})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${EXAMPLE_DIR}/${f}" "${installed_example}/${f}"
+                  RESULT_VARIABLE differs)
+  if(differs)
+    message(FATAL_ERROR "the installed example lacks ${f} or differs from the source tree's (kept ${root})")
+  endif()
+endforeach()
+# The kit's failures name its installed sources and the installed docs (tests/kit/CMakeLists.txt).
+foreach(f share/lcform/testing/conformance.cpp share/lcform/testing/plugin_checks.cpp share/lcform/docs/extending.md)
+  if(NOT EXISTS "${prefix}/${f}")
+    message(FATAL_ERROR "${f} is not installed (kept ${root})")
+  endif()
+endforeach()
+file(COPY "${installed_example}/" DESTINATION "${example}")
 string(REPLACE "${project}" "${example}" configure_example "${configure}")
 step("configure the example" COMMAND ${CMAKE_COMMAND} -E env "CCACHE_BASEDIR=${root}" ${configure_example}
      OUT_VAR configure_out)

@@ -17,8 +17,21 @@ target_include_directories(lcform_testing PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 target_link_libraries(lcform_testing PUBLIC lcform_experiments lcform_tuning lcform_core GTest::gtest
                       PRIVATE $<BUILD_INTERFACE:lcform_warnings>)
 
+# A failure GoogleTest reports names the file of the check (__FILE__): the
+# kit's sources are installed (below) and compiled as if they were there, so
+# that the file a plugin author's failure names exists on their machine,
+# relative to lcform's install prefix (share/lcform/testing/conformance.cpp),
+# not in lcform's source tree. Each check's message also names the section
+# of docs/extending.md that explains it (installed as share/lcform/docs/).
+# tests/test_conformance_kit.cpp checks both.
+set(LCFORM_KIT_INSTALLED_SOURCES ${CMAKE_INSTALL_DATADIR}/lcform/testing)
+set(LCFORM_KIT_INSTALLED_SOURCES ${LCFORM_KIT_INSTALLED_SOURCES} PARENT_SCOPE)
+target_compile_options(lcform_testing PRIVATE
+                       "-ffile-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/src=${LCFORM_KIT_INSTALLED_SOURCES}")
+
 # Installed with the package (cmake/lcformInstall.cmake exports the set):
 # find_package(lcform) gives lcform::testing.
 install(TARGETS lcform_testing EXPORT lcformTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES src/conformance.cpp src/plugin_checks.cpp DESTINATION ${LCFORM_KIT_INSTALLED_SOURCES})

@@ -8,12 +8,23 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <variant>
 #include <vector>
 
 namespace lcform::testing {
 
 namespace {
+
+// Where each check is explained (docs/extending.md, installed as
+// share/lcform/docs/extending.md): every failure names its section.
+constexpr const char* kDocDeclarations = " (docs/extending.md#kit-declarations)";
+constexpr const char* kDocTrackers = " (docs/extending.md#kit-tracking-controllers)";
+constexpr const char* kDocFormations = " (docs/extending.md#kit-formation-laws)";
+constexpr const char* kDocReferences = " (docs/extending.md#kit-reference-generators)";
+constexpr const char* kDocObstacles = " (docs/extending.md#kit-reference-generators-among-obstacles)";
+constexpr const char* kDocFaults = " (docs/extending.md#kit-fault-models)";
+constexpr const char* kDocJets = " (docs/extending.md#kit-templated-strategies)";
 
 double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
@@ -27,6 +38,7 @@ Pose_<T> lift(const Pose& p) {
 }
 
 void expect_declarations_sound(const std::string& strategy, const std::vector<ParamInfo>& params) {
+  SCOPED_TRACE(std::string("declarations") + kDocDeclarations);
   for (const ParamInfo& p : params) {
     EXPECT_FALSE(p.description.empty()) << strategy << "." << p.name << " has no description";
     if (p.kind == ParamKind::real || p.kind == ParamKind::integer) {
@@ -59,16 +71,113 @@ std::vector<std::pair<std::string, double>> tunables(const std::vector<ParamInfo
 /// the difference quotient itself, about eps |f| / h (a few dozen operations'
 /// worth of eps), which dominates where the derivative is tiny against the value.
 void expect_derivative(const std::string& what, double jet, double plus, double minus, double h, double tolerance) {
+  SCOPED_TRACE(std::string("Jet derivatives") + kDocJets);
   const double fd = (plus - minus) / (2.0 * h);
   const double round_off = 64.0 * std::numeric_limits<double>::epsilon() * std::max({std::abs(plus), std::abs(minus), 1.0}) / h;
   EXPECT_NEAR(jet, fd, tolerance * std::max({std::abs(fd), std::abs(jet), 1e-6}) + round_off)
       << what << ": Jet derivative " << jet << ", central difference " << fd;
 }
 
+/// The world of the check among obstacles: the leader starts at (0, 0)
+/// heading for the target (4, 0), and three discs stand between them, two
+/// across the straight line to the target and one beside it. Every disc
+/// leaves room for the formation (radius kObstacleFormationRadius) on
+/// either side and keeps clear of the start and of the target by more than
+/// that, and the discs' limit cycles (r_v = formation radius + r + 0.1 m)
+/// do not overlap: a generator that avoids obstacles can avoid all three.
+constexpr double kObstacleFormationRadius = 0.2;  // [m]
+constexpr int kObstacleSteps = 4000;              // 40 s at dt = 0.01 s: the target is about 4.5 m away at 0.2 m/s
+
+World obstacle_world() {
+  World w;
+  w.target = Vec2{4.0, 0.0};
+  w.obstacles.push_back({"across_1", Circle{{1.2, 0.05}, 0.25}});
+  w.obstacles.push_back({"beside", Circle{{2.1, 0.75}, 0.15}});
+  w.obstacles.push_back({"across_2", Circle{{3.0, -0.1}, 0.2}});
+  return w;
+}
+
+/// A generator that declares it decides from the world (reactive, or plans
+/// ahead) sets up on obstacle_world() and its reference never enters an
+/// obstacle (surface distance <= 0); every generator's reference stays
+/// finite with v >= 0 and names only obstacles that exist. Analytic curves
+/// (neither flag) are run but not held to avoidance: they ignore obstacles.
+void expect_avoids_obstacles(const ReferenceRegistry::Entry& entry, const std::string& name,
+                             const ConformanceOptions& o) {
+  SCOPED_TRACE("reference generator '" + name + "' among obstacles" + kDocObstacles);
+  auto gen = entry.create(default_values(entry.params));
+  ASSERT_NE(gen, nullptr);
+  const GeneratorSpecs specs = gen->specs();
+  const bool avoids = specs.reactive || specs.plans_ahead;
+  const World world = obstacle_world();
+  PlanningProblem problem;
+  problem.world = &world;
+  problem.leader_start = Pose{0.0, 0.0, 0.0};
+  problem.formation_radius = kObstacleFormationRadius;
+  problem.dt = 0.01;
+  problem.seed = o.seed;
+  const SetupResult setup = gen->setup(problem);
+  ASSERT_TRUE(setup.ok) << "set-up failed on a world with room to pass every obstacle: " << setup.message;
+  EXPECT_TRUE(setup.avoidance_radius.empty() || setup.avoidance_radius.size() == world.obstacles.size())
+      << "avoidance_radius has " << setup.avoidance_radius.size() << " entries for " << world.obstacles.size()
+      << " obstacles";
+  for (const AvoidanceCircle& c : setup.avoidance_circles) {
+    EXPECT_GE(c.obstacle, 0) << "an avoidance circle names no obstacle";
+    EXPECT_LT(c.obstacle, static_cast<int>(world.obstacles.size())) << "an avoidance circle names no obstacle";
+  }
+  const int n = static_cast<int>(world.obstacles.size());
+  int inside_steps = 0, first_inside = -1, first_obstacle = -1;
+  double deepest = 0.0;
+  Pose first_pose;
+  int next_replan = 1;
+  Pose leader = problem.leader_start;
+  for (int k = 0; k < kObstacleSteps; ++k) {
+    const double t = k * problem.dt;
+    const Reference r = gen->reference(t, leader);
+    ASSERT_TRUE(std::isfinite(r.pose.x) && std::isfinite(r.pose.y) && std::isfinite(r.pose.theta)) << "step " << k;
+    ASSERT_TRUE(std::isfinite(r.v) && std::isfinite(r.omega)) << "step " << k;
+    EXPECT_GE(r.v, 0.0) << "step " << k;
+    EXPECT_GE(r.obstacle, -1) << "step " << k << ": Reference::obstacle is no index of World::obstacles";
+    EXPECT_LT(r.obstacle, n) << "step " << k << ": Reference::obstacle is no index of World::obstacles";
+    if (avoids) {
+      for (int i = 0; i < n; ++i) {
+        const double d = surface_distance(world.obstacles[static_cast<std::size_t>(i)], Vec2{r.pose.x, r.pose.y});
+        if (d > 0.0) continue;
+        if (inside_steps++ == 0) {
+          first_inside = k;
+          first_obstacle = i;
+          first_pose = r.pose;
+        }
+        deepest = std::min(deepest, d);
+      }
+    }
+    leader = r.pose;  // a perfect tracker
+    gen->advance(t, problem.dt);
+    // Between steps, as the simulator's between_steps(): replan at every multiple of the declared period.
+    const double now = (k + 1) * problem.dt;
+    if (specs.replan_period > 0.0 && now + 1e-9 >= next_replan * specs.replan_period) {
+      ReplanProblem again;
+      again.world = &world;
+      again.t = now;
+      again.leader = leader;
+      again.formation_radius = problem.formation_radius;
+      again.seed = problem.seed;
+      again.index = next_replan++;
+      gen->replan(again);
+    }
+  }
+  EXPECT_EQ(inside_steps, 0) << "the reference entered an obstacle it declares it avoids (specs: "
+                             << (specs.reactive ? "reactive" : "plans_ahead") << "): first at step " << first_inside
+                             << " (t = " << first_inside * problem.dt << " s), pose (" << first_pose.x << ", "
+                             << first_pose.y << ") inside '"
+                             << (first_obstacle >= 0 ? world.obstacles[static_cast<std::size_t>(first_obstacle)].name : "")
+                             << "', deepest " << -deepest << " m";
+}
+
 }  // namespace
 
 void expect_tracker_conforms(const StrategyRegistry& registry, const std::string& name, const ConformanceOptions& o) {
-  SCOPED_TRACE("tracking controller '" + name + "'");
+  SCOPED_TRACE("tracking controller '" + name + "'" + kDocTrackers);
   const auto* entry = registry.trackers.find(name);
   ASSERT_NE(entry, nullptr);
   expect_declarations_sound(name, entry->params);
@@ -125,7 +234,7 @@ void expect_tracker_conforms(const StrategyRegistry& registry, const std::string
 
 void expect_formation_law_conforms(const StrategyRegistry& registry, const std::string& name,
                                    const ConformanceOptions& o) {
-  SCOPED_TRACE("formation law '" + name + "'");
+  SCOPED_TRACE("formation law '" + name + "'" + kDocFormations);
   const auto* entry = registry.formations.find(name);
   ASSERT_NE(entry, nullptr);
   expect_declarations_sound(name, entry->params);
@@ -248,7 +357,7 @@ void expect_formation_law_conforms(const StrategyRegistry& registry, const std::
 }
 
 void expect_reference_conforms(const StrategyRegistry& registry, const std::string& name, const ConformanceOptions& o) {
-  SCOPED_TRACE("reference generator '" + name + "'");
+  SCOPED_TRACE("reference generator '" + name + "'" + kDocReferences);
   const auto* entry = registry.references.find(name);
   ASSERT_NE(entry, nullptr);
   expect_declarations_sound(name, entry->params);
@@ -287,11 +396,14 @@ void expect_reference_conforms(const StrategyRegistry& registry, const std::stri
   World no_target;
   PlanningProblem bare;
   bare.world = &no_target;
-  EXPECT_EQ(fresh->setup(bare).ok, !fresh->specs().needs_target);
+  EXPECT_EQ(fresh->setup(bare).ok, !fresh->specs().needs_target)
+      << (fresh->specs().needs_target ? "declares needs_target but sets up without a target"
+                                      : "declares no needs_target but refuses a world without a target");
+  expect_avoids_obstacles(*entry, name, o);
 }
 
 void expect_fault_conforms(const StrategyRegistry& registry, const std::string& name, const ConformanceOptions& o) {
-  SCOPED_TRACE("fault '" + name + "'");
+  SCOPED_TRACE("fault '" + name + "'" + kDocFaults);
   const auto* entry = registry.faults.find(name);
   ASSERT_NE(entry, nullptr);
   expect_declarations_sound(name, entry->params);

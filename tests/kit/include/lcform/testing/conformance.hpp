@@ -20,14 +20,21 @@
 //   a pose placed on the set-points measures exactly the set-points;
 // - reference generators: set-up on a world without obstacles succeeds and
 //   2000 steps stay finite with v >= 0; clear() then setup() starts over; a
-//   generator that needs a target refuses a world without one;
+//   generator that needs a target refuses a world without one; among three
+//   disc obstacles between start and target, set-up succeeds, 4000 steps stay
+//   finite with v >= 0, and the reference of a generator that declares it
+//   decides from the world (GeneratorSpecs::reactive or plans_ahead) never
+//   enters an obstacle (analytic curves, neither, are not held to it);
 // - faults: set-up and 500 steps of every stage on random states stay finite,
 //   and a robot that is out stays out;
 // - strategies written on the scalar template (tracking and formation laws):
 //   the Jet instance gives the double instance's values, and its derivative
 //   with respect to every tunable option matches central differences (the
 //   tuner's exact derivatives through the strategy).
-// Failures are reported as GoogleTest failures naming the strategy.
+// Failures are reported as GoogleTest failures naming the strategy and the
+// section of docs/extending.md that explains the check (installed as
+// share/lcform/docs/extending.md); the file they name is the kit's source
+// as installed, share/lcform/testing/<file>.cpp, relative to the prefix.
 #pragma once
 
 #include <cstdint>
