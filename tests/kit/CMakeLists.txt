@@ -26,8 +26,13 @@ target_link_libraries(lcform_testing PUBLIC lcform_experiments lcform_tuning lcf
 # tests/test_conformance_kit.cpp checks both.
 set(LCFORM_KIT_INSTALLED_SOURCES ${CMAKE_INSTALL_DATADIR}/lcform/testing)
 set(LCFORM_KIT_INSTALLED_SOURCES ${LCFORM_KIT_INSTALLED_SOURCES} PARENT_SCOPE)
+# Both spellings of the source folder: the absolute one CMake gives the
+# compiler, and the one relative to the build folder that ccache's base_dir
+# hands it instead.
+file(RELATIVE_PATH kit_sources_from_build ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(lcform_testing PRIVATE
-                       "-ffile-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/src=${LCFORM_KIT_INSTALLED_SOURCES}")
+                       "-ffile-prefix-map=${CMAKE_CURRENT_SOURCE_DIR}/src=${LCFORM_KIT_INSTALLED_SOURCES}"
+                       "-ffile-prefix-map=${kit_sources_from_build}=${LCFORM_KIT_INSTALLED_SOURCES}")
 
 # Installed with the package (cmake/lcformInstall.cmake exports the set):
 # find_package(lcform) gives lcform::testing.
