@@ -198,6 +198,7 @@ MergedShards merge_shards(const std::vector<std::string>& dirs, const std::strin
         throw std::runtime_error("its suite does not give its hash");
       suite = suite_from_json(first.suite);
       if (suite_to_json(suite) != first.suite) throw std::runtime_error("its suite does not read back");
+      suite.cli_plugins = first.plugin_paths;  // for the rerun commands of the merged report
     } catch (const std::exception& e) {
       problems.push_back("'" + shards.front().dir.string() + "/shard.json' was edited or is damaged (" + e.what() + ")");
     }

@@ -74,7 +74,10 @@ ShardInfo read_shard_info(const fs::path& dir) {
     info.suite = j.at("suite");
     info.files_digest = j.at("input_files_digest").get<std::string>();
     if (const auto p = j.find("plugins"); p != j.end())
-      for (const json& plugin : *p) info.plugin_hashes.push_back(plugin.at("file_hash").get<std::string>());
+      for (const json& plugin : *p) {
+        info.plugin_hashes.push_back(plugin.at("file_hash").get<std::string>());
+        info.plugin_paths.push_back(plugin.at("path").get<std::string>());
+      }
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("has a shard.json that is not lcform's (") + e.what() + ")");
   }

@@ -31,6 +31,7 @@ struct ShardInfo {
   /// The file hashes of the plugins the shard's process had loaded, in load
   /// order (their paths may differ from host to host; their bytes may not).
   std::vector<std::string> plugin_hashes;
+  std::vector<std::string> plugin_paths;  // the same plugins' paths on the shard's host
 };
 
 /// Writes results.csv, formation_errors.csv, paths/ and shard.json into `folder`.

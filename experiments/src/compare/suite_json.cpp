@@ -67,7 +67,6 @@ json suite_to_json(const Suite& s) {
   j["cli_overrides"] = overrides_json(s.cli_overrides);
   j["cli_scenario_overrides"] = overrides_json(s.cli_scenario_overrides);
   j["cli_seeds"] = s.cli_seeds;
-  j["cli_plugins"] = s.cli_plugins;
   json methods = json::array();
   for (const MethodSpec& m : s.methods) {
     json options = json::array();
@@ -117,8 +116,6 @@ Suite suite_from_json(const json& j) {
   s.cli_overrides = overrides_from(j.at("cli_overrides"));
   s.cli_scenario_overrides = overrides_from(j.at("cli_scenario_overrides"));
   s.cli_seeds = j.at("cli_seeds").get<int>();
-  // Absent from the suite.json of shards written before plugins were recorded.
-  if (j.contains("cli_plugins")) s.cli_plugins = j.at("cli_plugins").get<std::vector<std::string>>();
   for (const json& m : j.at("methods")) {
     MethodSpec spec;
     spec.name = m.at("name").get<std::string>();

@@ -88,7 +88,9 @@ struct Suite {
   int cli_seeds = 0;
   /// The plugins loaded when the suite was read (absolute paths, load
   /// order): the rerun command loads them too (--plugin), since the suite's
-  /// strategies may come from them.
+  /// strategies may come from them. Not part of the suite's identity (its
+  /// hash, suite.json): where a plugin file lies is no result; a merge takes
+  /// them from the shards' shard.json.
   std::vector<std::string> cli_plugins;
 };
 
