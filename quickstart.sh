@@ -9,7 +9,7 @@
 #                           time (60 s in all, split across the targets)
 #   ./quickstart.sh fuzz [SECONDS]   a longer fuzzing run of every target (default 600 s in all, build-asan)
 # All are idempotent; .ci/run calls `LCFORM_WERROR=1 ./quickstart.sh test` (what it takes: docs/install.md).
-# Knobs: LCFORM_BUILD_DIR, LCFORM_JOBS, LCFORM_ASAN_DIR, LCFORM_FUZZ_SECONDS (the bounded run
+# Knobs: LCFORM_BUILD_DIR, LCFORM_JOBS, LCFORM_ASAN_DIR, LCFORM_FUZZ_SEED (its seed, 1), LCFORM_FUZZ_SECONDS (the bounded run
 # inside `test`; 0 skips it), LCFORM_SANITIZE=0 (skips the sanitized suite), LCFORM_CCACHE=0 (no ccache).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -122,8 +122,11 @@ lsan_options() {
 # Crashes are written to $ASAN_DIR/crashes/ (make each a tests/bad_inputs/fuzz_*
 # regression case, or for fuzz_step a file of tests/fuzz/corpus_step/).
 FUZZ_TARGETS=(fuzz_scenario_loader fuzz_suite_loader fuzz_tuning_loader fuzz_overrides fuzz_writers fuzz_step)
+# $2: libFuzzer's seed; empty: a new one each run. The bounded run of `test`
+# takes a fixed one, so that it runs a prefix of one sequence of inputs every
+# time (a CI result never depends on the draw); `fuzz` explores anew.
 fuzz() {
-  local seconds=$1
+  local seconds=$1 seed=${2:-}
   local each=$(( seconds / ${#FUZZ_TARGETS[@]} ))
   [ "$each" -lt 1 ] && each=1
   echo "== building the fuzzers in $ASAN_DIR (clang, $JOBS jobs)"
@@ -143,7 +146,7 @@ fuzz() {
       fuzz_step)            cp tests/fuzz/corpus_step/* "$corpus/" ;;  # bytes as choices: no dictionary
     esac
     echo "== fuzzing $target for $each s"
-    LSAN_OPTIONS=$(lsan_options) "$ASAN_DIR/tests/fuzz/$target" "$corpus" -max_total_time="$each" -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
+    LSAN_OPTIONS=$(lsan_options) "$ASAN_DIR/tests/fuzz/$target" "$corpus" -max_total_time="$each" ${seed:+-seed=$seed} -timeout=10 -rss_limit_mb=4096 -max_len=8192 \
       ${dict:+-dict=$dict} -artifact_prefix="$ASAN_DIR/crashes/$target-" -print_final_stats=1
   done
 }
@@ -163,7 +166,7 @@ case "${1:-paper}" in
     echo "== running the test suite"
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     [ "${LCFORM_SANITIZE:-1}" != 0 ] && sanitized_tests
-    [ "${LCFORM_FUZZ_SECONDS:-60}" != 0 ] && fuzz "${LCFORM_FUZZ_SECONDS:-60}"
+    [ "${LCFORM_FUZZ_SECONDS:-60}" != 0 ] && fuzz "${LCFORM_FUZZ_SECONDS:-60}" "${LCFORM_FUZZ_SEED:-1}"
     echo "== all tests passed"
     ;;
   fuzz)
