@@ -44,6 +44,16 @@ World disc_world(std::mt19937& rng, int count) {
   return w;
 }
 
+/// One obstacle of each shape: a disc, a turned box, a convex and a concave polygon.
+World every_shape_world() {
+  World w;
+  w.obstacles.push_back({"disc", Circle{{0.0, 0.0}, 0.4}});
+  w.obstacles.push_back({"box", Box{{2.0, 1.0}, {1.0, 0.3}, 0.7}});
+  w.obstacles.push_back({"tri", ConvexPolygon{{{-2.0, 1.0}, {-1.0, 1.2}, {-1.6, 2.0}}}});
+  w.obstacles.push_back({"ell", Polygon{{{0.5, -2.0}, {2.0, -2.0}, {2.0, -1.6}, {0.9, -1.6}, {0.9, -0.8}, {0.5, -0.8}}}});
+  return w;
+}
+
 /// The exact answer: the nearest obstacle by lcform's own signed distances.
 DistanceResult brute_force(const World& w, Vec2 p, double radius) {
   DistanceResult best{kInf, -1};
@@ -224,11 +234,7 @@ TEST(CollisionWorld, ObstaclesWithOneCentreBuildATree) {
 // path clears every obstacle by a margin it is clear, where a sample
 // overlaps one it is a hit (boxes, convex and concave polygons, discs).
 TEST(CollisionWorld, SweptDiscAgreesWithASampledSweep) {
-  World w;
-  w.obstacles.push_back({"disc", Circle{{0.0, 0.0}, 0.4}});
-  w.obstacles.push_back({"box", Box{{2.0, 1.0}, {1.0, 0.3}, 0.7}});
-  w.obstacles.push_back({"tri", ConvexPolygon{{{-2.0, 1.0}, {-1.0, 1.2}, {-1.6, 2.0}}}});
-  w.obstacles.push_back({"ell", Polygon{{{0.5, -2.0}, {2.0, -2.0}, {2.0, -1.6}, {0.9, -1.6}, {0.9, -0.8}, {0.5, -0.8}}}});
+  const World w = every_shape_world();
   const CollisionWorld world(w);
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> pos(-3.0, 3.0), rad(0.01, 0.3);
@@ -261,11 +267,7 @@ TEST(CollisionWorld, SweptDiscAgreesWithASampledSweep) {
 // capsule would call) allocates at every call, so those pairs are lcform's
 // closed forms (fuzz_step found the allocations inside the step).
 TEST(CollisionWorld, QueriesDoNotAllocate) {
-  World w;
-  w.obstacles.push_back({"disc", Circle{{0.0, 0.0}, 0.4}});
-  w.obstacles.push_back({"box", Box{{2.0, 1.0}, {1.0, 0.3}, 0.7}});
-  w.obstacles.push_back({"tri", ConvexPolygon{{{-2.0, 1.0}, {-1.0, 1.2}, {-1.6, 2.0}}}});
-  w.obstacles.push_back({"ell", Polygon{{{0.5, -2.0}, {2.0, -2.0}, {2.0, -1.6}, {0.9, -1.6}, {0.9, -0.8}, {0.5, -0.8}}}});
+  const World w = every_shape_world();
   const CollisionWorld world(w);
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> pos(-3.0, 3.0);
