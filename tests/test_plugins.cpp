@@ -182,12 +182,18 @@ TEST(Plugins, MissingFileAndNonLibraryAreRefused) {
 
 /// The paper scenario with the plugin's tracker and a `plugins:` list naming
 /// the plugin relative to the file's folder.
-fs::path scenario_with_plugins_key(const fs::path& dir, const std::string& name = "with_plugin.yaml") {
+/// The paper's scenario with its leader's tracking controller of type `type`.
+std::string paper_with_tracker(const std::string& type) {
   std::string text = read(kPaper);
   const std::string tracking = "tracking: {type: kanayama,";
   const std::size_t at = text.find(tracking);
   EXPECT_NE(at, std::string::npos);
-  text.replace(at, tracking.size(), "tracking: {type: kanayama_plugin,");
+  if (at != std::string::npos) text.replace(at, tracking.size(), "tracking: {type: " + type + ",");
+  return text;
+}
+
+fs::path scenario_with_plugins_key(const fs::path& dir, const std::string& name = "with_plugin.yaml") {
+  std::string text = paper_with_tracker("kanayama_plugin");
   const std::string relative = fs::relative(kTracker, dir).string();
   text += "plugins: [" + relative + "]\n";
   const fs::path file = dir / name;
@@ -234,11 +240,7 @@ TEST(Plugins, MalformedPluginsListIsABadFile) {
 // are loaded and how to load one, for run, validate, compare and tune alike.
 TEST(Plugins, UnknownStrategyNameSaysWhichPluginsAreLoaded) {
   const fs::path dir = fresh_dir("unknown-name");
-  std::string text = read(kPaper);
-  const std::string tracking = "tracking: {type: kanayama,";
-  const std::size_t at = text.find(tracking);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, tracking.size(), "tracking: {type: tangent_tracker,");
+  const std::string text = paper_with_tracker("tangent_tracker");
   write(dir / "unknown.yaml", text);
   const std::string hint = "hint: a strategy from a plugin needs the plugin loaded: --plugin FILE";
   const Result none = lcform("validate " + (dir / "unknown.yaml").string(), dir);
@@ -268,11 +270,7 @@ TEST(Plugins, UnknownStrategyNameSaysWhichPluginsAreLoaded) {
 // --plugin of the same file name; a --plugin of another name does not stand in.
 TEST(Plugins, CommandLinePluginOfTheSameFileNameStandsInForAMissingOne) {
   const fs::path dir = fresh_dir("stand-in");
-  std::string text = read(kPaper);
-  const std::string tracking = "tracking: {type: kanayama,";
-  const std::size_t at = text.find(tracking);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, tracking.size(), "tracking: {type: kanayama_plugin,");
+  const std::string text = paper_with_tracker("kanayama_plugin");
   const std::string file_name = fs::path(kTracker).filename().string();
   write(dir / "elsewhere.yaml", text + "plugins: [/nonexistent/build/" + file_name + "]\n");
   const Result stood_in = lcform("validate " + (dir / "elsewhere.yaml").string() + " --plugin " + kTracker, dir);
